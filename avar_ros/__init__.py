@@ -1,0 +1,1 @@
+"""avar_ros: audio-visual kitchen activity recognition for ROS 2."""

@@ -1,0 +1,1 @@
+"""The avar command-line tool."""

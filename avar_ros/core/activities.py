@@ -1,0 +1,59 @@
+"""Activity classes: the class list from configuration, and the prediction type every model returns."""
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence, Tuple
+
+import numpy as np
+import yaml
+
+UNKNOWN = 'unknown'  # label of a rejected answer (none of the known activities)
+DEFAULT_ACTIVITIES_FILE = Path(__file__).resolve().parents[2] / 'config' / 'activities.yaml'
+
+
+@dataclass(frozen=True)
+class ActivityClass:
+    """One activity: its label, the verb that names it, and optional synonyms."""
+
+    label: str
+    verb: str
+    synonyms: Tuple[str, ...] = ()
+
+
+def load_activities(path=None) -> Tuple[ActivityClass, ...]:
+    """Read the class list from an activities YAML file (`activities: [{label, verb, synonyms}]`).
+
+    Raises:
+        ValueError: the file is missing, malformed, or repeats a label.
+    """
+    path = Path(path) if path else DEFAULT_ACTIVITIES_FILE
+    try:
+        entries = yaml.safe_load(path.read_text())['activities']
+        classes = tuple(ActivityClass(label=str(e['label']), verb=str(e.get('verb', e['label'])),
+                                      synonyms=tuple(str(s) for s in e.get('synonyms', ())))
+                        for e in entries)
+    except (OSError, yaml.YAMLError, KeyError, TypeError) as err:
+        raise ValueError(f'{path}: not a valid activities file ({err})') from None
+    labels = [c.label for c in classes]
+    if len(set(labels)) != len(labels) or not labels:
+        raise ValueError(f'{path}: labels must be unique and non-empty, got {labels}')
+    return classes
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """A probability vector over named classes, its answer and confidence."""
+
+    labels: Tuple[str, ...]
+    probabilities: np.ndarray
+    label: str
+    confidence: float
+
+    @classmethod
+    def from_probabilities(cls, labels: Sequence[str], probabilities,
+                           reject_below: float = 0.0) -> 'Prediction':
+        """Answer the argmax, or UNKNOWN when its probability is below `reject_below`."""
+        p = np.asarray(probabilities, dtype=np.float64)
+        best = int(np.argmax(p))
+        confidence = float(p[best])
+        label = labels[best] if confidence >= reject_below else UNKNOWN
+        return cls(tuple(labels), p, label, confidence)

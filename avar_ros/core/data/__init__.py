@@ -1,0 +1,1 @@
+"""In-memory sequence type, readers of real formats, and the synthetic generator."""

@@ -1,0 +1,1 @@
+"""Pose refinement: person selection (filtering) and temporal smoothing."""

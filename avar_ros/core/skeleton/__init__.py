@@ -1,0 +1,1 @@
+"""Skeleton layouts (BODY_25) and joint-table lookups."""

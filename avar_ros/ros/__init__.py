@@ -1,0 +1,1 @@
+"""ROS plumbing shared by the nodes: QoS, message conversion, diagnostics, parameters."""

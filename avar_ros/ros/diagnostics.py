@@ -1,0 +1,67 @@
+"""One DiagnosticStatus per node on /diagnostics, about once a second."""
+import time
+from collections import Counter, deque
+from typing import Callable, Dict, Tuple
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+from avar_ros.ros.topics import DIAGNOSTICS
+
+OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+
+
+class ProcessingTimer:
+    """Keeps the last processing times (seconds) and reports their median and maximum in ms."""
+
+    def __init__(self, size: int = 200):
+        """Keep the most recent `size` durations."""
+        self._times = deque(maxlen=size)
+        self._start = None
+
+    def __enter__(self):
+        """Start timing."""
+        self._start = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc):
+        """Stop timing and record the duration."""
+        self._times.append(time.perf_counter() - self._start)
+        return False
+
+    def summary(self) -> Dict[str, str]:
+        """Return median and max processing time in milliseconds as key-values."""
+        if not self._times:
+            return {'processing_ms_median': 'n/a', 'processing_ms_max': 'n/a'}
+        t = np.asarray(self._times) * 1e3
+        return {'processing_ms_median': f'{np.median(t):.3f}', 'processing_ms_max': f'{t.max():.3f}'}
+
+
+class NodeDiagnostics:
+    """Publishes the node's health: `status_fn` returns (level, message, extra key-values).
+
+    `counters` holds named event counts (frames in, rejected, ...) that are published with it.
+    """
+
+    def __init__(self, node, status_fn: Callable[[], Tuple[int, str, Dict[str, str]]],
+                 period: float = 1.0):
+        """Create the publisher and the timer on `node`."""
+        self.counters: Counter = Counter()
+        self.timer = ProcessingTimer()
+        self._node = node
+        self._status_fn = status_fn
+        self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS, 10)
+        self._handle = node.create_timer(period, self.publish)
+
+    def publish(self) -> None:
+        """Publish one DiagnosticArray with this node's status."""
+        level, message, extra = self._status_fn()
+        values = {**{k: str(v) for k, v in sorted(self.counters.items())},
+                  **self.timer.summary(), **extra}
+        status = DiagnosticStatus(
+            level=level, name=f'{self._node.get_name()}', message=message,
+            hardware_id='avar_ros',
+            values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self._node.get_clock().now().to_msg()
+        self._publisher.publish(array)

@@ -1,0 +1,24 @@
+# Source this file (bash): the venv, the ROS prefix, the colcon install tree and loopback-only Fast DDS.
+#   source scripts/env.sh
+_avar_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export AVAR_ROOT="$_avar_root"
+export AVAR_VENV="${AVAR_VENV:-$_avar_root/.venv}"
+# shellcheck disable=SC1091
+source "$AVAR_VENV/bin/activate"
+# The ros-jazzy-* wheels install a ROS prefix into the venv root.
+export AMENT_PREFIX_PATH="$AVAR_VENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
+export CMAKE_PREFIX_PATH="$AVAR_VENV${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
+export LD_LIBRARY_PATH="$AVAR_VENV/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+if [ -f "$_avar_root/install/setup.bash" ]; then
+  # shellcheck disable=SC1091
+  source "$_avar_root/install/setup.bash"
+fi
+export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
+# Loopback only: the profile pins every locator to 127.0.0.1 + shared memory. The discovery-range
+# variable must stay unset, or Fast DDS opens a socket on the external interface again.
+unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_STATIC_PEERS
+export FASTRTPS_DEFAULT_PROFILES_FILE="$_avar_root/config/fastdds_localhost.xml"
+export FASTDDS_DEFAULT_PROFILES_FILE="$FASTRTPS_DEFAULT_PROFILES_FILE"
+export AVAR_CACHE="${AVAR_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/avar_ros}"
+export AVAR_FASTTEXT_MODEL="${AVAR_FASTTEXT_MODEL:-$AVAR_CACHE/fasttext/avar_en_100d.bin}"
+unset _avar_root

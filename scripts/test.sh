@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Sets up what is missing (scripts/setup.sh), then runs every test: linters, core, nodes over DDS.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bash "$root/scripts/setup.sh"
+# shellcheck disable=SC1091
+source "$root/scripts/env.sh"
+cd "$root"
+python -m pytest -q -ra "$@"
