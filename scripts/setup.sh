@@ -5,6 +5,10 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
+mkdir -p "$root/log"
+# One setup at a time per checkout (parallel shells would otherwise race on the venv and install tree).
+exec 9>"$root/log/.setup.lock"
+flock 9
 venv="${AVAR_VENV:-$root/.venv}"
 python="${AVAR_PYTHON:-python3}"
 
