@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Transcript.msg"
   "msg/ActivityProbabilities.msg"
   "msg/Activity.msg"
+  "msg/GroundTruth.msg"
   DEPENDENCIES std_msgs builtin_interfaces
 )
 

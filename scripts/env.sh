@@ -10,8 +10,12 @@ export AMENT_PREFIX_PATH="$AVAR_VENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
 export CMAKE_PREFIX_PATH="$AVAR_VENV${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
 export LD_LIBRARY_PATH="$AVAR_VENV/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 if [ -f "$_avar_root/install/setup.bash" ]; then
+  # colcon's setup scripts read unset variables: relax `set -u` while sourcing them.
+  case $- in *u*) _avar_nounset=1; set +u ;; *) _avar_nounset= ;; esac
   # shellcheck disable=SC1091
   source "$_avar_root/install/setup.bash"
+  [ -n "$_avar_nounset" ] && set -u
+  unset _avar_nounset
 fi
 export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
 # Loopback only: the profile pins every locator to 127.0.0.1 + shared memory. The discovery-range
