@@ -1,7 +1,7 @@
 """Test harness: installed node executables as processes, and an rclpy probe node, over real DDS.
 
-Each test gets its own ROS_DOMAIN_ID (see `conftest.domain_id`), and scripts/env.sh keeps all traffic
-on 127.0.0.1 and shared memory.
+Each test gets its own ROS_DOMAIN_ID (see `conftest.domain_id`), and scripts/env.sh keeps all
+traffic on 127.0.0.1 and shared memory.
 """
 import os
 import signal

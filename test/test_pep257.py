@@ -20,8 +20,18 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+# Google-style docstrings (Args:/Returns:/Raises:), required on everything public in the package;
+# test functions are named after their behaviour and need none.
 @pytest.mark.linter
 @pytest.mark.pep257
-def test_pep257():
-    rc = main(argv=[str(ROOT / 'avar_ros'), str(ROOT / 'test')])
+def test_pep257_package():
+    rc = main(argv=['--convention', 'google', str(ROOT / 'avar_ros')])
+    assert rc == 0, 'Found code style errors / warnings'
+
+
+@pytest.mark.linter
+@pytest.mark.pep257
+def test_pep257_tests():
+    rc = main(argv=['--convention', 'google', '--add-ignore', 'D100', 'D101', 'D102', 'D103',
+                    'D104', 'D105', 'D106', 'D107', '--', str(ROOT / 'test')])
     assert rc == 0, 'Found code style errors / warnings'

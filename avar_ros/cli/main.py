@@ -1,8 +1,8 @@
 """Entry point of the `avar` command-line tool.
 
 Every module `avar_ros.cli.<topic>` that defines `register(commands, bench)` adds its subcommands:
-`commands` is the top-level subparsers object, `bench` the one of `avar bench`. Heavy imports (torch,
-spaCy) happen inside the command handlers, so `avar --help` stays fast.
+`commands` is the top-level subparsers object, `bench` the one of `avar bench`. Heavy imports
+(torch, spaCy) happen inside the command handlers, so `avar --help` stays fast.
 """
 import argparse
 import importlib

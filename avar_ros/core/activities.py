@@ -1,4 +1,4 @@
-"""Activity classes: the class list from configuration, and the prediction type every model returns."""
+"""Activity classes: the class list from configuration, and the prediction every model returns."""
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence, Tuple

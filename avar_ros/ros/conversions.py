@@ -33,7 +33,7 @@ def array_to_skeleton(joints: np.ndarray, person_id: int = -1) -> Skeleton:
 
 def probabilities_message(result, stamp_sec: float, window_start_sec: float,
                           source: str, frame_id: str = '') -> ActivityProbabilities:
-    """Build an ActivityProbabilities from a core result (labels, probabilities, label, confidence)."""
+    """Build an ActivityProbabilities from a core `Prediction`-like result."""
     msg = ActivityProbabilities()
     msg.header.stamp = sec_to_stamp(stamp_sec)
     msg.header.frame_id = frame_id

@@ -34,7 +34,8 @@ class ProcessingTimer:
         if not self._times:
             return {'processing_ms_median': 'n/a', 'processing_ms_max': 'n/a'}
         t = np.asarray(self._times) * 1e3
-        return {'processing_ms_median': f'{np.median(t):.3f}', 'processing_ms_max': f'{t.max():.3f}'}
+        return {'processing_ms_median': f'{np.median(t):.3f}',
+                'processing_ms_max': f'{t.max():.3f}'}
 
 
 class NodeDiagnostics:
@@ -65,3 +66,20 @@ class NodeDiagnostics:
         array = DiagnosticArray(status=[status])
         array.header.stamp = self._node.get_clock().now().to_msg()
         self._publisher.publish(array)
+
+
+class ReasonLogger:
+    """Logs a warning at most once per `period` seconds for each distinct reason."""
+
+    def __init__(self, logger, period: float = 5.0):
+        """Wrap an rclpy logger."""
+        self._logger = logger
+        self._period = period
+        self._last: Dict[str, float] = {}
+
+    def warning(self, reason: str, message: str) -> None:
+        """Log `message` unless `reason` was logged less than `period` seconds ago."""
+        now = time.monotonic()
+        if now - self._last.get(reason, -np.inf) >= self._period:
+            self._last[reason] = now
+            self._logger.warning(message)

@@ -15,7 +15,8 @@ class PoseRefiner:
     """Turns every frame's detections into the one refined skeleton of the tracked person.
 
     `counters` counts frames in, refined frames out, and every rejection or repair by reason;
-    `last_rejection` says why the last frame gave no output (None when it gave one).
+    `last_rejection` says why the last frame gave no output (None when it gave one);
+    `last_repairs` counts what `sanitise_detections` repaired or dropped in it.
     """
 
     def __init__(self, selection: str = 'robust', smoothing_window: int = 5, min_joints: int = 8,
@@ -43,6 +44,7 @@ class PoseRefiner:
         self.smoother = SkeletonSmoother(smoothing_window)
         self.counters = Counter()
         self.last_rejection: Optional[str] = None
+        self.last_repairs = Counter()
         self._last_stamp: Optional[float] = None
         self._previous: Optional[np.ndarray] = None
         self._previous_id = -1
@@ -64,12 +66,14 @@ class PoseRefiner:
         """
         self.counters['frames_in'] += 1
         self.last_rejection = None
+        self.last_repairs = Counter()
         reason = self._frame_rejection(stamp, detections, model)
         if reason:
             return self._reject(reason)
         ids = [-1] * len(detections) if person_ids is None else list(person_ids)
         skeletons, ids, repairs = sanitise_detections(detections, ids)
         self.counters.update(repairs)
+        self.last_repairs = repairs
         if len(skeletons) == 0:
             return self._reject('wrong_joint_count' if repairs['wrong_joint_count']
                                 else 'no_skeleton')

@@ -1,4 +1,4 @@
-"""Choosing the one real person among all detections of a frame (thesis Algorithm 2, and better)."""
+"""Choosing the one real person among all detections of a frame (thesis Algorithm 2 and better)."""
 from typing import Optional, Tuple
 
 import numpy as np
@@ -11,7 +11,8 @@ SELECTIONS = ('thesis', 'robust')
 def select_thesis(skeletons: np.ndarray) -> int:
     """Index of the skeleton whose minimum joint confidence is highest (thesis Algorithm 2).
 
-    The printed pseudo-code never updates its running minimum and returns a joint; this is its intent.
+    The printed pseudo-code never updates its running minimum and returns a joint; this is its
+    intent.
     Ties (e.g. every skeleton has an undetected joint, minimum 0) go to the higher mean confidence,
     then to the lower index, so the answer is deterministic.
 
@@ -26,9 +27,9 @@ def select_thesis(skeletons: np.ndarray) -> int:
 def detected_quality(skeletons: np.ndarray, min_joints: int) -> np.ndarray:
     """Score per skeleton: min confidence over its detected joints x the fraction detected.
 
-    Undetected joints (confidence 0, e.g. feet behind a kitchen table) do not zero the score, as they
-    do in the thesis rule; a ghost with a few, or very unsure, joints scores low. Skeletons with fewer
-    than `min_joints` detected joints score 0.
+    Undetected joints (confidence 0, e.g. feet behind a kitchen table) do not zero the score, as
+    they do in the thesis rule; a ghost with a few, or very unsure, joints scores low. Skeletons
+    with fewer than `min_joints` detected joints score 0.
 
     Returns:
         (S,) float scores in [0, 1].

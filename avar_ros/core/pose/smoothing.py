@@ -9,8 +9,9 @@ class SkeletonSmoother:
 
     Per joint: position = mean over the frames of the window where the joint was detected;
     confidence = sum of its confidences / N, so a joint missing in some frames loses confidence;
-    missing in every frame: position 0, confidence 0. While fewer than N frames have arrived (after a
-    start or a reset), N is the number of frames so far, so a constant stream comes out unchanged.
+    missing in every frame: position 0, confidence 0. While fewer than N frames have arrived
+    (after a start or a reset), N is the number of frames so far, so a constant stream comes out
+    unchanged.
     """
 
     def __init__(self, window: int = 5):

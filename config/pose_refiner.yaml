@@ -1,0 +1,16 @@
+/pose_refiner:
+  ros__parameters:
+    # Person selection: 'robust' (detected-joint quality + continuity) or 'thesis' (Algorithm 2).
+    selection: robust
+    # Frames N of the smoothing window (Algorithm 3).
+    smoothing_window: 5
+    # Detected joints a skeleton needs to be a candidate ('robust').
+    min_joints: 8
+    # Torso lengths the tracked person may move between frames.
+    continuity_radius: 1.0
+    # Keep the tracked person while its score >= margin x the best score.
+    continuity_margin: 0.5
+    # Frames with more detections are rejected as malformed.
+    max_skeletons: 64
+    # Seconds without a frame after which tracking and smoothing restart.
+    max_gap: 1.0
