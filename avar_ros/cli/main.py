@@ -12,6 +12,19 @@ import sys
 import avar_ros.cli
 
 
+def command_group(commands, name: str, help_text: str):
+    """Return the subparsers of command group `name` (`avar evaluate ...`), creating it once.
+
+    Several modules add to one group (`avar evaluate audio`, `avar evaluate vision`): each calls
+    this with the top-level `commands`, so whichever registers first creates the group.
+    """
+    groups = vars(commands).setdefault('avar_groups', {})
+    if name not in groups:
+        parser = commands.add_parser(name, help=help_text)
+        groups[name] = parser.add_subparsers(dest=f'{name}_command', required=True)
+    return groups[name]
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the parser with every command module registered."""
     parser = argparse.ArgumentParser(prog='avar', description=__doc__.splitlines()[0])
