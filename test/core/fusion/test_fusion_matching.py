@@ -1,0 +1,48 @@
+"""Temporal matching: which audio results a vision window fuses."""
+import pytest
+
+from avar_ros.core.fusion.matching import AudioBuffer
+
+
+def buffer_with(*ends):
+    buffer = AudioBuffer(capacity=8)
+    for end in ends:
+        buffer.add(end, f'utterance@{end}')
+    return buffer
+
+
+@pytest.mark.parametrize('end, matches', [
+    (11.0, True),     # inside the window [10, 12]
+    (12.0, True),     # at the window's end
+    (8.5, True),      # 1.5 s before the window, memory 2 s
+    (8.0, True),      # exactly at the memory limit
+    (7.9, False),     # older than the memory
+    (12.1, False),    # after the window: belongs to a later one
+], ids=['inside', 'at-end', 'before-in-memory', 'memory-limit', 'too-old', 'after'])
+def test_match_window_and_memory(end, matches):
+    found = buffer_with(end).latest(10.0, 12.0, memory=2.0)
+    assert (found is not None) == matches
+
+
+def test_latest_utterance_wins():
+    buffer = buffer_with(11.5, 9.0, 10.5)
+    assert buffer.latest(10.0, 12.0, 2.0) == 'utterance@11.5'
+    assert [end for end, _ in buffer.matching(10.0, 12.0, 2.0)] == [9.0, 10.5, 11.5]
+
+
+def test_buffer_is_bounded_and_drops_oldest():
+    buffer = AudioBuffer(capacity=3)
+    for end in (5.0, 1.0, 4.0, 2.0, 3.0):
+        buffer.add(end, end)
+    assert len(buffer) == 3
+    assert [end for end, _ in buffer.matching(0.0, 10.0, 0.0)] == [3.0, 4.0, 5.0]
+
+
+def test_drop_before_forgets_old_results():
+    buffer = buffer_with(1.0, 2.0, 3.0)
+    buffer.drop_before(2.0)
+    assert [end for end, _ in buffer.matching(0.0, 10.0, 0.0)] == [2.0, 3.0]
+
+
+def test_empty_buffer_matches_nothing():
+    assert AudioBuffer().latest(0.0, 1.0, 5.0) is None
