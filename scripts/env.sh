@@ -17,6 +17,8 @@ if [ -f "$_avar_root/install/setup.bash" ]; then
   [ -n "$_avar_nounset" ] && set -u
   unset _avar_nounset
 fi
+# `ros2 run avar_ros <exe>` needs ros2cli, which is not on PyPI: put the executables on PATH instead.
+export PATH="$_avar_root/install/avar_ros/lib/avar_ros:$PATH"
 export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
 # Loopback only: the profile pins every locator to 127.0.0.1 + shared memory. The discovery-range
 # variable must stay unset, or Fast DDS opens a socket on the external interface again.
