@@ -1,0 +1,149 @@
+"""fusion: fuses each vision result with the speech heard around its window into /avar/activity."""
+from pathlib import Path
+
+import numpy as np
+import rclpy
+from ament_index_python.packages import get_package_share_directory, PackageNotFoundError
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from avar_msgs.msg import Activity, ActivityProbabilities
+from avar_ros.core.activities import load_activities, UNKNOWN
+from avar_ros.core.fusion.matching import AudioBuffer
+from avar_ros.core.fusion.model import FusionModel, probability_problem
+from avar_ros.ros import qos, topics
+from avar_ros.ros.conversions import stamp_to_sec
+from avar_ros.ros.diagnostics import ERROR, NodeDiagnostics, OK, ReasonLogger, WARN
+from avar_ros.ros.params import at_least, in_range, NodeParameters, Param
+
+NODE_NAME = 'fusion'
+PARAMETERS = (
+    Param('model_path', '', 'fusion model file (.npz); empty = the installed '
+          'share/avar_ros/models/fusion_default.npz', read_only=True),
+    Param('audio_memory', 5.0, 'seconds before a window starts in which an utterance must have '
+          'ended to be fused with it (utterances ending inside the window always count)',
+          at_least(0.0)),
+    Param('reject_threshold', 0.0, "fused confidence below which the answer is 'unknown' "
+          '(0 = never reject)', in_range(0.0, 1.0)),
+    Param('audio_buffer_size', 32, 'audio results kept for matching; the oldest go first',
+          at_least(1), read_only=True),
+)
+
+
+def share_path(*parts) -> Path:
+    """Return a path inside the installed share/avar_ros (the source tree when not installed)."""
+    try:
+        return Path(get_package_share_directory('avar_ros'), *parts)
+    except PackageNotFoundError:
+        return Path(__file__).resolve().parents[2].joinpath(*parts)
+
+
+class FusionNode(Node):
+    """Subscribes the vision and audio probabilities, publishes the fused Activity."""
+
+    def __init__(self, **kwargs):
+        """Declare parameters, load the fusion model, create the topics."""
+        super().__init__(NODE_NAME, **kwargs)
+        self.params = NodeParameters(self, PARAMETERS)
+        self.diagnostics = NodeDiagnostics(self, self.health)
+        self.warnings = ReasonLogger(self.get_logger())
+        self.reported_mismatches = set()
+        self.model, self.model_problem = self.load_model()
+        self.audio = AudioBuffer(self.params['audio_buffer_size'])
+        self.publisher = self.create_publisher(Activity, topics.ACTIVITY, qos.RESULTS)
+        self.create_subscription(ActivityProbabilities, topics.VISION_PROBABILITIES,
+                                 self.vision_callback, qos.RESULTS)
+        self.create_subscription(ActivityProbabilities, topics.AUDIO_PROBABILITIES,
+                                 self.audio_callback, qos.RESULTS)
+
+    def load_model(self):
+        """Return (model, problem): the model file, or unit weights and why it could not load."""
+        path = self.params['model_path'] or share_path('models', 'fusion_default.npz')
+        try:
+            model = FusionModel.load(path)
+            self.get_logger().info(f'fusion model {path} over {list(model.labels)}')
+            return model, ''
+        except (FileNotFoundError, ValueError) as err:
+            labels = [c.label for c in load_activities(share_path('config', 'activities.yaml'))]
+            self.get_logger().error(f'{err}: falling back to UNTRAINED unit weights, '
+                                    f'p_f = softmax(p_a + p_v), over {labels}')
+            return FusionModel.unit(labels), f'fallback unit weights ({err})'
+
+    def accepted(self, msg: ActivityProbabilities, source: str) -> bool:
+        """Count `msg`; return whether it is a valid distribution over the model's classes."""
+        problem = probability_problem(msg.labels, msg.probabilities)
+        if problem:
+            self.diagnostics.counters[f'{source}_invalid'] += 1
+            self.warnings.warning(f'{source}_invalid', f'dropped a {source} result: {problem}')
+            return False
+        if tuple(msg.labels) != self.model.labels:
+            self.diagnostics.counters[f'{source}_class_mismatch'] += 1
+            if (source, tuple(msg.labels)) not in self.reported_mismatches:
+                self.reported_mismatches.add((source, tuple(msg.labels)))
+                self.get_logger().error(
+                    f'{source} classes {list(msg.labels)} differ from the fusion model\'s '
+                    f'{list(self.model.labels)}: such {source} results are dropped'
+                    + (' (answers come from vision alone)' if source == 'audio' else ''))
+            return False
+        return True
+
+    def audio_callback(self, msg: ActivityProbabilities) -> None:
+        """Buffer a speech result; rejected ones ('unknown') name no activity: p_a stays 0."""
+        self.diagnostics.counters['audio_in'] += 1
+        if msg.label == UNKNOWN:
+            self.diagnostics.counters['audio_rejected'] += 1
+        elif self.accepted(msg, 'audio'):
+            self.audio.add(stamp_to_sec(msg.header.stamp), msg)
+
+    def vision_callback(self, msg: ActivityProbabilities) -> None:
+        """Fuse a vision result with the latest matching utterance; publish with its stamp."""
+        self.diagnostics.counters['vision_in'] += 1
+        with self.diagnostics.timer:
+            if not self.accepted(msg, 'vision'):
+                return
+            start, memory = stamp_to_sec(msg.window_start), self.params['audio_memory']
+            audio = self.audio.latest(start, stamp_to_sec(msg.header.stamp), memory)
+            self.audio.drop_before(start - memory)
+            p_audio = None if audio is None else np.asarray(audio.probabilities)
+            fused = self.model.predict(np.asarray(msg.probabilities), p_audio,
+                                       self.params['reject_threshold'])
+            out = Activity(header=msg.header, label=fused.label, confidence=fused.confidence,
+                           labels=list(fused.labels), used_audio=audio is not None, vision=msg,
+                           audio=audio or ActivityProbabilities())
+            out.probabilities = fused.probabilities.tolist()
+            self.publisher.publish(out)
+        self.diagnostics.counters['activity_out'] += 1
+        self.diagnostics.counters['fused_with_audio'] += audio is not None
+
+    def health(self):
+        """Level, message and key-values for /diagnostics."""
+        counters = self.diagnostics.counters
+        if counters['vision_class_mismatch']:
+            level = ERROR
+        elif self.model_problem or self.params.invalid_count or any(
+                counters[k] for k in ('audio_class_mismatch', 'vision_invalid', 'audio_invalid')):
+            level = WARN
+        else:
+            level = OK
+        message = (f'{counters["activity_out"]} activities, {counters["fused_with_audio"]} '
+                   f'with speech; model: {self.model_problem or "trained"}')
+        return level, message, {'model': self.model_problem or 'trained',
+                                'audio_buffered': str(len(self.audio)),
+                                'invalid_parameters': str(self.params.invalid_count)}
+
+
+def main(args=None):
+    """Run the fusion node until Ctrl-C or shutdown."""
+    rclpy.init(args=args)
+    node = FusionNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
