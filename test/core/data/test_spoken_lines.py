@@ -13,7 +13,7 @@ ACTIVITIES = load_activities()
 
 
 def _words(activity):
-    """Every form of the activity's verb and synonyms."""
+    """Return every form of the activity's verb and synonyms."""
     return {form for verb in (activity.verb,) + activity.synonyms
             for form in verb_forms(verb).values()}
 
