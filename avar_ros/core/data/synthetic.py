@@ -1,4 +1,4 @@
-"""Synthetic kitchen activities: seeded 3D BODY_25 clips and sessions as OpenPose would output them.
+"""Synthetic kitchen activities: seeded 3D BODY_25 clips and sessions as OpenPose outputs them.
 
 Nothing here is recorded from people. A simulated person stands behind a table in front of a
 head-mounted depth camera and performs one of the activities; the output is RAW pose-estimator
