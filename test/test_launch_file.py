@@ -11,7 +11,8 @@ from ros_harness import CONFIG, executable, ROOT
 
 
 def load_launch_module():
-    spec = importlib.util.spec_from_file_location('avar_launch', ROOT / 'launch' / 'avar.launch.py')
+    path = ROOT / 'launch' / 'avar.launch.py'
+    spec = importlib.util.spec_from_file_location('avar_launch', path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

@@ -195,10 +195,12 @@ def run_demo(args) -> int:
     rows = scored(run)
     truth = [t for _, _, t, _ in rows]
     latency = latency_summary([lat for *_, lat in rows])
-    print(f'\nsummary over {len(rows)} windows ({sum(t != "" for t in truth)} inside an activity), '
+    inside = sum(t != '' for t in truth)
+    print(f'\nsummary over {len(rows)} windows ({inside} inside an activity), '
           f'{run.audio} utterances classified, '
           f'{sum(m.used_audio for _, m, _, _ in rows)} windows fused with speech:')
-    print(f'  accuracy vision alone: {accuracy([m.vision.label for _, m, _, _ in rows], truth):.1%}')
+    vision = accuracy([m.vision.label for _, m, _, _ in rows], truth)
+    print(f'  accuracy vision alone: {vision:.1%}')
     print(f'  accuracy fused:        {accuracy([m.label for _, m, _, _ in rows], truth):.1%}')
     print(f"  latency last frame of a window -> /avar/activity: median {latency['median_ms']:.1f} "
           f"ms, p99 {latency['p99_ms']:.1f} ms")
@@ -231,8 +233,8 @@ def bench_pipeline(args) -> int:
         lost = (frames - len(run.refined)) + (len(run.vision) - len(run.activities))
         print(f'| {rate:g}x | {frames} | {len(run.refined)} | {len(run.vision)} | '
               f'{len(run.activities)} | {lost} | '
-              + ' | '.join(f"{hops[h]['median_ms']:.1f} ms" for h in ('refiner', 'vision',
-                                                                     'fusion'))
+              + ' | '.join(f"{hops[h]['median_ms']:.1f} ms"
+                           for h in ('refiner', 'vision', 'fusion'))
               + f" | {e2e['median_ms']:.1f} / {e2e['p99_ms']:.1f} ms |", flush=True)
     return 0
 
