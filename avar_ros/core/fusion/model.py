@@ -1,10 +1,12 @@
 """The fusion model: per-class weights of the two sources, numpy inference, a pickle-free file.
 
-File format (`.npz`, no pickles): arrays `w_audio` and `w_vision` (C,) float64, and `config`, a
-JSON string with `format`, `format_version`, `labels` (the class list, in the order of the
-weights), `audio_temperature` (the softmax temperature of the audio model's cosine similarities,
-fitted with the fusion) and free-form `info` (how it was trained).
+File format, as for vision models: `<stem>.npz` holds the arrays `w_audio` and `w_vision` (C,)
+float64 (no pickles); the readable `<stem>.json` beside it holds `format`, `version`, `classes`
+(the class list, in the order of the weights), `audio_temperature` (the softmax temperature of the
+audio model's cosine similarities, fitted with the fusion), the weights again for reading, the
+sha256 of the .npz, and free-form `info` (how it was trained, its metrics).
 """
+import hashlib
 import json
 import math
 from pathlib import Path
@@ -108,41 +110,57 @@ class FusionModel:
                              '(`avar train fusion`) with the same class list')
 
     def save(self, path) -> Path:
-        """Write the model file (see the module docstring); return its path."""
+        """Write `path` (.npz) and its .json (see the module docstring); return `path`."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        config = {'format': FORMAT, 'format_version': FORMAT_VERSION, 'labels': list(self.labels),
-                  'audio_temperature': self.audio_temperature, 'info': self.info}
         with open(path, 'wb') as f:
-            np.savez(f, w_audio=self.w_audio, w_vision=self.w_vision,
-                     config=np.array(json.dumps(config, sort_keys=True)))
+            np.savez(f, w_audio=self.w_audio, w_vision=self.w_vision)
+        header = {'format': FORMAT, 'version': FORMAT_VERSION, 'classes': list(self.labels),
+                  'audio_temperature': self.audio_temperature,
+                  'weights': {'file': path.name, 'sha256': _sha256(path),
+                              'w_audio': self.w_audio.round(4).tolist(),
+                              'w_vision': self.w_vision.round(4).tolist()},
+                  'info': self.info}
+        config_path(path).write_text(json.dumps(header, indent=1) + '\n')
         return path
 
     @classmethod
     def load(cls, path, vision_labels: Optional[Sequence[str]] = None,
              audio_labels: Optional[Sequence[str]] = None) -> 'FusionModel':
-        """Read a model file; check its class list against the vision and audio class lists given.
+        """Read a model file pair; check its classes against the vision and audio class lists.
 
         Raises:
-            FileNotFoundError: no such file.
-            ValueError: not a fusion model file, unknown format version, or a class list mismatch.
+            FileNotFoundError: the .npz or its .json is missing.
+            ValueError: not a fusion model, unknown version, corrupt, or a class list mismatch.
         """
         path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f'fusion model {path} not found')
+        for needed in (path, config_path(path)):
+            if not needed.is_file():
+                raise FileNotFoundError(f'fusion model {path}: {needed.name} not found')
         try:
+            header = json.loads(config_path(path).read_text())
+            if header.get('format') != FORMAT or header.get('version') != FORMAT_VERSION:
+                raise ValueError(f'expected format {FORMAT} version {FORMAT_VERSION}, got '
+                                 f'{header.get("format")} version {header.get("version")}')
+            if header.get('weights', {}).get('sha256') != _sha256(path):
+                raise ValueError(f'{path.name} does not match the sha256 in its .json')
             with np.load(path, allow_pickle=False) as data:
-                config = json.loads(str(data['config']))
                 w_audio, w_vision = data['w_audio'], data['w_vision']
-        except (OSError, KeyError, ValueError) as err:
-            raise ValueError(f'{path}: not a fusion model file ({err})') from None
-        if config.get('format') != FORMAT or config.get('format_version') != FORMAT_VERSION:
-            raise ValueError(f'{path}: expected format {FORMAT} version {FORMAT_VERSION}, got '
-                             f'{config.get("format")} version {config.get("format_version")}')
-        model = cls(config['labels'], w_audio, w_vision, config['audio_temperature'],
-                    config.get('info'))
+            model = cls(header['classes'], w_audio, w_vision, header['audio_temperature'],
+                        header.get('info'))
+        except (OSError, KeyError, TypeError, ValueError, AttributeError) as err:
+            raise ValueError(f'fusion model {path}: not a valid fusion model ({err})') from None
         if vision_labels is not None:
             model.check_labels(vision_labels, 'vision model')
         if audio_labels is not None:
             model.check_labels(audio_labels, 'audio model')
         return model
+
+
+def config_path(path) -> Path:
+    """Return the JSON path that belongs to the weights file `path` (same stem)."""
+    return Path(path).with_suffix('.json')
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from avar_ros.core.activities import UNKNOWN
-from avar_ros.core.fusion.model import FusionModel, probability_problem, softmax
+from avar_ros.core.fusion.model import config_path, FusionModel, probability_problem, softmax
 
 LABELS = ('sweep', 'wipe', 'cut')
 
@@ -68,11 +68,21 @@ def test_model_file_round_trip(tmp_path):
     assert loaded.audio_temperature == 0.07 and loaded.info == {'trained': True}
 
 
-def test_model_file_holds_no_pickles(tmp_path):
-    path = FusionModel.unit(LABELS).save(tmp_path / 'fusion.npz')
+def test_model_file_is_plain_arrays_and_readable_json(tmp_path):
+    path = FusionModel(LABELS, [1.0, 2.0, 3.0], np.ones(3)).save(tmp_path / 'fusion.npz')
     with np.load(path, allow_pickle=False) as data:
-        config = json.loads(str(data['config']))
-    assert config['labels'] == list(LABELS) and config['format_version'] == 1
+        assert sorted(data.files) == ['w_audio', 'w_vision']
+    header = json.loads(config_path(path).read_text())
+    assert header['classes'] == list(LABELS) and header['version'] == 1
+    assert header['weights']['w_audio'] == [1.0, 2.0, 3.0]
+
+
+def test_load_refuses_weights_of_another_model(tmp_path):
+    path = FusionModel.unit(LABELS).save(tmp_path / 'fusion.npz')
+    FusionModel(LABELS, np.full(3, 2.0), np.ones(3)).save(tmp_path / 'other.npz')
+    (tmp_path / 'other.npz').replace(path)
+    with pytest.raises(ValueError, match='does not match the sha256'):
+        FusionModel.load(path)
 
 
 @pytest.mark.parametrize('vision, audio, source', [
@@ -88,10 +98,12 @@ def test_load_refuses_class_list_mismatch(tmp_path, vision, audio, source):
 def test_load_refuses_other_files(tmp_path):
     path = tmp_path / 'other.npz'
     np.savez(path, weights=np.ones(3))
-    with pytest.raises(ValueError, match='not a fusion model file'):
+    config_path(path).write_text(json.dumps({'format': 'avar_vision_model', 'version': 1}))
+    with pytest.raises(ValueError, match='expected format avar_fusion'):
         FusionModel.load(path)
-    with pytest.raises(FileNotFoundError):
-        FusionModel.load(tmp_path / 'missing.npz')
+    config_path(path).unlink()
+    with pytest.raises(FileNotFoundError, match='other.json not found'):
+        FusionModel.load(path)
 
 
 def test_constructor_refuses_wrong_weight_shape():
