@@ -1,0 +1,102 @@
+"""The audio classifier: utterance -> content verb -> word vector -> cosine with class verbs -> softmax.
+
+As in the thesis, with its gaps closed: the verb comes through light-verb resolution (verbs.py), the
+softmax has a temperature (cosines lie in [-1, 1], so a plain softmax over them is nearly uniform),
+a class may list synonyms (its similarity is the maximum over its words), and the answer is
+"unknown" when the best similarity stays below `min_similarity`.
+
+What yields no answer (`AudioResult.prediction is None`, `reason` says why): empty or whitespace
+text ('empty'), no letters at all, e.g. only emoji ('no_words'), mostly non-English words
+('not_english'), no verb ('no_verb'). A verb that resembles no class yields an "unknown" answer.
+Replacement characters of invalid UTF-8 are dropped and text over `max_chars` is cut at a word
+boundary before parsing; both are noted in `AudioResult.notes`.
+"""
+from dataclasses import dataclass, field
+from typing import Dict, Optional, Sequence, Tuple
+
+import numpy as np
+
+from avar_ros.core.activities import UNKNOWN, ActivityClass, Prediction
+from avar_ros.core.audio.verbs import VerbExtractor
+
+REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid bytes
+
+
+@dataclass(frozen=True)
+class AudioResult:
+    """The answer for one utterance: prediction (None = no evidence), verb and similarities."""
+
+    prediction: Optional[Prediction]
+    verb: Optional[str] = None
+    similarities: Dict[str, float] = field(default_factory=dict)
+    reason: Optional[str] = None  # why there is no prediction
+    notes: Tuple[str, ...] = ()  # 'invalid_utf8', 'truncated'
+
+
+def softmax(x: np.ndarray, temperature: float) -> np.ndarray:
+    """Return softmax(x / temperature), numerically stable."""
+    z = np.asarray(x, dtype=np.float64) / temperature
+    e = np.exp(z - z.max())
+    return e / e.sum()
+
+
+class AudioClassifier:
+    """Classifies utterances by the similarity of their content verb with each class's verbs."""
+
+    def __init__(self, vectors, activities: Sequence[ActivityClass], temperature: float = 0.05,
+                 min_similarity: float = 0.5, max_chars: int = 2000,
+                 resolve_light_verbs: bool = True, use_synonyms: bool = True,
+                 extractor: Optional[VerbExtractor] = None):
+        """Precompute the class-word vectors.
+
+        Args:
+            vectors: an object with `vector(word) -> unit np.ndarray` (FastTextVectors).
+            temperature: softmax temperature over cosine similarities (> 0; smaller = sharper).
+            min_similarity: below this best cosine similarity the answer is "unknown".
+            max_chars: longer text is cut to this many characters before parsing.
+        """
+        if temperature <= 0:
+            raise ValueError(f'temperature must be > 0, got {temperature}')
+        self.vectors = vectors
+        self.labels = tuple(a.label for a in activities)
+        self.temperature = float(temperature)
+        self.min_similarity = float(min_similarity)
+        self.max_chars = int(max_chars)
+        self.extractor = extractor or VerbExtractor(resolve_light_verbs)
+        self._class_words = [(a.verb, *a.synonyms) if use_synonyms else (a.verb,)
+                             for a in activities]
+        self._class_vectors = [np.stack([vectors.vector(w) for w in words])
+                               for words in self._class_words]
+
+    def similarities(self, verb: str) -> np.ndarray:
+        """Return the cosine similarity of `verb` with each class (max over the class's words)."""
+        v = self.vectors.vector(verb)
+        return np.array([float(np.max(m @ v)) for m in self._class_vectors])
+
+    def predict_verb(self, verb: str) -> Tuple[Prediction, np.ndarray]:
+        """Return the prediction for a content verb and the similarities it came from."""
+        sims = self.similarities(verb)
+        p = softmax(sims, self.temperature)
+        best = int(np.argmax(p))
+        label = self.labels[best] if sims[best] >= self.min_similarity else UNKNOWN
+        return Prediction(self.labels, p, label, float(p[best])), sims
+
+    def classify(self, text: str) -> AudioResult:
+        """Return the answer for one transcribed utterance (see the module docstring)."""
+        notes = []
+        if REPLACEMENT_CHARACTER in text:
+            notes.append('invalid_utf8')
+            text = text.replace(REPLACEMENT_CHARACTER, ' ')
+        text = text.strip()
+        if len(text) > self.max_chars:
+            notes.append('truncated')
+            cut = text[:self.max_chars]
+            text = cut.rsplit(None, 1)[0] if ' ' in cut else cut
+        if not text:
+            return AudioResult(None, reason='empty', notes=tuple(notes))
+        extraction = self.extractor.extract(text)
+        if extraction.verb is None:
+            return AudioResult(None, reason=extraction.reason, notes=tuple(notes))
+        prediction, sims = self.predict_verb(extraction.verb)
+        return AudioResult(prediction, extraction.verb,
+                           dict(zip(self.labels, (float(s) for s in sims))), notes=tuple(notes))

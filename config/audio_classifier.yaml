@@ -1,0 +1,16 @@
+/audio_classifier:
+  ros__parameters:
+    # fastText .bin model; empty = $AVAR_FASTTEXT_MODEL (setup builds it; cc.en.300.bin works too).
+    model_path: ''
+    # Activities YAML (labels, verbs, synonyms); empty = the installed config/activities.yaml.
+    activities_file: ''
+    # Softmax temperature over the cosine similarities (smaller = sharper probabilities).
+    temperature: 0.05
+    # Answer "unknown" when the best cosine similarity of the verb with a class is below this.
+    min_similarity: 0.5
+    # Transcripts longer than this many characters are cut (at a word boundary) before parsing.
+    max_chars: 2000
+    # Resolve light verbs ("I am going to / want to / let me X") down to the content verb X.
+    light_verb_resolution: true
+    # Also classify std_msgs/String on /speech/text; its outputs carry the receive time as stamp.
+    text_topic_enabled: false

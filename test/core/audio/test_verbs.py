@@ -1,0 +1,91 @@
+"""Content-verb extraction on a table of sentences, with and without light-verb resolution."""
+import pytest
+
+from avar_ros.core.audio.verbs import VerbExtractor
+
+# (sentence, content verb with resolution, parse-root verb without it)
+TABLE = [
+    ('I am going to sweep the kitchen', 'sweep', 'go'),
+    ("I'm gonna sweep", 'sweep', 'go'),
+    ('I want to cut the onions', 'cut', 'want'),
+    ('I need to wipe the table', 'wipe', 'need'),
+    ('Let me peel the potatoes', 'peel', 'let'),
+    ("Let's stir it", 'stir', 'let'),
+    ('I start to mix the batter', 'mix', 'start'),
+    ('I begin mixing the flour', 'mix', 'begin'),
+    ("I'm trying to chop the carrots", 'chop', 'try'),
+    ('I have to whisk the eggs', 'whisk', 'have'),
+    ("I'd like to peel an apple", 'peel', 'like'),
+    ('I keep stirring', 'stir', 'keep'),
+    ('The floor needs sweeping', 'sweep', 'need'),
+    ("I'm going to go and sweep", 'sweep', 'go'),
+    ('Could you help me cut the onions', 'cut', 'help'),
+    ('let me give the sauce a stir', 'stir', 'let'),
+    ('give the floor a quick sweep', 'sweep', 'give'),
+    ('the pot needs a stir', 'stir', 'need'),
+    ('now comes the peeling', 'peel', 'come'),
+    ('I did the cutting', 'cut', 'do'),
+    ('this needs a bit of mixing', 'mix', 'need'),
+    ('cutting the bread takes a while', 'cut', 'take'),
+    ('I need the salt', 'need', 'need'),
+    ('I am about to roll the dough', 'roll', 'roll'),
+    ('I will stir the soup', 'stir', 'stir'),
+    ('Sweep the floor', 'sweep', 'sweep'),
+    ('Brush the floor', 'brush', 'brush'),
+    ('peel', 'peel', 'peel'),
+    ('I am sweeping', 'sweep', 'sweep'),
+    ("I'll be rolling out the dough", 'roll', 'roll'),
+    ('Time for some sweeping', 'sweep', 'sweep'),
+    ('I cut the bread and then I wipe the table', 'cut', 'cut'),
+    ("I'm done with cutting, now I mix", 'mix', 'mix'),
+    ('Okay, now the dough. Roll it out.', 'roll', 'roll'),
+]
+
+NO_EVIDENCE = [
+    ('Hello there', 'no_verb'),
+    ('What a nice day', 'no_verb'),
+    ('the kitchen is dirty', 'no_verb'),
+    ('The onions', 'no_verb'),
+    ('\U0001F600\U0001F600', 'no_words'),
+    ('Ich schneide die Zwiebeln', 'not_english'),
+    ('Je vais couper les oignons', 'not_english'),
+]
+
+
+@pytest.fixture(scope='module')
+def resolving():
+    return VerbExtractor(resolve_light_verbs=True)
+
+
+@pytest.fixture(scope='module')
+def root_only(resolving):
+    return VerbExtractor(resolve_light_verbs=False, nlp=resolving.nlp)
+
+
+@pytest.mark.parametrize('sentence,verb,_', TABLE, ids=[t[0] for t in TABLE])
+def test_light_verbs_resolve_to_the_content_verb(resolving, sentence, verb, _):
+    assert resolving.extract(sentence).verb == verb
+
+
+@pytest.mark.parametrize('sentence,_,root', TABLE, ids=[t[0] for t in TABLE])
+def test_without_resolution_the_parse_root_is_taken(root_only, sentence, _, root):
+    assert root_only.extract(sentence).verb == root
+
+
+@pytest.mark.parametrize('sentence,reason', NO_EVIDENCE, ids=[t[0] for t in NO_EVIDENCE])
+def test_no_verb_is_no_evidence_not_a_guess(resolving, sentence, reason):
+    extraction = resolving.extract(sentence)
+    assert extraction.verb is None
+    assert extraction.reason == reason
+
+
+def test_every_sentence_contributes_a_candidate_and_the_first_wins(resolving):
+    extraction = resolving.extract('Hello. I want to peel the apple. Then I will cut it.')
+    assert extraction.candidates == ('peel', 'cut')
+    assert extraction.verb == 'peel'
+
+
+@pytest.mark.parametrize('form,lemma', [('sweeping', 'sweep'), ('wiping', 'wipe'),
+                                        ('cutting', 'cut'), ('stirring', 'stir')])
+def test_ing_forms_lemmatise_to_the_verb(resolving, form, lemma):
+    assert resolving.verb_lemma(form) == lemma
