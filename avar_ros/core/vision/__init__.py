@@ -1,0 +1,1 @@
+"""The visual model: windows, window graphs, the graph network, training and serving."""

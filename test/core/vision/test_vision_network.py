@@ -1,0 +1,90 @@
+"""conf1..conf4: configuration checks, forward/backward, and the numpy path against torch."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import torch
+from vision_helpers import CLASSES, random_network
+
+from avar_ros.core.vision.config import CONFIG_NAMES, parameter_shapes, resolve_config
+from avar_ros.core.vision.numpy_model import NumpyGraphNetwork
+from avar_ros.core.vision.torch_backend import network_arrays
+
+
+def test_configurations_inherit_and_differ_only_in_their_options():
+    c1, c2, c3, c4 = (resolve_config(n) for n in CONFIG_NAMES)
+    assert (c1['encoder'], c1['core'], c1['aggregation'], c1['decoder']) == (
+        'nmlp', 'nmlp', 'avg', 'nmlp')
+    assert c2['aggregation'] == 'sum' and c2['core'] == 'nmlp'
+    assert c3['core'] == 'tabcnn' and c3['encoder'] == 'nmlp'
+    assert (c4['encoder'], c4['core'], c4['decoder']) == ('tabcnn',) * 3
+    assert c4['nmlp'] == c1['nmlp'] and c4['latent'] == c1['latent']
+
+
+@pytest.mark.parametrize('overrides, message', [
+    ({'aggregation': 'max'}, "aggregation='max'"),
+    ({'core': 'gru'}, "core='gru'"),
+    ({'steps': 0}, 'steps=0'),
+    ({'tabcnn': {'side': 6}}, 'tabcnn.side=6'),
+    ({'nmlp': {'dropout': 1.5}}, 'nmlp.dropout=1.5'),
+], ids=['aggregation', 'block', 'steps', 'side', 'dropout'])
+def test_invalid_option_is_refused_with_its_name_and_value(overrides, message):
+    with pytest.raises(ValueError, match=message.replace('.', r'\.')):
+        resolve_config('conf1', overrides)
+
+
+def test_unknown_configuration_name_is_refused():
+    with pytest.raises(ValueError, match="unknown configuration 'conf9'"):
+        resolve_config('conf9')
+
+
+@pytest.mark.parametrize('conf', CONFIG_NAMES)
+def test_every_configuration_runs_forward_and_backward(conf):
+    torch.manual_seed(0)
+    config, network = random_network(conf)
+    network.train()
+    outputs = network(torch.randn(4, 250, 9), torch.zeros(4, len(CLASSES)))
+    assert len(outputs) == config['steps']
+    assert all(o.shape == (4, len(CLASSES)) for o in outputs)
+    sum(torch.nn.functional.cross_entropy(o, torch.arange(4)) for o in outputs).backward()
+    grads = [p.grad for p in network.parameters()]
+    assert all(g is not None and torch.isfinite(g).all() for g in grads)
+    assert sum(float(g.abs().sum()) for g in grads) > 0
+
+
+@pytest.mark.parametrize('conf', CONFIG_NAMES)
+def test_weight_names_and_shapes_follow_the_configuration(conf):
+    config, network = random_network(conf)
+    shapes = {k: v.shape for k, v in network_arrays(network).items()}
+    assert shapes == parameter_shapes(config, len(CLASSES))
+
+
+@pytest.mark.parametrize('steps', [1, 3])
+def test_message_passing_steps_is_a_parameter(steps):
+    _, network = random_network('conf1', steps=steps)
+    assert len(network(torch.randn(2, 150, 9), torch.zeros(2, len(CLASSES)))) == steps
+
+
+@pytest.mark.parametrize('conf', CONFIG_NAMES)
+def test_numpy_path_matches_torch_to_float_tolerance(conf):
+    config, network = random_network(conf, seed=3)
+    nodes = torch.randn(5, 250, 9) * 1.5
+    globals_ = torch.zeros(5, len(CLASSES))
+    with torch.no_grad():
+        expected = [o.numpy() for o in network(nodes, globals_)]
+    got = NumpyGraphNetwork(config, len(CLASSES), network_arrays(network))(
+        nodes.numpy(), globals_.numpy())
+    assert len(got) == len(expected)
+    for e, g in zip(expected, got):
+        np.testing.assert_allclose(g, e, rtol=1e-4, atol=1e-4 * float(np.abs(e).max()))
+    assert float(np.abs(expected[-1]).max()) > 1e-3  # a real comparison, not of zeros
+
+
+def test_numpy_path_and_classifier_never_import_torch():
+    code = ('import sys\n'
+            'import avar_ros.core.vision.classifier, avar_ros.core.vision.numpy_model\n'
+            'import avar_ros.core.vision.model_file, avar_ros.core.vision.window\n'
+            'assert "torch" not in sys.modules\n')
+    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
