@@ -2,7 +2,7 @@
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 import numpy as np
 
@@ -36,6 +36,7 @@ class SkeletonSequence:
         labels: (F,) str ground-truth activity per frame (NO_LABEL between activities), or None.
         utterances: spoken lines with their times.
         source: free text saying where the data came from (e.g. "synthetic seed=3").
+        skipped: (input file, reason) for every input a reader could not use; not saved.
     """
 
     stamps: np.ndarray
@@ -45,6 +46,7 @@ class SkeletonSequence:
     labels: Optional[np.ndarray] = None
     utterances: List[Utterance] = field(default_factory=list)
     source: str = ''
+    skipped: List[Tuple[str, str]] = field(default_factory=list)
 
     def __post_init__(self):
         """Validate shapes and fill defaults."""
