@@ -1,9 +1,9 @@
-"""The audio classifier: utterance -> content verb -> word vector -> cosine with class verbs -> softmax.
+"""The audio classifier: utterance -> content verb -> word vector -> cosine per class -> softmax.
 
-As in the thesis, with its gaps closed: the verb comes through light-verb resolution (verbs.py), the
-softmax has a temperature (cosines lie in [-1, 1], so a plain softmax over them is nearly uniform),
-a class may list synonyms (its similarity is the maximum over its words), and the answer is
-"unknown" when the best similarity stays below `min_similarity`.
+As in the thesis, with its gaps closed: the verb comes through light-verb resolution (verbs.py),
+the softmax has a temperature (cosines lie in [-1, 1], so a plain softmax over them is nearly
+uniform), a class may list synonyms (its similarity is the maximum over its words), and the
+answer is "unknown" when the best similarity stays below `min_similarity`.
 
 What yields no answer (`AudioResult.prediction is None`, `reason` says why): empty or whitespace
 text ('empty'), no letters at all, e.g. only emoji ('no_words'), mostly non-English words
@@ -34,7 +34,7 @@ class AudioResult:
 
 
 def softmax(x: np.ndarray, temperature: float) -> np.ndarray:
-    """Return softmax(x / temperature), numerically stable."""
+    """Return the softmax of x / temperature, computed without overflow."""
     z = np.asarray(x, dtype=np.float64) / temperature
     e = np.exp(z - z.max())
     return e / e.sum()
@@ -51,9 +51,13 @@ class AudioClassifier:
 
         Args:
             vectors: an object with `vector(word) -> unit np.ndarray` (FastTextVectors).
+            activities: the classes; each is scored by its verb and synonyms.
             temperature: softmax temperature over cosine similarities (> 0; smaller = sharper).
             min_similarity: below this best cosine similarity the answer is "unknown".
             max_chars: longer text is cut to this many characters before parsing.
+            resolve_light_verbs: follow "going to / want to X" down to X (VerbExtractor).
+            use_synonyms: score a class by the max over its verb and synonyms, else its verb only.
+            extractor: a VerbExtractor to share (its own setting wins over resolve_light_verbs).
         """
         if temperature <= 0:
             raise ValueError(f'temperature must be > 0, got {temperature}')

@@ -90,7 +90,7 @@ def fit_temperature(scored: Sequence[Scored], labels: Sequence[str],
                     grid=np.geomspace(0.005, 1.0, 40)) -> float:
     """Return the temperature of `grid` with the lowest mean negative log-likelihood.
 
-    Only activity lines with a verb count: the temperature shapes the probabilities, not the answer.
+    Only activity lines with a verb count: the temperature shapes probabilities, not the answer.
     """
     rows = [(labels.index(s.label), s.similarities) for s in scored
             if s.label is not None and s.similarities is not None]

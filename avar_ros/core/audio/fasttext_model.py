@@ -6,13 +6,15 @@ rebuilt only when its key changes: the hash of the corpus files, the training pa
 `BUILD_VERSION`. A JSON sidecar next to the model records the key, the package versions, the token
 count and the training time.
 
-Determinism: the corpus is byte-identical for identical package files and fastText's seed is fixed, but
-fastText trains with lock-free parallel SGD, so with `thread > 1` two builds are not bit-identical
-(their vectors agree closely; the figures in the README do not depend on the run). `thread=1` makes
-the build bit-reproducible at about twice the time.
+Determinism: the corpus is byte-identical for identical package files and fastText's seed is
+fixed, but fastText trains with lock-free parallel SGD, so with `thread > 1` two builds are not
+bit-identical (their vectors agree closely; the evaluation figures move by a line or two).
+`thread=1` (`avar build-fasttext --threads 1`) makes the build bit-reproducible at about twice
+the time.
 """
 import gzip
 import hashlib
+import itertools
 import json
 import re
 import subprocess
@@ -21,7 +23,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Dict, Iterable, Iterator, Sequence, Tuple
 
-BUILD_VERSION = 1  # bump when the corpus extraction changes
+BUILD_VERSION = 2  # bump when the corpus extraction changes
 
 GCIDE_FILE = Path('/usr/share/dictd/gcide.dict.dz')
 WORDNET_DIR = Path('/usr/share/wordnet')
@@ -31,8 +33,9 @@ HOW_TO_BUILD = ('build it with `bash scripts/setup.sh` (or `avar build-fasttext 
                 'or pass the path of another fastText .bin model, e.g. cc.en.300.bin')
 
 _TOKEN = re.compile(r"[a-z]+(?:'[a-z]+)?")
-# GCIDE markup: pronunciation between backslashes, source tags like [1913 Webster], --Author.
-_GCIDE_NOISE = re.compile(r'\\[^\\\n]*\\|\[[^\]\n]*\]|--[A-Z][\w.]*')
+# GCIDE markup: headword syllables between backslashes with the pronunciation after them,
+# "\Sweep\ (sw[=e]p)", bracketed etymology and source tags like [1913 Webster], --Author.
+_GCIDE_NOISE = re.compile(r'\\[^\\\n]*\\(?:\s*\([^)\n]*\))?|\[[^\]\n]*\]|--[A-Z][\w.]*')
 
 
 @dataclass(frozen=True)
@@ -60,15 +63,14 @@ def gcide_lines(path: Path = GCIDE_FILE) -> Iterator[str]:
     """Yield one tokenised line per paragraph of the GCIDE dictionary (headword, definitions)."""
     with gzip.open(path, 'rt', encoding='utf-8', errors='replace') as f:
         paragraph = []
-        for line in f:
+        for line in itertools.chain(f, ['']):  # the empty line ends the last paragraph
             if line.strip():
                 paragraph.append(line)
                 continue
-            if paragraph:
-                words = tokens(_GCIDE_NOISE.sub(' ', ' '.join(paragraph)))
-                if len(words) > 1:
-                    yield ' '.join(words)
-                paragraph = []
+            words = tokens(_GCIDE_NOISE.sub(' ', ' '.join(paragraph)))
+            if len(words) > 1:
+                yield ' '.join(words)
+            paragraph = []
 
 
 def wordnet_lines(paths: Sequence[Path] = WORDNET_FILES) -> Iterator[str]:
@@ -104,7 +106,7 @@ def file_sha256(paths: Sequence[Path]) -> Dict[str, str]:
 
 
 def debian_versions(packages: Sequence[str] = DEBIAN_PACKAGES) -> Dict[str, str]:
-    """Return the installed versions of the Debian corpus packages ('missing' when not installed)."""
+    """Return the installed versions of the Debian corpus packages ('missing' if not installed)."""
     versions = {}
     for name in packages:
         result = subprocess.run(['dpkg-query', '-W', '-f=${Version}', name],
@@ -135,13 +137,20 @@ def is_current(model_path: Path, key: str) -> bool:
 
 
 def build_model(model_path: Path, params: TrainingParameters = TrainingParameters(),
-                corpus: str = 'gcide+wordnet', force: bool = False, log=print) -> Tuple[bool, dict]:
+                corpus: str = 'gcide+wordnet', force: bool = False,
+                log=print) -> Tuple[bool, dict]:
     """Build the fastText model at `model_path` unless the cached one has the same key.
 
     Args:
+        model_path: where the .bin goes; its .json sidecar lies next to it.
+        params: fastText training parameters.
         corpus: 'gcide+wordnet' (the default model) or 'wordnet' (a smaller alternative model).
+        force: train even when the cached model is current.
+        log: receives progress lines.
+
     Returns:
         (whether it was trained now, the sidecar dict).
+
     Raises:
         FileNotFoundError: a corpus file is missing (install the Debian packages).
     """

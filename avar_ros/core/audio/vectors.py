@@ -6,7 +6,7 @@ import numpy as np
 
 from avar_ros.core.audio.fasttext_model import HOW_TO_BUILD
 
-FASTTEXT_MAGIC = 793712314  # first int32 of every fastText .bin file (fasttext.cc, FILEFORMAT_MAGIC)
+FASTTEXT_MAGIC = 793712314  # first int32 of a fastText .bin (fasttext.cc FILEFORMAT_MAGIC_INT32)
 
 
 class FastTextVectors:
@@ -26,7 +26,8 @@ class FastTextVectors:
             with open(path, 'rb') as f:
                 magic, = struct.unpack('<i', f.read(4))
         except (OSError, struct.error) as err:
-            raise ValueError(f'fastText model {path} is unreadable ({err}): {HOW_TO_BUILD}') from None
+            raise ValueError(
+                f'fastText model {path} is unreadable ({err}): {HOW_TO_BUILD}') from None
         if magic != FASTTEXT_MAGIC:
             raise ValueError(f'{path} is not a fastText .bin model (bad header): {HOW_TO_BUILD}')
         import fasttext
@@ -34,7 +35,8 @@ class FastTextVectors:
         try:
             self._model = fasttext.load_model(str(path))
         except (ValueError, RuntimeError, MemoryError) as err:
-            raise ValueError(f'fastText model {path} is unreadable ({err}): {HOW_TO_BUILD}') from None
+            raise ValueError(
+                f'fastText model {path} is unreadable ({err}): {HOW_TO_BUILD}') from None
         self.path = path
         self.dim = self._model.get_dimension()
 

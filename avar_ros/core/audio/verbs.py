@@ -1,23 +1,23 @@
-"""Content-verb extraction: the verb that names what the speaker does, from a spaCy dependency parse.
+"""Content-verb extraction: the verb that names what the speaker does, from a dependency parse.
 
 The thesis takes the lemma of the parse root. That fails for light verbs: in "I am going to sweep
 the kitchen" the root is *go*. The rule implemented here, per sentence:
 
 1. Start at the parse root.
 2. With light-verb resolution on: while the token is a light verb (`LIGHT_VERBS`: go, want, need,
-   let, start, try, have to, would like, be about to, keep, ...) and has a verbal clausal complement
-   (xcomp / ccomp / csubj, also through "about" in "be about to", or an -ing acomp: "needs
-   sweeping"), move to that complement. Else an event noun names the activity: an -ing noun
-   ("now comes the peeling", "I did the cutting") or, under give / need / take / have / do / get,
-   an object noun that is a verb lemma with "a" or a recipient ("give the sauce a stir"). A light
-   verb left without any of these but with a verbal conjunct ("going to go and sweep") moves to
-   the conjunct.
+   let, start, try, have to, would like, be about to, keep, I think I will, ...) and has a verbal
+   clausal complement (xcomp / ccomp / csubj, also through "about" in "be about to", or an -ing
+   acomp: "needs sweeping"), move to that complement. Else an event noun names the activity: an
+   -ing noun ("now comes the peeling", "I did the cutting") or, under give / need / take / have /
+   do / get, an object noun that is a verb lemma with "a" or a recipient ("give the sauce a
+   stir"). A light verb left without any of these but with a verbal conjunct ("going to go and
+   sweep") moves to the conjunct.
 3. A verb (not an auxiliary, not a light verb) or event noun found this way is the sentence's
    content verb. Otherwise the first other verb of the sentence that is not a light verb ("this
    needs a bit of mixing"), else the first "-ing" word ("time for some sweeping", lemmatised as a
    verb), else the light verb itself ("I need the salt" -> need), else a noun or proper noun root
-   that opens the sentence and is a known verb lemma: an imperative spaCy mis-tagged ("Brush the
-   floor", "peel").
+   or interjection root that opens the sentence or has an object and is a known verb lemma: an
+   imperative spaCy mis-tagged ("Brush the floor", "peel", "okay dice the onions").
 4. Several verbs: the main clause wins over conjuncts and subordinate clauses ("I cut the bread and
    then wipe the table" -> cut), and across sentences the first sentence with a content verb wins
    ("Okay. Now I am going to stir." -> stir). All candidates are returned for inspection.
@@ -35,7 +35,7 @@ LIGHT_VERBS = frozenset({
     'go', 'want', 'need', 'let', 'start', 'begin', 'try', 'have', 'like', 'love', 'keep',
     'continue', 'plan', 'be', 'get', 'decide', 'wish', 'hope', 'intend', 'prepare', 'help',
     'would', 'will', 'can', 'must', 'should', 'could', 'may', 'might', 'attempt', 'mean',
-    'give', 'do', 'take', 'come',
+    'give', 'do', 'take', 'come', 'think', 'guess', 'believe', 'suppose',
 })
 _COMPLEMENTS = ('xcomp', 'ccomp', 'csubj')
 # Light verbs that name an activity by an event noun: "give the sauce a stir", "needs a wipe".
@@ -58,7 +58,7 @@ def load_pipeline():
 
 @dataclass(frozen=True)
 class VerbExtraction:
-    """The content verb of an utterance (None: no evidence, `reason` says why) and all candidates."""
+    """The content verb of an utterance (None: no evidence, `reason` says why), all candidates."""
 
     verb: Optional[str]
     candidates: Tuple[str, ...] = ()
@@ -72,7 +72,9 @@ class VerbExtractor:
         """Use `nlp` (default: the shared en_core_web_sm pipeline).
 
         Args:
-            min_english: least fraction of words known to the English tables (0 disables the check).
+            resolve_light_verbs: follow light verbs down to their complement (module docstring).
+            min_english: least fraction of words known to the English tables (0: no check).
+            nlp: a loaded spaCy pipeline with parser and lemmatizer, to share between extractors.
         """
         self.resolve_light_verbs = resolve_light_verbs
         self.min_english = min_english
@@ -121,11 +123,15 @@ class VerbExtractor:
                 return self.verb_lemma(candidate.lower_)
         if token.pos_ in _VERB_POS:
             return token.lemma_.lower()  # only a light verb: "I need the salt" -> need
+        root = sentence.root
         opener = next((t for t in sentence if t.pos_ not in _OPENERS), None)
-        if (opener is not None and opener.pos_ in ('NOUN', 'PROPN')
-                and (opener.i == token.i or opener.head.i == token.i)
-                and opener.lower_ in self._known_verbs):
-            return opener.lower_
+        imperatives = [root] if any(c.dep_ == 'dobj' for c in root.children) else []
+        if opener is not None and root.i in (opener.i, opener.head.i):
+            imperatives.append(opener)
+        for candidate in imperatives:
+            if (candidate.pos_ in ('NOUN', 'PROPN', 'INTJ')
+                    and candidate.lower_ in self._known_verbs):
+                return candidate.lower_
         return None
 
     def _resolve(self, token):

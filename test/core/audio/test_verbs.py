@@ -33,6 +33,8 @@ TABLE = [
     ('Sweep the floor', 'sweep', 'sweep'),
     ('Brush the floor', 'brush', 'brush'),
     ('peel', 'peel', 'peel'),
+    ('okay dice the onions please', 'dice', 'dice'),
+    ('I think I will sweep the tiles now', 'sweep', 'think'),
     ('I am sweeping', 'sweep', 'sweep'),
     ("I'll be rolling out the dough", 'roll', 'roll'),
     ('Time for some sweeping', 'sweep', 'sweep'),

@@ -1,0 +1,250 @@
+"""`avar build-fasttext`, `avar classify-text`, `avar evaluate audio` and `avar bench audio`."""
+import json
+import os
+import time
+from pathlib import Path
+
+from avar_ros.cli.main import command_group
+
+DEFAULT_MODEL = os.environ.get('AVAR_FASTTEXT_MODEL', '')
+# The alternative vector source of the evaluation: fastText on the WordNet text only, 50-d.
+ALTERNATIVE = {'corpus': 'wordnet', 'dim': 50, 'file': 'avar_wordnet_50d.bin'}
+
+
+def register(commands, bench) -> None:
+    """Add the audio commands."""
+    build = commands.add_parser('build-fasttext', help='train the offline fastText model')
+    build.add_argument('--output', default=DEFAULT_MODEL,
+                       help='model path (default: $AVAR_FASTTEXT_MODEL)')
+    build.add_argument('--corpus', choices=('gcide+wordnet', 'wordnet'), default='gcide+wordnet')
+    build.add_argument('--dim', type=int, default=100, help='vector dimension')
+    build.add_argument('--threads', type=int, default=2,
+                       help='training threads (1 = bit-reproducible, about twice as slow)')
+    build.add_argument('--force', action='store_true', help='rebuild even when up to date')
+    build.set_defaults(handler=build_fasttext)
+
+    classify = commands.add_parser('classify-text', help='classify one utterance, show the steps')
+    classify.add_argument('text')
+    _classifier_arguments(classify)
+    classify.set_defaults(handler=classify_text)
+
+    evaluate = command_group(commands, 'evaluate', 'evaluations whose figures go into the README')
+    parser = evaluate.add_parser('audio', help='audio classifier on generated (synthetic) lines')
+    parser.add_argument('--models', nargs='+', default=None,
+                        help='fastText models to compare (default: the offline model and a '
+                             'WordNet-only 50-d model, built into the cache when missing)')
+    parser.add_argument('--per-class', type=int, default=60, help='lines per class and split')
+    parser.add_argument('--neutral-fraction', type=float, default=0.15)
+    parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--activities', default=None, help='activities YAML (default: config/)')
+    parser.add_argument('--json', default=None, help='also write all figures to this file')
+    parser.set_defaults(handler=evaluate_audio)
+
+    parser = bench.add_parser('audio', help='audio latency per utterance and audio_node memory')
+    parser.add_argument('--model', default=DEFAULT_MODEL, help='fastText model path')
+    parser.add_argument('--utterances', type=int, default=500, help='utterances to classify')
+    parser.add_argument('--node-utterances', type=int, default=100,
+                        help='utterances sent to the installed audio_node over Fast DDS')
+    parser.set_defaults(handler=bench_audio)
+
+
+def _classifier_arguments(parser) -> None:
+    parser.add_argument('--model', default=DEFAULT_MODEL, help='fastText model path')
+    parser.add_argument('--activities', default=None, help='activities YAML (default: config/)')
+    parser.add_argument('--temperature', type=float, default=None,
+                        help='softmax temperature (default: config/audio_classifier.yaml)')
+    parser.add_argument('--min-similarity', type=float, default=None,
+                        help='rejection threshold (default: config/audio_classifier.yaml)')
+    parser.add_argument('--no-light-verbs', action='store_true',
+                        help='take the parse root as the thesis did')
+
+
+def config_defaults() -> dict:
+    """Return the parameters of config/audio_classifier.yaml (the node's defaults)."""
+    import yaml
+    path = Path(__file__).resolve().parents[2] / 'config' / 'audio_classifier.yaml'
+    if not path.is_file():
+        from ament_index_python.packages import get_package_share_directory
+        path = Path(get_package_share_directory('avar_ros')) / 'config' / path.name
+    return yaml.safe_load(path.read_text())['/audio_classifier']['ros__parameters']
+
+
+def build_fasttext(args) -> int:
+    """Train (or keep) the fastText model at `args.output`."""
+    from avar_ros.core.audio.fasttext_model import TrainingParameters, build_model
+    if not args.output:
+        raise ValueError('no --output and $AVAR_FASTTEXT_MODEL is unset (source scripts/env.sh)')
+    params = TrainingParameters(dim=args.dim, thread=args.threads)
+    trained, sidecar = build_model(Path(args.output), params, args.corpus, args.force)
+    state = 'trained' if trained else 'up to date'
+    print(f"[fasttext] {args.output}: {state} ({sidecar['tokens']} tokens, "
+          f"vocabulary {sidecar['vocabulary']}, {sidecar['train_seconds']} s to train)")
+    return 0
+
+
+def _make_classifier(args, model=None, resolve=None, extractor=None, synonyms=True):
+    from avar_ros.core.activities import load_activities
+    from avar_ros.core.audio.classifier import AudioClassifier
+    from avar_ros.core.audio.vectors import FastTextVectors
+    defaults = config_defaults()
+    temperature = getattr(args, 'temperature', None)
+    min_similarity = getattr(args, 'min_similarity', None)
+    return AudioClassifier(
+        FastTextVectors(model or args.model), load_activities(args.activities),
+        temperature=defaults['temperature'] if temperature is None else temperature,
+        min_similarity=defaults['min_similarity'] if min_similarity is None else min_similarity,
+        max_chars=defaults['max_chars'],
+        resolve_light_verbs=(not args.no_light_verbs) if resolve is None else resolve,
+        use_synonyms=synonyms, extractor=extractor)
+
+
+def classify_text(args) -> int:
+    """Print the extracted verb, the similarities and the probabilities of one utterance."""
+    classifier = _make_classifier(args)
+    result = classifier.classify(args.text)
+    print(f'verb: {result.verb}' + (f'  (no evidence: {result.reason})' if result.reason else ''))
+    if result.notes:
+        print(f"notes: {', '.join(result.notes)}")
+    if result.prediction is None:
+        print('answer: none (the node publishes nothing)')
+        return 0
+    print(f'{"label":>10} {"similarity":>10} {"probability":>11}')
+    for label, p in zip(result.prediction.labels, result.prediction.probabilities):
+        print(f'{label:>10} {result.similarities[label]:>10.3f} {p:>11.3f}')
+    print(f'answer: {result.prediction.label} (confidence {result.prediction.confidence:.3f}, '
+          f'temperature {classifier.temperature}, min_similarity {classifier.min_similarity})')
+    return 0
+
+
+def _alternative_model() -> Path:
+    from avar_ros.core.audio.fasttext_model import TrainingParameters, build_model
+    path = Path(os.environ.get('AVAR_CACHE', Path.home() / '.cache' / 'avar_ros'))
+    path = path / 'fasttext' / ALTERNATIVE['file']
+    build_model(path, TrainingParameters(dim=ALTERNATIVE['dim']), ALTERNATIVE['corpus'])
+    return path
+
+
+def evaluate_audio(args) -> int:
+    """Fit the threshold on the 'train' lines, report every variant on the 'test' lines."""
+    from avar_ros.core.activities import load_activities
+    from avar_ros.core.audio import evaluation
+    from avar_ros.core.audio.verbs import VerbExtractor
+    from avar_ros.core.data.spoken_lines import utterance_set
+    activities = load_activities(args.activities)
+    labels = [a.label for a in activities]
+    splits = {s: utterance_set(activities, args.seed + i, args.per_class, args.neutral_fraction, s)
+              for i, s in enumerate(('train', 'test'))}
+    models = args.models or [DEFAULT_MODEL, str(_alternative_model())]
+    args.no_light_verbs = False
+    print('Audio classifier on generated spoken lines (synthetic; not real speech). '
+          f"{len(splits['test'])} test lines from templates disjoint from the "
+          f"{len(splits['train'])} train lines the threshold and temperature were fitted on.")
+    print('| vectors | light verbs | synonyms | min_similarity | T | accuracy | '
+          'accuracy of accepted | false rejection | neutral rejection | overall |\n'
+          + '|---' * 10 + '|')
+    report = []
+    for resolve in (True, False):
+        extractor = VerbExtractor(resolve)
+        for synonyms in (True, False):
+            for model in models:
+                classifier = _make_classifier(args, model, resolve, extractor, synonyms)
+                train = evaluation.score(classifier, splits['train'])
+                test = evaluation.score(classifier, splits['test'])
+                threshold = evaluation.fit_min_similarity(train, labels)
+                temperature = evaluation.fit_temperature(train, labels)
+                m = evaluation.metrics(test, labels, threshold)
+                m.update(model=model, light_verbs=resolve, synonyms=synonyms,
+                         temperature=temperature)
+                report.append(m)
+                print(f"| {Path(model).name} | {'on' if resolve else 'off'} | "
+                      f"{'on' if synonyms else 'off'} | {threshold:.2f} | {temperature:.3f} | "
+                      f"{m['accuracy']:.1%} | {m['accepted_accuracy']:.1%} | "
+                      f"{m['false_rejection']:.1%} | {m['neutral_rejection']:.1%} | "
+                      f"{m['overall']:.1%} |")
+    best = report[0]
+    print(f'\nConfusion matrix, {Path(best["model"]).name}, light verbs and synonyms on, '
+          'test lines (rows: truth, columns: answer)\n')
+    print('| truth \\ answer | ' + ' | '.join(best['columns']) + ' |')
+    print('|---' * (len(best['columns']) + 1) + '|')
+    for row, counts in zip(best['rows'], best['confusion']):
+        print(f'| {row} | ' + ' | '.join(str(n) for n in counts) + ' |')
+    if args.json:
+        Path(args.json).write_text(json.dumps(report, indent=2) + '\n')
+    return 0
+
+
+def bench_audio(args) -> int:
+    """Per-utterance latency of the core, then the installed audio_node's latency and memory."""
+    import numpy as np
+
+    from avar_ros.core.activities import load_activities
+    from avar_ros.core.data.spoken_lines import utterance_set
+    args.no_light_verbs = False
+    start = time.perf_counter()
+    classifier = _make_classifier(args)
+    load_s = time.perf_counter() - start
+    items = utterance_set(load_activities(), 7, max(args.utterances // 7, 1), 0.15, 'any')
+    times = []
+    for text, _ in items[:args.utterances]:
+        t0 = time.perf_counter()
+        classifier.classify(text)
+        times.append(time.perf_counter() - t0)
+    ms = np.asarray(times) * 1e3
+    print(f'core (parse + vector + classify), {len(ms)} generated utterances: median '
+          f'{np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms, max {ms.max():.2f} ms '
+          f'(model + spaCy load {load_s:.1f} s)')
+    node = _bench_node(args.model, [t for t, _ in items[:args.node_utterances]])
+    print(f"audio_node over Fast DDS, {node['sent']} transcripts: received {node['received']}, "
+          f"send-to-receive median {node['median_ms']:.2f} ms, p99 {node['p99_ms']:.2f} ms; "
+          f"resident memory (VmRSS) idle {node['rss_idle_mb']:.0f} MB, "
+          f"after the run {node['rss_mb']:.0f} MB")
+    return 0
+
+
+def _bench_node(model, texts):
+    import numpy as np
+    import rclpy
+
+    from avar_msgs.msg import ActivityProbabilities, Transcript
+    from avar_ros.cli.processes import resident_mb, start_node, stop_node
+    from avar_ros.ros import qos, topics
+    from avar_ros.ros.conversions import sec_to_stamp
+
+    process = start_node('audio_node', ['-p', f'model_path:={model}'])
+    rclpy.init()
+    node = rclpy.create_node('bench_audio')
+    received = {}
+    node.create_subscription(
+        ActivityProbabilities, topics.AUDIO_PROBABILITIES,
+        lambda m: received.setdefault(m.header.stamp.sec, time.perf_counter()), qos.RESULTS)
+    publisher = node.create_publisher(Transcript, topics.SPEECH_TRANSCRIPT, qos.RESULTS)
+    sent = {}
+    try:
+        deadline = time.monotonic() + 60
+        while (publisher.get_subscription_count() == 0
+               or node.count_publishers(topics.AUDIO_PROBABILITIES) == 0):
+            if time.monotonic() > deadline or process.poll() is not None:
+                raise RuntimeError('audio_node did not come up within 60 s')
+            rclpy.spin_once(node, timeout_sec=0.1)
+        rss_idle = resident_mb(process.pid)
+        for i, text in enumerate(texts):
+            msg = Transcript(text=text, confidence=1.0, start=sec_to_stamp(1000 + i))
+            msg.header.stamp = sec_to_stamp(1000 + i + 0.5)
+            sent[1000 + i] = time.perf_counter()
+            publisher.publish(msg)
+            end = time.monotonic() + 0.05  # 20 utterances/s, far above speech rates
+            while time.monotonic() < end:
+                rclpy.spin_once(node, timeout_sec=0.01)
+        end = time.monotonic() + 3
+        while time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        rss = resident_mb(process.pid)
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+        stop_node(process)
+    latency = np.array([received[k] - sent[k] for k in received if k in sent]) * 1e3
+    return {'sent': len(sent), 'received': len(latency),
+            'median_ms': float(np.median(latency)) if len(latency) else float('nan'),
+            'p99_ms': float(np.percentile(latency, 99)) if len(latency) else float('nan'),
+            'rss_idle_mb': rss_idle, 'rss_mb': rss}
