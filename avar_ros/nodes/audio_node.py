@@ -1,0 +1,135 @@
+"""audio_classifier: transcribed utterances -> activity probabilities (source "audio")."""
+import os
+import sys
+from pathlib import Path
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from avar_msgs.msg import ActivityProbabilities, Transcript
+from avar_ros.core.activities import UNKNOWN, load_activities
+from avar_ros.core.audio.classifier import AudioClassifier
+from avar_ros.core.audio.vectors import FastTextVectors
+from avar_ros.ros import qos, topics
+from avar_ros.ros.conversions import probabilities_message, stamp_to_sec
+from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
+from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than, in_range
+
+NODE_NAME = 'audio_classifier'
+SLOW_MS = 50.0  # median processing time per utterance above which diagnostics warn, ms
+PARAMETERS = (
+    Param('model_path', '', 'fastText .bin model; empty = $AVAR_FASTTEXT_MODEL (built by setup)',
+          read_only=True),
+    Param('activities_file', '', 'activities YAML; empty = the installed config/activities.yaml',
+          read_only=True),
+    Param('temperature', 0.05, 'softmax temperature over cosine similarities (smaller = sharper)',
+          greater_than(0.0)),
+    Param('min_similarity', 0.5, 'answer "unknown" when the best cosine similarity is below this',
+          in_range(-1.0, 1.0)),
+    Param('max_chars', 2000, 'longer transcripts are cut to this many characters', at_least(1)),
+    Param('light_verb_resolution', True, 'resolve "going to / want to / let me X" down to X'),
+    Param('text_topic_enabled', False, 'also classify std_msgs/String on /speech/text '
+          '(stamped with the receive time)', read_only=True),
+)
+
+
+def _default_activities() -> str:
+    from ament_index_python.packages import get_package_share_directory
+    return str(Path(get_package_share_directory('avar_ros')) / 'config' / 'activities.yaml')
+
+
+class AudioNode(Node):
+    """Classifies each utterance by its content verb and publishes the probabilities."""
+
+    def __init__(self, **kwargs):
+        """Load the model and the class list, create the topics."""
+        super().__init__(NODE_NAME, **kwargs)
+        self.params = NodeParameters(self, PARAMETERS, self.parameters_changed)
+        self.diagnostics = NodeDiagnostics(self, self.status)
+        model = self.params['model_path'] or os.environ.get('AVAR_FASTTEXT_MODEL', '')
+        if not model:
+            raise FileNotFoundError('no model_path and $AVAR_FASTTEXT_MODEL is unset')
+        self.classifier = AudioClassifier(
+            FastTextVectors(model),
+            load_activities(self.params['activities_file'] or _default_activities()),
+            self.params['temperature'], self.params['min_similarity'], self.params['max_chars'],
+            self.params['light_verb_resolution'])
+        self.publisher = self.create_publisher(
+            ActivityProbabilities, topics.AUDIO_PROBABILITIES, qos.RESULTS)
+        self.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT, self.transcript_callback,
+                                 qos.RESULTS)
+        if self.params['text_topic_enabled']:
+            self.create_subscription(String, topics.SPEECH_TEXT, self.text_callback, qos.RESULTS)
+        self.get_logger().info(f'classifying {self.classifier.labels} with {model}')
+
+    def parameters_changed(self, changed) -> None:
+        """Apply run-time changes of the tunables."""
+        c = self.classifier
+        c.temperature = changed.get('temperature', c.temperature)
+        c.min_similarity = changed.get('min_similarity', c.min_similarity)
+        c.max_chars = changed.get('max_chars', c.max_chars)
+        c.extractor.resolve_light_verbs = changed.get(
+            'light_verb_resolution', c.extractor.resolve_light_verbs)
+
+    def transcript_callback(self, msg: Transcript) -> None:
+        """Classify one recognised utterance; stamp = its end, window_start = its start."""
+        end = stamp_to_sec(msg.header.stamp)
+        self.classify(msg.text, end, min(stamp_to_sec(msg.start), end))
+
+    def text_callback(self, msg: String) -> None:
+        """Classify plain text; it carries no time, so its receive time stamps the output."""
+        now = self.get_clock().now().nanoseconds * 1e-9
+        self.classify(msg.data, now, now)
+
+    def classify(self, text: str, end: float, start: float) -> None:
+        """Classify `text`, count what happened, publish when there is evidence."""
+        counters = self.diagnostics.counters
+        counters['utterances'] += 1
+        try:
+            with self.diagnostics.timer:
+                result = self.classifier.classify(text)
+        except Exception as err:  # a parser or model failure must not end the node
+            counters['errors'] += 1
+            self.get_logger().error(f'classification failed: {err!r}', throttle_duration_sec=5.0)
+            return
+        for note in result.notes:
+            counters[note] += 1
+            self.get_logger().warning(f'transcript {note} ({len(text)} characters)',
+                                      throttle_duration_sec=5.0)
+        if result.prediction is None:
+            counters[f'no_output_{result.reason}'] += 1
+            self.get_logger().info(f'no evidence ({result.reason}): {text[:80]!r}',
+                                   throttle_duration_sec=5.0)
+            return
+        counters['unknown' if result.prediction.label == UNKNOWN else 'published'] += 1
+        self.publisher.publish(probabilities_message(result.prediction, end, start, 'audio'))
+
+    def status(self):
+        """Diagnostics level, message and the last answers."""
+        summary = self.diagnostics.timer.summary()
+        slow = summary['processing_ms_median'] != 'n/a' and \
+            float(summary['processing_ms_median']) > SLOW_MS
+        message = 'slow: median processing above 50 ms' if slow else 'ok'
+        return (WARN if slow else OK), message, {'model': str(self.classifier.vectors.path)}
+
+
+def main(args=None):
+    """Run the audio classifier node."""
+    # spaCy's thinc imports torch when it can (~190 MB); this node needs none of it.
+    sys.modules.setdefault('torch', None)
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = AudioNode()
+        rclpy.spin(node)
+    except (FileNotFoundError, ValueError) as err:
+        print(f'[{NODE_NAME}] fatal: {err}', file=sys.stderr)
+        sys.exit(1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()

@@ -1,0 +1,109 @@
+"""audio_node as an installed process over Fast DDS, judged by what crosses the wire."""
+import time
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.serialization import serialize_message
+from ros_harness import CONFIG, NodeProcess, RosProbe
+from std_msgs.msg import String
+
+from avar_msgs.msg import ActivityProbabilities, Transcript
+from avar_ros.core.activities import load_activities
+from avar_ros.ros import qos, topics
+from avar_ros.ros.conversions import sec_to_stamp, stamp_to_sec
+
+pytestmark = pytest.mark.ros
+PARAMS = ['--params-file', str(CONFIG / 'audio_classifier.yaml')]
+LABELS = [a.label for a in load_activities()]
+
+
+def transcript(text, start, end):
+    """A Transcript of `text` spoken from `start` to `end` seconds."""
+    msg = Transcript(text=text, confidence=1.0, start=sec_to_stamp(start))
+    msg.header.stamp = sec_to_stamp(end)
+    return msg
+
+
+def invalid_utf8_transcript(start, end) -> bytes:
+    """A serialised Transcript whose text holds the bytes ff fe, which are no UTF-8."""
+    raw = serialize_message(transcript('let me XX wipe the table', start, end))
+    return raw.replace(b'XX', b'\xff\xfe')
+
+
+def connect(probe, node, out_topic=topics.AUDIO_PROBABILITIES):
+    """Return (probabilities received, diagnostics received, transcript publisher) once matched."""
+    out = probe.collect(ActivityProbabilities, out_topic, qos.RESULTS)
+    diagnostics = probe.collect(DiagnosticArray, topics.DIAGNOSTICS, 10)
+    pub = probe.node.create_publisher(Transcript, topics.SPEECH_TRANSCRIPT, qos.RESULTS)
+    assert probe.wait_for_subscribers(pub, timeout=40.0), node.output()
+    assert probe.wait_for_publishers(out_topic, timeout=10.0), node.output()
+    return out, diagnostics, pub
+
+
+def counters(diagnostics):
+    """The key-values of the newest audio_classifier status."""
+    status = [s for a in diagnostics for s in a.status if s.name == 'audio_classifier'][-1]
+    return {kv.key: kv.value for kv in status.values}
+
+
+def test_node_publishes_probabilities_stamped_with_the_utterance(domain_id):
+    with NodeProcess('audio_node', domain_id, PARAMS) as node, RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        pub.publish(transcript('I am going to sweep the kitchen', 100.25, 101.5))
+        pub.publish(transcript('let me chop the onions', 102.0, 103.0))
+        assert probe.spin_until(lambda: len(out) == 2, 10.0), node.output()
+        sweep, cut = out
+        assert sweep.source == 'audio' and list(sweep.labels) == LABELS
+        assert sweep.label == 'sweep' and cut.label == 'cut'
+        assert stamp_to_sec(sweep.header.stamp) == pytest.approx(101.5)
+        assert stamp_to_sec(sweep.window_start) == pytest.approx(100.25)
+        assert sum(sweep.probabilities) == pytest.approx(1.0, abs=1e-5)
+        assert sweep.confidence == pytest.approx(max(sweep.probabilities))
+        assert probe.spin_until(lambda: diagnostics and counters(diagnostics).get(
+            'published') == '2', 5.0)
+        assert float(counters(diagnostics)['processing_ms_median']) > 0.0
+
+
+def test_node_survives_bad_transcripts_and_publishes_only_evidence(domain_id):
+    bad = ['', '   \n', '\U0001F373\U0001F44D\U0001F525', 'Ich schneide die Zwiebeln',
+           'where is the salt']
+    with NodeProcess('audio_node', domain_id, PARAMS) as node, RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        for i, text in enumerate(bad):
+            pub.publish(transcript(text, 10.0 + i, 10.5 + i))
+        pub.publish(transcript('let me peel the apple ' + 'blah ' * 200_000, 20.0, 21.0))
+        pub.publish(invalid_utf8_transcript(22.0, 23.0))
+        pub.publish(transcript('I am reading the newspaper', 24.0, 25.0))
+        pub.publish(transcript('stir the soup', 26.0, 27.0))
+        assert probe.spin_until(lambda: len(out) == 4, 15.0), node.output()
+        assert [m.label for m in out] == ['peel', 'wipe', 'unknown', 'stir']
+        assert [stamp_to_sec(m.header.stamp) for m in out] == [21.0, 23.0, 25.0, 27.0]
+        probe.spin_for(1.5)
+        assert len(out) == 4 and node.alive(), node.output()
+        c = counters(diagnostics)
+        assert c['utterances'] == '9' and c['no_output_empty'] == '2'
+        assert c['no_output_no_words'] == c['no_output_not_english'] == '1'
+        assert c['no_output_no_verb'] == '1' and c['unknown'] == '1'
+        assert c['truncated'] == c['invalid_utf8'] == '1'
+
+
+def test_plain_text_topic_is_stamped_with_its_receive_time(domain_id):
+    ros_args = PARAMS + ['-p', 'text_topic_enabled:=true']
+    with NodeProcess('audio_node', domain_id, ros_args) as node, RosProbe(domain_id) as probe:
+        out = probe.collect(ActivityProbabilities, topics.AUDIO_PROBABILITIES, qos.RESULTS)
+        pub = probe.node.create_publisher(String, topics.SPEECH_TEXT, qos.RESULTS)
+        assert probe.wait_for_subscribers(pub, timeout=40.0), node.output()
+        sent = time.time()
+        pub.publish(String(data='now I roll the dough'))
+        assert probe.spin_until(lambda: len(out) == 1, 10.0), node.output()
+        assert out[0].label == 'roll'
+        assert stamp_to_sec(out[0].header.stamp) == pytest.approx(sent, abs=2.0)
+        assert out[0].window_start == out[0].header.stamp
+
+
+def test_missing_model_ends_the_node_with_a_message_naming_it(domain_id, tmp_path):
+    missing = tmp_path / 'no_such_model.bin'
+    node = NodeProcess('audio_node', domain_id, PARAMS + ['-p', f'model_path:={missing}'])
+    node.process.wait(30)
+    assert node.process.returncode == 1
+    assert str(missing) in node.output() and 'setup.sh' in node.output()
