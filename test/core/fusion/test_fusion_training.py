@@ -1,75 +1,90 @@
-"""Fusion training on toy vectors: it learns which source to trust; the audio temperature fit."""
+"""Fusion training on toy vectors: it learns which source to trust, and the audio temperature."""
 import numpy as np
 import pytest
 
-from avar_ros.core.fusion.model import softmax
-from avar_ros.core.fusion.training import (audio_nll, audio_probabilities, evaluate,
-                                           fit_temperature, train_fusion)
+from avar_ros.core.fusion.training import audio_probabilities, evaluate, train_fusion
 
 LABELS = ('sweep', 'wipe', 'cut', 'stir')
+C = len(LABELS)
 
 
-def noisy_source(y, accuracy, rng):
-    """Toy (synthetic) probabilities: peaked on y with probability `accuracy`, else on another.
+def answers(y, accuracy, rng):
+    """Return what a toy source says: y with probability `accuracy`, else another class."""
+    right = rng.random(len(y)) < accuracy
+    return np.where(right, y, (y + rng.integers(1, C, len(y))) % C), right
 
-    As with real classifiers, right answers tend to be surer (peak 0.6-0.95) than wrong ones
-    (0.3-0.6).
-    """
-    n, c = len(y), len(LABELS)
-    right = rng.random(n) < accuracy
-    answer = np.where(right, y, (y + rng.integers(1, c, n)) % c)
-    peak = np.where(right, rng.uniform(0.6, 0.95, n), rng.uniform(0.3, 0.6, n))
-    p = np.repeat(((1 - peak) / (c - 1))[:, None], c, axis=1)
-    p[np.arange(n), answer] = peak
+
+def toy_vision(y, accuracy, rng):
+    """Toy probabilities peaked on the answer; right answers surer (0.6-0.95) than wrong ones."""
+    answer, right = answers(y, accuracy, rng)
+    peak = np.where(right, rng.uniform(0.6, 0.95, len(y)), rng.uniform(0.3, 0.6, len(y)))
+    p = np.repeat(((1 - peak) / (C - 1))[:, None], C, axis=1)
+    p[np.arange(len(y)), answer] = peak
     return p
 
 
+def toy_similarities(y, accuracy, rng):
+    """Toy cosine similarities: the answer's stands out, by more when it is right."""
+    answer, right = answers(y, accuracy, rng)
+    sims = rng.uniform(0.0, 0.3, (len(y), C))
+    sims[np.arange(len(y)), answer] += np.where(right, rng.uniform(0.2, 0.5, len(y)),
+                                                rng.uniform(0.05, 0.2, len(y)))
+    return sims
+
+
 def toy_samples(n, vision_accuracy, audio_accuracy, seed):
+    """Synthetic toy samples: (y, p_vision, similarities, has_speech)."""
     rng = np.random.default_rng(seed)
-    y = rng.integers(0, len(LABELS), n)
-    return (y, noisy_source(y, vision_accuracy, rng),
-            noisy_source(y, audio_accuracy, rng))
+    y = rng.integers(0, C, n)
+    return (y, toy_vision(y, vision_accuracy, rng), toy_similarities(y, audio_accuracy, rng),
+            np.ones(n, bool))
+
+
+def accuracy(model, y, p_v, sims, speech):
+    p_a = audio_probabilities(sims, speech, model.audio_temperature)
+    return evaluate(y, model.fuse(p_v, p_a), LABELS)['accuracy']
 
 
 @pytest.mark.parametrize('vision_accuracy, audio_accuracy', [(0.95, 0.4), (0.4, 0.95)],
                          ids=['vision-reliable', 'audio-reliable'])
 def test_training_learns_to_trust_the_reliable_source(vision_accuracy, audio_accuracy):
-    y, p_v, p_a = toy_samples(600, vision_accuracy, audio_accuracy, seed=1)
-    model, history = train_fusion(LABELS, p_v, p_a, y, audio_temperature=0.1, epochs=60)
+    samples = toy_samples(600, vision_accuracy, audio_accuracy, seed=1)
+    model, history = train_fusion(LABELS, samples[1], samples[2], samples[3], samples[0],
+                                  epochs=60)
     assert history[-1] < history[0]
     reliable, other = (model.w_vision, model.w_audio) if vision_accuracy > audio_accuracy \
         else (model.w_audio, model.w_vision)
     assert reliable.mean() > other.mean()
-    y_test, pv_test, pa_test = toy_samples(400, vision_accuracy, audio_accuracy, seed=2)
-    fused = evaluate(y_test, model.fuse(pv_test, pa_test), LABELS)['accuracy']
-    best_single = max(evaluate(y_test, pv_test, LABELS)['accuracy'],
-                      evaluate(y_test, pa_test, LABELS)['accuracy'])
-    assert fused >= best_single - 0.02
+    y, p_v, sims, speech = toy_samples(400, vision_accuracy, audio_accuracy, seed=2)
+    best_single = max(evaluate(y, p_v, LABELS)['accuracy'],
+                      evaluate(y, audio_probabilities(sims, speech, 0.05), LABELS)['accuracy'])
+    assert accuracy(model, y, p_v, sims, speech) >= best_single - 0.02
 
 
 def test_fusion_beats_both_sources_when_they_err_independently():
-    y, p_v, p_a = toy_samples(800, 0.75, 0.75, seed=3)
-    model, _ = train_fusion(LABELS, p_v, p_a, y, audio_temperature=0.1, epochs=40)
-    y_t, pv_t, pa_t = toy_samples(600, 0.75, 0.75, seed=4)
-    fused = evaluate(y_t, model.fuse(pv_t, pa_t), LABELS)['accuracy']
-    assert fused > evaluate(y_t, pv_t, LABELS)['accuracy'] + 0.03
+    samples = toy_samples(800, 0.75, 0.75, seed=3)
+    model, _ = train_fusion(LABELS, samples[1], samples[2], samples[3], samples[0], epochs=40)
+    y, p_v, sims, speech = toy_samples(600, 0.75, 0.75, seed=4)
+    assert accuracy(model, y, p_v, sims, speech) > evaluate(y, p_v, LABELS)['accuracy'] + 0.05
 
 
 def test_training_with_silent_samples_still_answers_from_vision():
-    y, p_v, p_a = toy_samples(400, 0.9, 0.9, seed=5)
-    p_a[::2] = 0.0
-    model, _ = train_fusion(LABELS, p_v, p_a, y, audio_temperature=0.1, epochs=30)
+    y, p_v, sims, speech = toy_samples(400, 0.9, 0.9, seed=5)
+    speech[::2] = False
+    model, _ = train_fusion(LABELS, p_v, sims, speech, y, epochs=30)
     silent = model.fuse(p_v[::2])
     np.testing.assert_array_equal(silent.argmax(axis=1), p_v[::2].argmax(axis=1))
 
 
-def test_fit_temperature_recovers_generating_temperature():
-    rng = np.random.default_rng(6)
-    similarities = rng.uniform(-0.2, 0.6, size=(3000, len(LABELS)))
-    named = np.array([rng.choice(len(LABELS), p=p) for p in softmax(similarities / 0.08)])
-    assert fit_temperature(similarities, named) == pytest.approx(0.08, rel=0.15)
-    fitted = fit_temperature(similarities, named)
-    assert audio_nll(similarities, named, fitted) <= audio_nll(similarities, named, 0.5)
+def test_temperature_is_learnt_from_the_fused_loss():
+    samples = toy_samples(800, 0.6, 0.95, seed=6)
+    flat, _ = train_fusion(LABELS, *samples[1:], samples[0], audio_temperature=1.0,
+                           fit_temperature=False, epochs=30)
+    learnt, _ = train_fusion(LABELS, *samples[1:], samples[0], audio_temperature=1.0, epochs=50)
+    assert flat.audio_temperature == 1.0
+    assert learnt.audio_temperature < 0.5  # a plain softmax of cosines is too flat to help
+    test = toy_samples(600, 0.6, 0.95, seed=7)
+    assert accuracy(learnt, *test) > accuracy(flat, *test)
 
 
 def test_audio_probabilities_are_zero_without_speech():
