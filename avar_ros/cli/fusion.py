@@ -1,0 +1,192 @@
+"""`avar train fusion`: fit the audio temperature and the fusion weights on aligned samples.
+
+The samples are the vision model's own validation and test windows (its split, its seed): the
+fusion trains on validation windows (the vision model never trained on them, so its outputs there
+are honest) and is scored on test windows. Each window gets a synthetic spoken line or silence
+(`avar_ros.core.fusion.samples`), classified by the real audio model.
+"""
+import json
+from pathlib import Path
+
+from avar_ros.cli.main import command_group
+
+ROOT = Path(__file__).resolve().parents[2]
+KIND_RATES = (0.3, 0.45, 0.1, 0.15)  # silent, right, neutral, wrong
+
+
+def register(commands, bench) -> None:
+    """Add `avar train fusion`."""
+    train = command_group(commands, 'train', 'train the models')
+    parser = train.add_parser('fusion', help='fit the fusion weights and the audio temperature '
+                                             'on aligned (synthetic) samples')
+    parser.add_argument('--vision-model', default=str(ROOT / 'models' / 'vision_default.npz'),
+                        help='vision model file (its split and data are used)')
+    parser.add_argument('--data', default=None,
+                        help='dataset the vision model was trained on (default: as recorded in '
+                             'the vision model file)')
+    parser.add_argument('--fasttext-model', default=None,
+                        help='fastText model of the audio classifier (default: '
+                             '$AVAR_FASTTEXT_MODEL)')
+    parser.add_argument('--output', default=str(ROOT / 'models' / 'fusion_default.npz'))
+    parser.add_argument('--figure', default=str(ROOT / 'docs' / 'figures' / 'fusion.png'),
+                        help='PNG of the confusion matrices (empty: none)')
+    parser.add_argument('--json', default=None, help='also write every figure to this file')
+    parser.add_argument('--rates', type=float, nargs=4, default=KIND_RATES,
+                        metavar=('SILENT', 'RIGHT', 'NEUTRAL', 'WRONG'),
+                        help='share of windows with no speech, a line naming the right '
+                             'activity, a neutral line, a line naming a wrong activity')
+    parser.add_argument('--repeats', type=int, default=3,
+                        help='spoken lines drawn per validation window (more fusion samples)')
+    parser.add_argument('--epochs', type=int, default=100)
+    parser.add_argument('--lr', type=float, default=1e-3)
+    parser.add_argument('--seed', type=int, default=0)
+    parser.set_defaults(handler=train_fusion)
+
+
+def vision_probabilities(args):
+    """Return the vision model's classes, its (y, p) on the validation and test windows, data info.
+
+    The windows are rebuilt as the vision training built them (its options, refiner and windowing)
+    and split with its seed, so these are windows the vision model never trained on.
+    """
+    from dataclasses import fields
+
+    import numpy as np
+
+    from avar_ros.core.data.dataset import load_dataset, read_manifest
+    from avar_ros.core.vision.classifier import softmax, VisionClassifier
+    from avar_ros.core.vision.graph import node_features
+    from avar_ros.core.vision.train import class_list, clip_windows, SPLITS, split_clips, \
+        TrainOptions
+    classifier = VisionClassifier.load(args.vision_model)
+    model = classifier.model
+    known = {f.name for f in fields(TrainOptions)}
+    options = TrainOptions(**{k: v for k, v in model.info.get('options', {}).items()
+                              if k in known})
+    data_dir = args.data or model.info.get('data', {}).get('root')
+    if not data_dir:
+        raise ValueError(f'{args.vision_model} records no dataset: give --data')
+    manifest = read_manifest(data_dir)
+    if class_list([e['label'] for e in manifest['files']]) != list(model.classes):
+        raise ValueError(f'dataset {data_dir} has other classes than the vision model '
+                         f'{model.classes}: its split cannot be rebuilt')
+    data = clip_windows(load_dataset(data_dir), model.classes, options)
+    split = split_clips(data.clip_labels, options.seed)[data.clips]
+    parts = []
+    for name in ('val', 'test'):
+        part = data.subset(split == SPLITS.index(name))
+        features = ((node_features(part.stamps, part.joints) - model.feature_mean)
+                    / model.feature_std).astype(np.float32)
+        logits = np.concatenate([classifier.logits(features[i:i + 256])
+                                 for i in range(0, len(features), 256)])
+        parts.append((part.labels, softmax(logits)))
+    info = {'root': str(data_dir), 'synthetic': bool(manifest.get('synthetic'))}
+    return list(model.classes), parts[0], parts[1], info
+
+
+def audio_classifier(args, activities):
+    """Return the audio classifier as the audio node builds it (config/audio_classifier.yaml)."""
+    import os
+
+    import yaml
+
+    from avar_ros.core.audio.classifier import AudioClassifier
+    from avar_ros.core.audio.vectors import FastTextVectors
+    config = yaml.safe_load((ROOT / 'config' / 'audio_classifier.yaml').read_text())
+    params = config['/audio_classifier']['ros__parameters']
+    path = args.fasttext_model or params['model_path'] or os.environ.get('AVAR_FASTTEXT_MODEL')
+    if not path:
+        raise ValueError('no --fasttext-model and $AVAR_FASTTEXT_MODEL is unset '
+                         '(source scripts/env.sh)')
+    return AudioClassifier(FastTextVectors(path), activities, params['temperature'],
+                           params['min_similarity'], params['max_chars'],
+                           params['light_verb_resolution'])
+
+
+def evaluate_all(test, model, classes):
+    """Return the test figures of vision, audio, untrained and trained fusion, and by kind."""
+    import numpy as np
+
+    from avar_ros.core.fusion.model import FusionModel
+    from avar_ros.core.fusion.samples import KINDS
+    from avar_ros.core.fusion.training import audio_probabilities, evaluate
+    p_audio = audio_probabilities(test.similarities, test.has_speech, model.audio_temperature)
+    fused = model.fuse(test.p_vision, p_audio)
+    results = {'vision alone': evaluate(test.y, test.p_vision, classes),
+               'audio alone': evaluate(test.y, p_audio, classes),
+               'fused, unit weights': evaluate(
+                   test.y, FusionModel.unit(classes).fuse(test.p_vision, p_audio), classes),
+               'fused (trained)': evaluate(test.y, fused, classes)}
+    by_kind = {}
+    for kind in KINDS:
+        mask = test.kind == kind
+        if np.any(mask):
+            by_kind[kind] = {'windows': int(mask.sum()), **{
+                name: evaluate(test.y[mask], p[mask], classes)['accuracy']
+                for name, p in (('vision', test.p_vision), ('fused', fused))}}
+    return results, by_kind
+
+
+def print_report(results, by_kind, classes) -> None:
+    """Print overall and per-class accuracy of every model, and accuracy by what was said."""
+    print(f'{"test windows":<22} {"all":>6}  ' + ' '.join(f'{c[:5]:>5}' for c in classes))
+    for name, result in results.items():
+        cells = ' '.join(f'{result["per_class"][label]:5.2f}' for label in classes)
+        print(f'{name:<22} {result["accuracy"]:6.3f}  {cells}')
+    print('by what was said: ' + ', '.join(
+        f'{kind} ({v["windows"]}): vision {v["vision"]:.3f} -> fused {v["fused"]:.3f}'
+        for kind, v in by_kind.items()))
+
+
+def train_fusion(args) -> int:
+    """Build the samples, learn T and the weights, report, write the model and the figure."""
+    import numpy as np
+
+    from avar_ros.core.activities import load_activities
+    from avar_ros.core.fusion.model import FusionModel
+    from avar_ros.core.fusion.samples import build_samples, KINDS
+    from avar_ros.core.fusion.training import train_fusion as learn
+    classes, (y_val, p_val), (y_test, p_test), data = vision_probabilities(args)
+    by_label = {a.label: a for a in load_activities()}
+    missing = [c for c in classes if c not in by_label]
+    if missing:
+        raise ValueError(f'vision classes {missing} are not in config/activities.yaml')
+    activities = [by_label[c] for c in classes]
+    classifier = audio_classifier(args, activities)
+    FusionModel.unit(classes).check_labels(classifier.labels, 'audio model')
+    rng = np.random.default_rng(args.seed)
+    fit = build_samples(np.tile(y_val, args.repeats), np.tile(p_val, (args.repeats, 1)),
+                        activities, classifier, rng, args.rates, split='train')
+    test = build_samples(y_test, p_test, activities, classifier, rng, args.rates, split='test')
+    model, history = learn(classes, fit.p_vision, fit.similarities, fit.has_speech, fit.y,
+                           classifier.temperature, epochs=args.epochs, lr=args.lr,
+                           seed=args.seed)
+    results, by_kind = evaluate_all(test, model, classes)
+    kind = 'SYNTHETIC' if data['synthetic'] else 'recorded'
+    print(f'{kind} skeletons + synthetic speech; fitted on {len(fit.y)} samples '
+          f'({args.repeats} lines per validation window), loss {history[0]:.3f} -> '
+          f'{history[-1]:.3f}; audio temperature {classifier.temperature:g} -> '
+          f'{model.audio_temperature:.4f}')
+    print_report(results, by_kind, classes)
+    print(f'w_audio  {np.round(model.w_audio, 2).tolist()}')
+    print(f'w_vision {np.round(model.w_vision, 2).tolist()}')
+    model.info.update({
+        'data': {**data, 'speech': 'synthetic spoken lines (avar_ros.core.data.spoken_lines)'},
+        'vision_model': Path(args.vision_model).name, 'rates': dict(zip(KINDS, args.rates)),
+        'repeats': args.repeats, 'seed': args.seed,
+        'audio_temperature_start': classifier.temperature,
+        'test': {name: {k: r[k] for k in ('accuracy', 'per_class')}
+                 for name, r in results.items()},
+        'test_by_kind': by_kind})
+    model.save(args.output)
+    print(f'wrote {args.output} (+ .json); the audio node must run with temperature '
+          f'{model.audio_temperature:.4f} (config/audio_classifier.yaml)')
+    if args.figure:
+        from avar_ros.core.fusion.figures import confusion_figure
+        confusion_figure(results, classes, args.figure, f'fusion, {kind} skeletons + '
+                         f'synthetic speech: {len(test.y)} test windows', by_kind)
+        print(f'wrote {args.figure}')
+    if args.json:
+        Path(args.json).write_text(json.dumps({'results': results, 'by_kind': by_kind,
+                                               'loss': history}, indent=1))
+    return 0
