@@ -50,34 +50,41 @@ class NumpyNMLP:
         return x @ self.out[0] + self.out[1]
 
 
-def conv_matrix(w: np.ndarray, side: int) -> np.ndarray:
-    """Unroll a 3x3 'same' convolution on a side x side image into one dense matrix.
+def conv_unroll_index(side: int, c_in: int, c_out: int):
+    """Index arrays that unroll a 3x3 'same' convolution on a side x side image into a matrix.
 
-    Args:
-        w: (c_out, c_in, 3, 3) kernel.
-        side: image height = width.
+    Images are channels-last and flattened, (y, x, c). The dense matrix D of shape
+    (side * side * c_in, side * side * c_out) has D[rows, cols] = kernel.ravel()[taps] and zeros
+    elsewhere, so `image_row @ D` is the convolution (the same as torch's Conv2d, padding 1).
 
     Returns:
-        (side * side * c_in, side * side * c_out) float32, rows and columns ordered (y, x, c), so
-        that a channels-last image flattened to a row times the matrix is the convolution.
+        rows, cols, taps: int64 arrays of equal length.
     """
+    y, x, dy, dx, ci, co = np.meshgrid(np.arange(side), np.arange(side), np.arange(3),
+                                       np.arange(3), np.arange(c_in), np.arange(c_out),
+                                       indexing='ij')
+    iy, ix = y + dy - 1, x + dx - 1
+    inside = (iy >= 0) & (iy < side) & (ix >= 0) & (ix < side)
+    rows = (iy * side + ix) * c_in + ci
+    cols = (y * side + x) * c_out + co
+    taps = ((co * c_in + ci) * 3 + dy) * 3 + dx
+    return rows[inside].ravel(), cols[inside].ravel(), taps[inside].ravel()
+
+
+def conv_matrix(w: np.ndarray, side: int) -> np.ndarray:
+    """Return the dense (side^2 c_in, side^2 c_out) matrix of a (c_out, c_in, 3, 3) kernel."""
     c_out, c_in = w.shape[:2]
-    matrix = np.zeros((side, side, c_in, side, side, c_out), np.float32)
-    for y in range(side):
-        for x in range(side):
-            for dy in range(3):
-                for dx in range(3):
-                    iy, ix = y + dy - 1, x + dx - 1
-                    if 0 <= iy < side and 0 <= ix < side:
-                        matrix[iy, ix, :, y, x, :] += w[:, :, dy, dx].T
-    return matrix.reshape(side * side * c_in, side * side * c_out)
+    rows, cols, taps = conv_unroll_index(side, c_in, c_out)
+    matrix = np.zeros((side * side * c_in, side * side * c_out), np.float32)
+    matrix[rows, cols] = w.ravel()[taps]
+    return matrix
 
 
 class NumpyTabCNN:
     """TabCNN block in eval mode: (M, size_in) -> (M, size_out).
 
-    The images are tiny (side x side), so each convolution is one product with its unrolled dense
-    matrix (`conv_matrix`), cheaper here than im2col copies.
+    As in the torch block, each convolution of the tiny side x side images is one product with
+    its unrolled dense matrix (`conv_matrix`).
     """
 
     def __init__(self, weights: Mapping[str, np.ndarray], prefix: str, side: int):
@@ -87,11 +94,7 @@ class NumpyTabCNN:
         for k, size in enumerate((side, side, side // 2)):
             w, b = _folded(weights, f'{prefix}.convs.{k}.conv', f'{prefix}.convs.{k}.norm')
             self.convs.append((conv_matrix(w, size), np.tile(b, size * size), size, len(b)))
-        # torch flattens (c, y, x); the activations here are (y, x, c)
-        hidden_w, self.hidden_b = _linear(weights, f'{prefix}.hidden')
-        channels, cells = self.convs[-1][3], (side // 4) ** 2
-        self.hidden_w = np.ascontiguousarray(hidden_w.reshape(
-            channels, cells, -1).transpose(1, 0, 2).reshape(channels * cells, -1))
+        self.hidden_w, self.hidden_b = _linear(weights, f'{prefix}.hidden')
         self.out = _linear(weights, f'{prefix}.out')
 
     @staticmethod

@@ -120,6 +120,15 @@ class SlidingWindows:
         """Number of buffered frames."""
         return len(self._stamps)
 
+    @property
+    def newest(self) -> float:
+        """Stamp of the newest buffered frame (seconds).
+
+        Raises:
+            IndexError: the buffer is empty.
+        """
+        return self._stamps[-1]
+
     def push(self, stamp: float, joints: np.ndarray) -> Optional[Window]:
         """Add one refined skeleton; return the window it completes, if any.
 

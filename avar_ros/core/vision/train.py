@@ -1,0 +1,353 @@
+"""Training and evaluation of the visual model (SPEC 3 "Training the visual model").
+
+Raw clips are refined exactly as the pose_refiner node does (`PoseRefiner.refine_sequence`), cut
+into windows by the same `SlidingWindows` the vision node uses, labelled by the majority of their
+frames, resampled to n_frames and turned into window graphs. Clips (not windows: windows of one
+clip overlap) are split 70/20/10, stratified by label, with a seed. Training windows get the
+class-balancing augmentation, then Adam on cross-entropy averaged over the message-passing steps
+plus L2, early stopping on validation loss, and the best epoch's weights are kept.
+"""
+import copy
+import time
+from collections import Counter
+from dataclasses import asdict, dataclass, field
+from typing import Dict, List, Optional, Sequence
+
+import numpy as np
+import torch
+
+from avar_ros.core.activities import load_activities
+from avar_ros.core.data.sequence import NO_LABEL, SkeletonSequence
+from avar_ros.core.pose.refiner import PoseRefiner
+from avar_ros.core.skeleton.body25 import JOINT_INDEX
+from avar_ros.core.vision.classifier import softmax
+from avar_ros.core.vision.config import resolve_config
+from avar_ros.core.vision.graph import node_features
+from avar_ros.core.vision.graph_network import build_network
+from avar_ros.core.vision.model_file import VisionModel
+from avar_ros.core.vision.torch_backend import network_arrays
+from avar_ros.core.vision.window import resample, SlidingWindows
+
+SPLITS = ('train', 'val', 'test')
+NOSE = JOINT_INDEX['Nose']
+
+
+@dataclass
+class TrainOptions:
+    """Everything a training run depends on (recorded in the model file)."""
+
+    conf: str = 'conf4'
+    steps: int = 2
+    n_frames: int = 10
+    window_duration: float = 2.0   # s
+    train_hop: float = 0.5         # s between training windows of a clip
+    min_frames: int = 8
+    max_missing_fraction: float = 0.7
+    epochs: int = 60
+    patience: int = 10             # epochs without a better validation loss before stopping
+    batch_size: int = 32
+    lr: float = 1e-3
+    beta1: float = 0.9
+    beta2: float = 0.99
+    l2: float = 1e-4               # weight of the sum of squared weights in the loss
+    dropout: Optional[float] = None  # overrides the configuration's block dropouts
+    augment: bool = True
+    seed: int = 0
+    threads: int = 2               # torch threads; results are reproducible for a fixed count
+
+
+@dataclass
+class WindowData:
+    """Resampled training windows.
+
+    Attributes:
+        stamps: (W, n_frames) seconds.
+        joints: (W, n_frames, 25, 4).
+        labels: (W,) int class index.
+        clips: (W,) int index of the clip each window came from.
+        clip_labels: (num_clips,) int class index of each clip.
+        is_3d: whether the skeletons are metric 3D.
+        skipped: count of windows skipped per reason.
+    """
+
+    stamps: np.ndarray
+    joints: np.ndarray
+    labels: np.ndarray
+    clips: np.ndarray
+    clip_labels: np.ndarray
+    is_3d: bool = True
+    skipped: Dict[str, int] = field(default_factory=dict)
+
+    def subset(self, mask: np.ndarray) -> 'WindowData':
+        """Return the windows where `mask` is true."""
+        return WindowData(self.stamps[mask], self.joints[mask], self.labels[mask],
+                          self.clips[mask], self.clip_labels, self.is_3d, dict(self.skipped))
+
+
+def class_list(labels: Sequence[str]) -> List[str]:
+    """Order data labels as config/activities.yaml does; labels it lacks follow, sorted."""
+    known = [a.label for a in load_activities()]
+    present = set(labels)
+    return [c for c in known if c in present] + sorted(present - set(known))
+
+
+def clip_windows(sequences: Sequence[SkeletonSequence], classes: Sequence[str],
+                 options: TrainOptions) -> WindowData:
+    """Refine, window, label and resample every clip.
+
+    Raises:
+        ValueError: no window survived.
+    """
+    index = {c: i for i, c in enumerate(classes)}
+    out = {k: [] for k in ('stamps', 'joints', 'labels', 'clips')}
+    clip_labels, skipped = [], Counter()
+    for clip, sequence in enumerate(sequences):
+        stamps, joints = PoseRefiner().refine_sequence(sequence)
+        frame_labels = sequence.labels[np.searchsorted(sequence.stamps, stamps)]
+        windower = SlidingWindows(options.window_duration, options.train_hop,
+                                  options.min_frames, options.max_missing_fraction)
+        clip_label = Counter(frame_labels[frame_labels != NO_LABEL]).most_common(1)
+        clip_labels.append(index.get(clip_label[0][0], -1) if clip_label else -1)
+        for window in windower.windows(stamps, joints):
+            labels = frame_labels[np.isin(stamps, window.stamps)]
+            labels = labels[labels != NO_LABEL]
+            if window.skip_reason or not len(labels):
+                skipped[window.skip_reason or 'no_label'] += 1
+                continue
+            label = Counter(labels).most_common(1)[0][0]
+            if label not in index:
+                skipped['unknown_label'] += 1
+                continue
+            times, resampled = resample(window.stamps, window.joints, options.n_frames)
+            for key, value in (('stamps', times), ('joints', resampled),
+                               ('labels', index[label]), ('clips', clip)):
+                out[key].append(value)
+    if not out['labels']:
+        raise ValueError(f'no usable window in {len(sequences)} clips (skipped: {dict(skipped)})')
+    return WindowData(np.stack(out['stamps']), np.stack(out['joints']).astype(np.float32),
+                      np.asarray(out['labels']), np.asarray(out['clips']),
+                      np.asarray(clip_labels), all(s.is_3d for s in sequences), dict(skipped))
+
+
+def split_clips(clip_labels: np.ndarray, seed: int,
+                fractions=(0.7, 0.2, 0.1)) -> np.ndarray:
+    """Assign each clip to 0 = train, 1 = val, 2 = test, stratified by label, with a seed.
+
+    Every class with >= 3 clips gets at least one clip in each split.
+    """
+    rng = np.random.default_rng(seed)
+    split = np.zeros(len(clip_labels), np.int64)
+    for label in np.unique(clip_labels):
+        members = rng.permutation(np.flatnonzero(clip_labels == label))
+        n = len(members)
+        n_val = max(int(round(fractions[1] * n)), 1 if n >= 3 else 0)
+        n_test = max(int(round(fractions[2] * n)), 1 if n >= 3 else 0)
+        split[members[n - n_val - n_test:n - n_test]] = 1
+        split[members[n - n_test:]] = 2
+    return split
+
+
+def window_nose(joints: np.ndarray) -> np.ndarray:
+    """Return the mean detected nose position of each window: (W, n, 25, 4) -> (W, 3)."""
+    seen = (joints[:, :, NOSE, 3] > 0)[..., None]
+    total = np.maximum(seen.sum(1), 1)
+    return (joints[:, :, NOSE, :3] * seen).sum(1) / total
+
+
+def balance_augment(data: WindowData, rng: np.random.Generator) -> WindowData:
+    """Class-balancing augmentation (thesis 5.2.1): translated copies, more for small classes.
+
+    Per class a normal distribution is fitted to the nose position; the class threshold is its
+    size / the largest class's size. Each window draws p ~ U(0, 1); if p >= its threshold, a copy
+    translated by (nose drawn from its class's normal - its own nose) is added (detected joints
+    only). The largest class is never copied.
+    """
+    noses = window_nose(data.joints)
+    counts = np.bincount(data.labels)
+    threshold = counts / counts.max()
+    copies = []
+    for label in np.unique(data.labels):
+        members = np.flatnonzero(data.labels == label)
+        if len(members) < 2:
+            continue
+        mean, cov = noses[members].mean(0), np.cov(noses[members].T)
+        for i in members:
+            if rng.uniform() >= threshold[label]:
+                shift = rng.multivariate_normal(mean, cov) - noses[i]
+                joints = data.joints[i].copy()
+                seen = joints[..., 3] > 0
+                joints[..., :3][seen] += shift.astype(np.float32)
+                copies.append((i, joints))
+    if not copies:
+        return data
+    index = np.array([i for i, _ in copies])
+    return WindowData(np.concatenate([data.stamps, data.stamps[index]]),
+                      np.concatenate([data.joints, np.stack([j for _, j in copies])]),
+                      np.concatenate([data.labels, data.labels[index]]),
+                      np.concatenate([data.clips, data.clips[index]]),
+                      data.clip_labels, data.is_3d, dict(data.skipped))
+
+
+def metrics(probabilities: np.ndarray, labels: np.ndarray, num_classes: int) -> dict:
+    """Accuracy, relaxed top-3 accuracy and the confusion matrix (rows true, columns predicted)."""
+    predicted = probabilities.argmax(1)
+    top3 = np.argsort(-probabilities, 1)[:, :3]
+    confusion = np.zeros((num_classes, num_classes), np.int64)
+    np.add.at(confusion, (labels, predicted), 1)
+    return {'accuracy': float(np.mean(predicted == labels)),
+            'top3_accuracy': float(np.mean((top3 == labels[:, None]).any(1))),
+            'windows': int(len(labels)), 'confusion': confusion.tolist()}
+
+
+class Trainer:
+    """One training run: seeded, deterministic on CPU for a fixed thread count."""
+
+    def __init__(self, classes: Sequence[str], options: TrainOptions):
+        """Seed everything and build the network and optimiser."""
+        self.classes, self.options = list(classes), options
+        torch.manual_seed(options.seed)
+        torch.use_deterministic_algorithms(True)
+        torch.set_num_threads(options.threads)
+        overrides = {'steps': options.steps}
+        if options.dropout is not None:
+            overrides.update(nmlp={'dropout': options.dropout},
+                             tabcnn={'dropout': options.dropout})
+        self.config = resolve_config(options.conf, overrides)
+        self.network = build_network(self.config, len(classes))
+        self.optimiser = torch.optim.Adam(self.network.parameters(), lr=options.lr,
+                                          betas=(options.beta1, options.beta2))
+        self.history: Dict[str, list] = {k: [] for k in (
+            'train_loss', 'val_loss', 'train_accuracy', 'val_accuracy')}
+        self.best_epoch = -1
+
+    def _loss(self, outputs, labels) -> torch.Tensor:
+        return sum(torch.nn.functional.cross_entropy(o, labels) for o in outputs) / len(outputs)
+
+    def _l2(self) -> torch.Tensor:
+        return sum((p ** 2).sum() for p in self.network.parameters() if p.ndim > 1)
+
+    def evaluate_features(self, features: torch.Tensor, labels: torch.Tensor):
+        """Return (loss averaged over steps, accuracy of the last step) in eval mode."""
+        self.network.eval()
+        with torch.no_grad():
+            outputs = self.network(features, torch.zeros(len(features), len(self.classes)))
+        return float(self._loss(outputs, labels)), float(
+            (outputs[-1].argmax(1) == labels).float().mean())
+
+    def fit(self, train_x: np.ndarray, train_y: np.ndarray, val_x: np.ndarray,
+            val_y: np.ndarray, progress: bool = True) -> None:
+        """Train with early stopping on validation loss; keep the best epoch's weights.
+
+        Args:
+            train_x: (W, N, 9) normalised node features of the training windows.
+            train_y: (W,) their class indices.
+            val_x: (V, N, 9) features of the validation windows.
+            val_y: (V,) their class indices.
+            progress: show a tqdm bar over epochs.
+        """
+        from tqdm import tqdm
+        opts = self.options
+        x, y = torch.from_numpy(train_x), torch.from_numpy(train_y)
+        vx, vy = torch.from_numpy(val_x), torch.from_numpy(val_y)
+        generator = torch.Generator().manual_seed(opts.seed)
+        best, best_state, waited = float('inf'), None, 0
+        bar = tqdm(range(opts.epochs), desc=f'train {self.config["name"]}', disable=not progress,
+                   unit='epoch')
+        for epoch in bar:
+            self.network.train()
+            order = torch.randperm(len(x), generator=generator)
+            losses, correct = [], 0
+            for start in range(0, len(x), opts.batch_size):
+                batch = order[start:start + opts.batch_size]
+                if len(batch) < 2:  # BatchNorm needs two samples
+                    continue
+                outputs = self.network(x[batch], torch.zeros(len(batch), len(self.classes)))
+                loss = self._loss(outputs, y[batch])
+                self.optimiser.zero_grad()
+                (loss + opts.l2 * self._l2()).backward()
+                self.optimiser.step()
+                losses.append(loss.item() * len(batch))
+                correct += int((outputs[-1].argmax(1) == y[batch]).sum())
+            val_loss, val_accuracy = self.evaluate_features(vx, vy)
+            self.history['train_loss'].append(sum(losses) / len(x))
+            self.history['train_accuracy'].append(correct / len(x))
+            self.history['val_loss'].append(val_loss)
+            self.history['val_accuracy'].append(val_accuracy)
+            bar.set_postfix(val_loss=f'{val_loss:.3f}', val_acc=f'{val_accuracy:.2f}')
+            if val_loss < best:
+                best, waited, self.best_epoch = val_loss, 0, epoch
+                best_state = copy.deepcopy(self.network.state_dict())
+            else:
+                waited += 1
+                if waited >= opts.patience:
+                    break
+        self.network.load_state_dict(best_state)
+        self.network.eval()
+
+    def step_outputs(self, features: np.ndarray) -> List[np.ndarray]:
+        """Return the decoder output (logits) after every step: list of (W, C)."""
+        self.network.eval()
+        with torch.no_grad():
+            outputs = self.network(torch.from_numpy(features),
+                                   torch.zeros(len(features), len(self.classes)))
+        return [o.numpy() for o in outputs]
+
+
+@dataclass
+class TrainResult:
+    """What a training run produced."""
+
+    model: VisionModel
+    trainer: Trainer
+    test_metrics: dict
+    val_metrics: dict
+    test_features: np.ndarray
+    test_labels: np.ndarray
+    seconds: float
+
+
+def normalisation(features: np.ndarray):
+    """Return per-feature mean and std (std floored at 1e-6) over all windows and nodes."""
+    flat = features.reshape(-1, features.shape[-1]).astype(np.float64)
+    return flat.mean(0).astype(np.float32), np.maximum(flat.std(0), 1e-6).astype(np.float32)
+
+
+def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
+          data_info: Optional[dict] = None, progress: bool = True) -> TrainResult:
+    """Split, augment, normalise, train and evaluate; return the model and its figures."""
+    start = time.perf_counter()
+    split = split_clips(data.clip_labels, options.seed)[data.clips]
+    parts = {name: data.subset(split == i) for i, name in enumerate(SPLITS)}
+    if any(len(parts[name].labels) == 0 for name in SPLITS):
+        raise ValueError(f'a split is empty ({ {k: len(v.labels) for k, v in parts.items()} }): '
+                         'give at least 3 clips per class')
+    rng = np.random.default_rng(options.seed)
+    train_part = balance_augment(parts['train'], rng) if options.augment else parts['train']
+    raw = {name: node_features(p.stamps, p.joints)
+           for name, p in (('train', train_part), ('val', parts['val']),
+                           ('test', parts['test']))}
+    mean, std = normalisation(raw['train'])
+    feats = {k: ((v - mean) / std).astype(np.float32) for k, v in raw.items()}
+    trainer = Trainer(classes, options)
+    trainer.fit(feats['train'], train_part.labels, feats['val'], parts['val'].labels, progress)
+    seconds = time.perf_counter() - start
+    test = metrics(softmax(trainer.step_outputs(feats['test'])[-1]), parts['test'].labels,
+                   len(classes))
+    val = metrics(softmax(trainer.step_outputs(feats['val'])[-1]), parts['val'].labels,
+                  len(classes))
+    info = {
+        'options': asdict(options), 'data': data_info or {}, 'torch': torch.__version__,
+        'windows': {k: int(len(v.labels)) for k, v in parts.items()},
+        'augmented_copies': int(len(train_part.labels) - len(parts['train'].labels)),
+        'clips': {k: int(np.sum(split_clips(data.clip_labels, options.seed) == i))
+                  for i, k in enumerate(SPLITS)},
+        'skipped_windows': data.skipped, 'epochs_run': len(trainer.history['val_loss']),
+        'best_epoch': trainer.best_epoch, 'training_seconds': round(seconds, 1),
+        'test': {k: v for k, v in test.items()}, 'validation': {
+            k: v for k, v in val.items() if k != 'confusion'},
+    }
+    model = VisionModel(config=trainer.config, classes=list(classes), n_frames=options.n_frames,
+                        window_duration=options.window_duration, hop=options.window_duration,
+                        is_3d=data.is_3d, feature_mean=mean, feature_std=std,
+                        weights=network_arrays(trainer.network), info=info)
+    return TrainResult(model, trainer, test, val, feats['test'], parts['test'].labels, seconds)

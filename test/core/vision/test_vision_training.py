@@ -1,0 +1,74 @@
+"""Training: split, augmentation, determinism, and a short run on synthetic clips that learns."""
+import numpy as np
+import pytest
+
+from avar_ros.core.data.synthetic import generate_clip
+from avar_ros.core.vision.train import (balance_augment, clip_windows, metrics, split_clips,
+                                        train, TrainOptions, WindowData, window_nose)
+
+CLASSES = ['sweep', 'cut', 'roll']
+
+
+@pytest.fixture(scope='module')
+def windows():
+    """Synthetic clips of three activities, refined and windowed as for training."""
+    clips = [generate_clip(label, seed=10 * i + k, duration=3.0)
+             for i in range(6) for k, label in enumerate(CLASSES)]
+    return clip_windows(clips, CLASSES, TrainOptions(n_frames=10, train_hop=0.5))
+
+
+def test_clips_become_labelled_windows_of_the_window_duration(windows):
+    assert windows.joints.shape[1:] == (10, 25, 4)
+    assert set(windows.labels) == {0, 1, 2}
+    span = windows.stamps[:, -1] - windows.stamps[:, 0]  # dropped frames shorten some windows
+    assert np.all(span <= 2.0 + 1e-3) and np.median(span) > 1.9
+    for clip in np.unique(windows.clips):  # a synthetic clip shows one activity
+        assert np.all(windows.labels[windows.clips == clip] == windows.clip_labels[clip])
+
+
+def test_split_is_stratified_by_clip_seeded_and_about_70_20_10():
+    labels = np.repeat(np.arange(4), 20)
+    split = split_clips(labels, seed=3)
+    for label in range(4):
+        assert np.bincount(split[labels == label], minlength=3).tolist() == [14, 4, 2]
+    np.testing.assert_array_equal(split, split_clips(labels, seed=3))
+    assert not np.array_equal(split, split_clips(labels, seed=4))
+
+
+def test_augmentation_copies_minority_classes_translated_by_a_nose_offset():
+    rng = np.random.default_rng(0)
+    joints = rng.normal(0, 0.1, (60, 4, 25, 4)).astype(np.float32)
+    joints[..., 3] = 1.0
+    labels = np.array([0] * 50 + [1] * 10)
+    data = WindowData(np.tile(np.linspace(0, 1, 4), (60, 1)), joints, labels, np.arange(60),
+                      labels)
+    out = balance_augment(data, np.random.default_rng(1))
+    added = out.labels[60:]
+    assert np.sum(added == 0) == 0  # the largest class has threshold 1: never copied
+    assert 5 <= np.sum(added == 1) <= 10  # threshold 10/50: about 80 % of class 1 copied
+    copies = out.joints[60:]
+    offsets = copies[..., :3] - joints[out.clips[60:]][..., :3]
+    assert np.allclose(offsets, offsets[:, :1, :1])  # a whole-window translation
+    assert not np.allclose(window_nose(copies), window_nose(joints[out.clips[60:]]))
+
+
+def test_metrics_count_accuracy_top3_and_confusion():
+    p = np.array([[0.6, 0.3, 0.1, 0.0], [0.1, 0.2, 0.3, 0.4], [0.4, 0.3, 0.2, 0.1]])
+    m = metrics(p, np.array([0, 0, 2]), 4)
+    assert m['accuracy'] == pytest.approx(1 / 3)
+    assert m['top3_accuracy'] == pytest.approx(2 / 3)
+    assert m['confusion'][0] == [1, 0, 0, 1] and m['confusion'][2] == [1, 0, 0, 0]
+
+
+def test_short_training_run_learns_above_chance(windows):
+    options = TrainOptions(conf='conf1', epochs=15, patience=15, batch_size=16, threads=1)
+    result = train(windows, CLASSES, options, progress=False)
+    assert result.val_metrics['accuracy'] > 0.6  # chance: 1/3
+    assert result.trainer.history['train_loss'][-1] < result.trainer.history['train_loss'][0]
+
+
+def test_training_is_deterministic_given_a_seed(windows):
+    options = TrainOptions(conf='conf3', epochs=2, patience=2, threads=1)
+    first = train(windows, CLASSES, options, progress=False).model.weights
+    second = train(windows, CLASSES, options, progress=False).model.weights
+    assert all(np.array_equal(first[k], second[k]) for k in first)
