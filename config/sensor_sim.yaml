@@ -1,0 +1,19 @@
+/sensor_sim:
+  ros__parameters:
+    # Recording to replay: .npz sequence, .mcap bag (or rosbag2 directory), OpenPose JSON directory
+    # or bimacs take; '' = generate a synthetic session from seed and duration.
+    recording: ''
+    # Frame rate of an OpenPose JSON directory or bimacs take (frames/s).
+    fps: 30.0
+    # Replay speed factor (2.0 = twice as fast); stamps are compressed alike.
+    rate: 1.0
+    # Start again after the last message instead of exiting.
+    loop: false
+    # frame_id of the published skeleton frames (camera frame).
+    frame_id: camera
+    # Seconds to wait before the first message, so that subscribers can match.
+    start_delay: 1.0
+    # Seed of the generated synthetic session (recording empty).
+    seed: 0
+    # Seconds of the generated synthetic session (recording empty).
+    duration: 60.0

@@ -1,0 +1,86 @@
+"""sensor_sim_node as an installed process over Fast DDS: what a subscriber receives, and when."""
+import time
+
+import numpy as np
+import pytest
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from ros_harness import CONFIG, NodeProcess, RosProbe
+
+from avar_msgs.msg import GroundTruth, SkeletonArray, Transcript
+from avar_ros.core.data.rosbag import write_bag
+from avar_ros.core.data.synthetic import generate_session
+from avar_ros.ros import topics
+from avar_ros.ros.conversions import skeleton_to_array, stamp_to_sec
+
+pytestmark = pytest.mark.ros
+PARAMS = ['--params-file', str(CONFIG / 'sensor_sim.yaml')]
+RATE = 2.0
+# best effort like qos.SENSOR, deeper so that a busy test process drops nothing
+BEST_EFFORT = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT,
+                         history=HistoryPolicy.KEEP_LAST, depth=500)
+RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                      depth=500)
+
+
+@pytest.fixture(scope='module')
+def session():
+    """A short synthetic session: one 3 s segment with one line inside it."""
+    return generate_session(2, segments=1, segment_duration=(3.0, 3.0), transition=(0.5, 0.5),
+                            speech_rate=1.0, neutral_rate=0.0, contradiction_rate=0.0)
+
+
+def _replay(domain_id, recording, extra=()):
+    """Run sensor_sim on `recording`; return (frames, arrival times, transcripts, truth, rc)."""
+    with RosProbe(domain_id) as probe:
+        frames, arrivals = [], []
+        probe.node.create_subscription(
+            SkeletonArray, topics.OPENPOSE_SKELETONS,
+            lambda m: (frames.append(m), arrivals.append(time.monotonic())), BEST_EFFORT)
+        transcripts = probe.collect(Transcript, topics.SPEECH_TRANSCRIPT, RELIABLE)
+        truth = probe.collect(GroundTruth, topics.GROUND_TRUTH, RELIABLE)
+        node = NodeProcess('sensor_sim_node', domain_id, ros_args=PARAMS + [
+            '-p', f'recording:={recording}', '-p', f'rate:={RATE}', '-p', 'start_delay:=2.5',
+            *extra])
+        with node:
+            probe.spin_until(lambda: not node.alive(), timeout=20.0)
+            probe.spin_for(0.3)
+            rc = node.process.wait(5)
+        return frames, np.array(arrivals), transcripts, truth, rc, node.output()
+
+
+def test_replays_every_frame_at_the_recorded_rate_then_exits(domain_id, session, tmp_path):
+    session.save(tmp_path / 'session.npz')
+    frames, arrivals, transcripts, truth, rc, log = _replay(domain_id, tmp_path / 'session.npz')
+    assert rc == 0, log
+    assert len(truth) == len(session), f'{len(truth)} ground truth messages\n{log}'
+    assert len(frames) >= 0.95 * len(session)
+    stamps = np.array([stamp_to_sec(m.header.stamp) for m in truth])
+    assert np.allclose(np.diff(stamps), np.diff(session.stamps) / RATE, atol=1e-6)
+    assert [m.label for m in truth] == list(session.labels)
+    wall = arrivals[-1] - arrivals[0]
+    assert wall == pytest.approx(session.duration / RATE, rel=0.15)
+    first = next(m for m in frames if stamp_to_sec(m.header.stamp) == stamps[0])
+    index = int(np.argmax(np.isclose(stamps, stamp_to_sec(first.header.stamp))))
+    got = np.array([skeleton_to_array(s) for s in first.skeletons]).reshape(-1, 25, 4)
+    assert np.allclose(got, session.frames[index], atol=1e-6)
+    assert first.model == 'BODY_25' and first.is_3d and first.header.frame_id == 'camera'
+
+
+def test_transcripts_are_stamped_at_the_mapped_utterance_times(domain_id, session, tmp_path):
+    session.save(tmp_path / 'session.npz')
+    _, _, transcripts, truth, rc, log = _replay(domain_id, tmp_path / 'session.npz')
+    assert rc == 0 and len(transcripts) == len(session.utterances) == 1, log
+    t0 = session.stamps[0]
+    start = stamp_to_sec(truth[-1].header.stamp) - (session.stamps[-1] - t0) / RATE
+    (u,), (msg,) = session.utterances, transcripts
+    assert msg.text == u.text
+    assert stamp_to_sec(msg.header.stamp) - start == pytest.approx((u.end - t0) / RATE, abs=1e-6)
+    assert stamp_to_sec(msg.start) - start == pytest.approx((u.start - t0) / RATE, abs=1e-6)
+
+
+def test_replays_a_rosbag_and_refuses_a_missing_recording(domain_id, session, tmp_path):
+    write_bag(tmp_path / 'session.mcap', session)
+    _, _, transcripts, truth, rc, log = _replay(domain_id, tmp_path / 'session.mcap')
+    assert rc == 0 and len(truth) == len(session) and len(transcripts) == 1, log
+    _, _, _, _, rc, log = _replay(domain_id, tmp_path / 'missing.npz')
+    assert rc != 0 and 'missing.npz' in log
