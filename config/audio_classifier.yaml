@@ -4,10 +4,10 @@
     model_path: ''
     # Activities YAML (labels, verbs, synonyms); empty = the installed config/activities.yaml.
     activities_file: ''
-    # Softmax temperature over the cosine similarities (smaller = sharper probabilities).
-    temperature: 0.05
-    # Answer "unknown" when the best cosine similarity of the verb with a class is below this.
-    min_similarity: 0.5
+    # Softmax temperature over the cosine similarities (smaller = sharper); fitted by `avar evaluate audio`.
+    temperature: 0.06
+    # Answer "unknown" when the verb's best cosine similarity with a class is below this (fitted).
+    min_similarity: 0.56
     # Transcripts longer than this many characters are cut (at a word boundary) before parsing.
     max_chars: 2000
     # Resolve light verbs ("I am going to / want to / let me X") down to the content verb X.

@@ -90,7 +90,7 @@ def _make_classifier(args, model=None, resolve=None, extractor=None, synonyms=Tr
     temperature = getattr(args, 'temperature', None)
     min_similarity = getattr(args, 'min_similarity', None)
     return AudioClassifier(
-        FastTextVectors(model or args.model), load_activities(args.activities),
+        FastTextVectors(model or args.model), load_activities(getattr(args, 'activities', None)),
         temperature=defaults['temperature'] if temperature is None else temperature,
         min_similarity=defaults['min_similarity'] if min_similarity is None else min_similarity,
         max_chars=defaults['max_chars'],

@@ -1,5 +1,6 @@
 """audio_node as an installed process over Fast DDS, judged by what crosses the wire."""
 import time
+from pathlib import Path
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
@@ -62,6 +63,8 @@ def test_node_publishes_probabilities_stamped_with_the_utterance(domain_id):
         assert probe.spin_until(lambda: diagnostics and counters(diagnostics).get(
             'published') == '2', 5.0)
         assert float(counters(diagnostics)['processing_ms_median']) > 0.0
+        maps = Path(f'/proc/{node.process.pid}/maps').read_text()
+        assert 'fasttext' in maps and 'libtorch' not in maps  # the node must not load torch
 
 
 def test_node_survives_bad_transcripts_and_publishes_only_evidence(domain_id):

@@ -43,8 +43,8 @@ def softmax(x: np.ndarray, temperature: float) -> np.ndarray:
 class AudioClassifier:
     """Classifies utterances by the similarity of their content verb with each class's verbs."""
 
-    def __init__(self, vectors, activities: Sequence[ActivityClass], temperature: float = 0.05,
-                 min_similarity: float = 0.5, max_chars: int = 2000,
+    def __init__(self, vectors, activities: Sequence[ActivityClass], temperature: float = 0.06,
+                 min_similarity: float = 0.56, max_chars: int = 2000,
                  resolve_light_verbs: bool = True, use_synonyms: bool = True,
                  extractor: Optional[VerbExtractor] = None):
         """Precompute the class-word vectors.
