@@ -37,28 +37,59 @@ def frame_rate(sequence: SkeletonSequence) -> float:
     return float(1.0 / np.median(steps)) if len(steps) and np.median(steps) > 0 else 0.0
 
 
+def split_segments(sequence: SkeletonSequence, min_frames: int = 2) -> List[SkeletonSequence]:
+    """Cut a labelled recording into one clip per run of the same activity label.
+
+    Frames labelled NO_LABEL (transitions) are left out; runs shorter than `min_frames` too.
+    Utterances go with the clip they end in.
+    """
+    if sequence.labels is None:
+        raise ValueError(f'sequence {sequence.source!r} has no labels to split by')
+    labels = sequence.labels
+    edges = np.flatnonzero(labels[1:] != labels[:-1]) + 1
+    clips = []
+    for start, stop in zip(np.r_[0, edges], np.r_[edges, len(labels)]):
+        if labels[start] == NO_LABEL or stop - start < min_frames:
+            continue
+        t0, t1 = sequence.stamps[start], sequence.stamps[stop - 1]
+        clips.append(SkeletonSequence(
+            stamps=sequence.stamps[start:stop], frames=sequence.frames[start:stop],
+            person_ids=sequence.person_ids[start:stop], is_3d=sequence.is_3d,
+            labels=labels[start:stop],
+            utterances=[u for u in sequence.utterances if t0 <= u.end <= t1],
+            source=f'{sequence.source} frames {start}-{stop - 1}'))
+    return clips
+
+
 def _safe(name: str) -> str:
     return re.sub(r'[^A-Za-z0-9_.-]+', '_', name).strip('._') or 'sequence'
 
 
 def write_dataset(root, sequences: Sequence[SkeletonSequence],
                   names: Optional[Sequence[str]] = None,
-                  classes: Optional[Sequence[str]] = None) -> Path:
+                  classes: Optional[Sequence[str]] = None, append: bool = False) -> Path:
     """Write labelled clips as a dataset; return the manifest path.
 
     Args:
-        root: directory to create or fill (an existing manifest is replaced).
+        root: directory to create or fill.
         sequences: clips, each labelled per frame with one activity.
         names: file stems, default `<label>_<index>`.
         classes: class list to record, default the sorted labels present.
+        append: add to the dataset already at `root` instead of replacing its manifest.
     """
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
-    entries = []
+    entries = read_manifest(root)['files'] if append and (root / MANIFEST).exists() else []
+    taken = {e['file'] for e in entries}
     for index, sequence in enumerate(sequences):
         label = sequence_label(sequence)
         stem = _safe(names[index]) if names else f'{label}_{index:05d}'
         relative = Path(_safe(label)) / f'{stem}.npz'
+        for k in range(1, 100000):
+            if relative.as_posix() not in taken:
+                break
+            relative = Path(_safe(label)) / f'{stem}_{k}.npz'
+        taken.add(relative.as_posix())
         (root / relative).parent.mkdir(exist_ok=True)
         sequence.save(root / relative)
         entries.append({'file': relative.as_posix(), 'label': label,
