@@ -51,6 +51,12 @@ def register(commands, bench) -> None:
     info.add_argument('path')
     info.set_defaults(handler=describe)
 
+    check = bench.add_parser('synthetic', help='generator speed, and how learnable the '
+                                               'synthetic activities are (random forest)')
+    check.add_argument('--train', type=int, default=150, help='clips per class to train on')
+    check.add_argument('--test', type=int, default=40, help='clips per class to test on')
+    check.set_defaults(handler=bench_synthetic)
+
 
 def generate(args) -> int:
     """Write `clips_per_class` synthetic clips per activity as a dataset."""
@@ -168,4 +174,62 @@ def describe(args) -> int:
         print(f'    {u.start:7.2f}-{u.end:7.2f} s  {u.text!r}  names: {u.label}')
     for skipped, reason in sequence.skipped:
         print(f'  skipped {skipped}: {reason}')
+    return 0
+
+
+def _clip_features(clip, absolute: bool):
+    """Return motion features (body-relative hand/elbow/nose statistics) or mean positions."""
+    import numpy as np
+
+    from avar_ros.core.skeleton.body25 import JOINT_INDEX
+
+    joints = [JOINT_INDEX[n] for n in ('RWrist', 'LWrist', 'RElbow', 'LElbow', 'Nose', 'Neck')]
+    tracks = np.full((len(clip), len(joints), 3), np.nan)
+    for i, frame in enumerate(clip.frames):
+        if len(frame):
+            person = frame[np.argmax((frame[:, :, 3] > 0).sum(axis=1))]  # ghosts have few joints
+            seen = person[joints, 3] > 0
+            tracks[i, seen] = person[joints][seen, :3]
+    if absolute:
+        return np.nanmean(tracks, axis=0).ravel()
+    rel = tracks[:, :-1] - tracks[:, -1:]
+    step = np.diff(rel, axis=0)
+    return np.concatenate([np.nanstd(rel, axis=0).ravel(), np.nanmean(rel, axis=0).ravel(),
+                           np.nanmean(np.abs(step), axis=0).ravel(),
+                           np.nanmean(np.abs(np.diff(step, axis=0)), axis=0).ravel()])
+
+
+def bench_synthetic(args) -> int:
+    """Time the generator; score a random forest on motion vs. absolute-position features."""
+    import time
+
+    import numpy as np
+    from sklearn.ensemble import RandomForestClassifier
+    from sklearn.metrics import confusion_matrix
+
+    from avar_ros.core.activities import load_activities
+    from avar_ros.core.data.synthetic import generate_clip
+
+    labels = [a.label for a in load_activities()]
+    clips = {}
+    start = time.perf_counter()
+    for split, count, offset in (('train', args.train, 0), ('test', args.test, 10 ** 6)):
+        clips[split] = [(generate_clip(label, offset + 10 * i + k, fps=30.0 if i % 2 else 15.0),
+                         k) for i in range(count) for k, label in enumerate(labels)]
+    elapsed = time.perf_counter() - start
+    total = sum(len(v) for v in clips.values())
+    print(f'generated {total} synthetic 4 s clips (half 30, half 15 fps) in {elapsed:.1f} s '
+          f'({elapsed / total * 1e3:.1f} ms per clip)')
+    for name, absolute in (('motion features', False), ('absolute position only', True)):
+        x = {s: np.nan_to_num([_clip_features(c, absolute) for c, _ in v])
+             for s, v in clips.items()}
+        y = {s: np.array([k for _, k in v]) for s, v in clips.items()}
+        model = RandomForestClassifier(300, random_state=0).fit(x['train'], y['train'])
+        predicted = model.predict(x['test'])
+        print(f'random forest on {name}: test accuracy {np.mean(predicted == y["test"]):.1%} '
+              f'({args.train}/{args.test} clips per class)')
+        if not absolute:
+            print('confusion (rows true, columns predicted): ' + ' '.join(labels))
+            for label, row in zip(labels, confusion_matrix(y['test'], predicted)):
+                print(f'  {label:>6} ' + ' '.join(f'{v:3d}' for v in row))
     return 0
