@@ -13,6 +13,8 @@ def window_truth(stamps: np.ndarray, labels: Sequence[str], start: float, end: f
     Args:
         stamps: (F,) frame stamps in seconds, increasing.
         labels: F per-frame ground-truth labels.
+        start: first stamp of the window, seconds.
+        end: last stamp of the window, seconds.
     """
     lo, hi = np.searchsorted(stamps, [start, end + 1e-9])
     if hi <= lo:
