@@ -187,5 +187,29 @@ def search_vision(args) -> int:
 def bench_vision(args) -> int:
     """Latency, FLOPs, share of peak and memory: conf1..conf4 (numpy, torch) vs ST-GCN."""
     from avar_ros.core.vision.bench import run_benchmark
-    print(run_benchmark(args.model, args.windows, node=not args.no_node))
+    memory = None if args.no_node else node_memory(args.model)
+    print(run_benchmark(args.model, args.windows, memory))
     return 0
+
+
+def node_memory(model_path: str) -> dict:
+    """Return the VmRSS (MB) of a vision_node process per backend, once it loaded its model."""
+    import tempfile
+
+    from avar_ros.cli.processes import resident_mb, start_node, stop_node
+    out = {}
+    for backend in ('numpy', 'torch'):
+        log = Path(tempfile.mkdtemp()) / 'vision_node.log'
+        process = start_node('vision_node', ['-p', f'backend:={backend}',
+                                             '-p', f'model_path:={Path(model_path).resolve()}'],
+                             log)
+        deadline = time.monotonic() + 60
+        while 'backend' not in (log.read_text() if log.exists() else ''):
+            if process.poll() is not None or time.monotonic() > deadline:
+                stop_node(process)
+                raise RuntimeError(f'vision_node did not load its model: {log.read_text()}')
+            time.sleep(0.2)
+        time.sleep(1.0)
+        out[backend] = resident_mb(process.pid)
+        stop_node(process)
+    return out
