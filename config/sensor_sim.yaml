@@ -1,7 +1,8 @@
 /sensor_sim:
   ros__parameters:
     # Recording to replay: .npz sequence, .mcap bag (or rosbag2 directory), OpenPose JSON directory
-    # or bimacs take; '' = generate a synthetic session from seed and duration.
+    # or bimacs take (a bare name such as demo_session.npz is also looked up in
+    # share/avar_ros/data); '' = generate a synthetic session from seed and duration.
     recording: ''
     # Frame rate of an OpenPose JSON directory or bimacs take (frames/s).
     fps: 30.0

@@ -4,8 +4,10 @@ It stands in for the Kinect + OpenPose (skeleton frames) and the microphone + sp
 (transcripts).
 """
 import time
+from pathlib import Path
 
 import rclpy
+from ament_index_python.packages import get_package_share_directory
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.task import Future
@@ -22,8 +24,9 @@ from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than
 NODE_NAME = 'sensor_sim'
 LINGER = 0.5  # seconds to stay up after the last message, so reliable samples get delivered
 PARAMETERS = (
-    Param('recording', '', 'path of a .npz sequence, .mcap bag or OpenPose JSON directory; '
-          "'' = generate a synthetic session from seed and duration", read_only=True),
+    Param('recording', '', 'path of a .npz sequence, .mcap bag or OpenPose JSON directory '
+          "(a bare name is also looked up in share/avar_ros/data); '' = generate a synthetic "
+          'session from seed and duration', read_only=True),
     Param('fps', 30.0, 'frame rate of an OpenPose JSON directory', greater_than(0.0), True),
     Param('rate', 1.0, 'replay speed factor (2.0 = twice as fast)', greater_than(0.0), True),
     Param('loop', False, 'start again after the last message instead of exiting', None, True),
@@ -37,6 +40,12 @@ PARAMETERS = (
 )
 
 
+def find_recording(path: str) -> Path:
+    """Return `path`, or the bundled recording of that name in share/avar_ros/data."""
+    bundled = Path(get_package_share_directory('avar_ros')) / 'data' / path
+    return Path(path) if Path(path).exists() or not bundled.exists() else bundled
+
+
 class SensorSimNode(Node):
     """Publishes skeleton frames, transcripts and ground truth at their recorded times."""
 
@@ -45,7 +54,8 @@ class SensorSimNode(Node):
         super().__init__(NODE_NAME, **kwargs)
         self.params = NodeParameters(self, PARAMETERS)
         p = self.params.values
-        self.sequence = (load_recording(p['recording'], fps=p['fps']) if p['recording']
+        self.sequence = (load_recording(find_recording(p['recording']), fps=p['fps'])
+                         if p['recording']
                          else generate_session(p['seed'], duration=p['duration']))
         self.schedule = ReplaySchedule(self.sequence, p['rate'], p['loop'])
         self.done = Future()
