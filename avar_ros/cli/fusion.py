@@ -143,9 +143,11 @@ def train_fusion(args) -> int:
     import numpy as np
 
     from avar_ros.core.activities import load_activities
-    from avar_ros.core.fusion.model import FusionModel
+    from avar_ros.core.fusion.model import config_path, FusionModel
     from avar_ros.core.fusion.samples import build_samples, KINDS
     from avar_ros.core.fusion.training import train_fusion as learn
+    if args.json and Path(args.json).resolve() == config_path(args.output).resolve():
+        raise ValueError(f'--json {args.json} would overwrite the model\'s own .json')
     classes, (y_val, p_val), (y_test, p_test), data = vision_probabilities(args)
     by_label = {a.label: a for a in load_activities()}
     missing = [c for c in classes if c not in by_label]
