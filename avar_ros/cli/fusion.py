@@ -36,7 +36,8 @@ def register(commands, bench) -> None:
                         help='share of windows with no speech, a line naming the right '
                              'activity, a neutral line, a line naming a wrong activity')
     parser.add_argument('--repeats', type=int, default=3,
-                        help='spoken lines drawn per validation window (more fusion samples)')
+                        help='speech draws per window (validation and test): more samples, '
+                             'steadier figures')
     parser.add_argument('--epochs', type=int, default=100)
     parser.add_argument('--lr', type=float, default=1e-3)
     parser.add_argument('--seed', type=int, default=0)
@@ -129,10 +130,11 @@ def evaluate_all(test, model, classes):
 
 def print_report(results, by_kind, classes) -> None:
     """Print overall and per-class accuracy of every model, and accuracy by what was said."""
-    print(f'{"test windows":<22} {"all":>6}  ' + ' '.join(f'{c[:5]:>5}' for c in classes))
+    print(f'{"test samples":<22} {"acc":>6} {"NLL":>6}  '
+          + ' '.join(f'{c[:5]:>5}' for c in classes))
     for name, result in results.items():
         cells = ' '.join(f'{result["per_class"][label]:5.2f}' for label in classes)
-        print(f'{name:<22} {result["accuracy"]:6.3f}  {cells}')
+        print(f'{name:<22} {result["accuracy"]:6.3f} {result["nll"]:6.3f}  {cells}')
     print('by what was said: ' + ', '.join(
         f'{kind} ({v["windows"]}): vision {v["vision"]:.3f} -> fused {v["fused"]:.3f}'
         for kind, v in by_kind.items()))
@@ -159,14 +161,16 @@ def train_fusion(args) -> int:
     rng = np.random.default_rng(args.seed)
     fit = build_samples(np.tile(y_val, args.repeats), np.tile(p_val, (args.repeats, 1)),
                         activities, classifier, rng, args.rates, split='train')
-    test = build_samples(y_test, p_test, activities, classifier, rng, args.rates, split='test')
+    test = build_samples(np.tile(y_test, args.repeats), np.tile(p_test, (args.repeats, 1)),
+                         activities, classifier, rng, args.rates, split='test')
     model, history = learn(classes, fit.p_vision, fit.similarities, fit.has_speech, fit.y,
                            classifier.temperature, epochs=args.epochs, lr=args.lr,
                            seed=args.seed)
     results, by_kind = evaluate_all(test, model, classes)
     kind = 'SYNTHETIC' if data['synthetic'] else 'recorded'
-    print(f'{kind} skeletons + synthetic speech; fitted on {len(fit.y)} samples '
-          f'({args.repeats} lines per validation window), loss {history[0]:.3f} -> '
+    print(f'{kind} skeletons + synthetic speech; {args.repeats} speech draws per window: '
+          f'fitted on {len(y_val)} validation windows ({len(fit.y)} samples), scored on '
+          f'{len(y_test)} test windows ({len(test.y)} samples); loss {history[0]:.3f} -> '
           f'{history[-1]:.3f}; audio temperature {classifier.temperature:g} -> '
           f'{model.audio_temperature:.4f}')
     print_report(results, by_kind, classes)
@@ -177,7 +181,7 @@ def train_fusion(args) -> int:
         'vision_model': Path(args.vision_model).name, 'rates': dict(zip(KINDS, args.rates)),
         'repeats': args.repeats, 'seed': args.seed,
         'audio_temperature_start': classifier.temperature,
-        'test': {name: {k: r[k] for k in ('accuracy', 'per_class')}
+        'test': {name: {k: r[k] for k in ('accuracy', 'nll', 'per_class')}
                  for name, r in results.items()},
         'test_by_kind': by_kind})
     model.save(args.output)
@@ -185,8 +189,9 @@ def train_fusion(args) -> int:
           f'{model.audio_temperature:.4f} (config/audio_classifier.yaml)')
     if args.figure:
         from avar_ros.core.fusion.figures import confusion_figure
-        confusion_figure(results, classes, args.figure, f'fusion, {kind} skeletons + '
-                         f'synthetic speech: {len(test.y)} test windows', by_kind)
+        confusion_figure(results, classes, args.figure, f'fusion, {kind} skeletons + synthetic '
+                         f'speech: {len(y_test)} test windows x {args.repeats} speech draws',
+                         by_kind)
         print(f'wrote {args.figure}')
     if args.json:
         Path(args.json).write_text(json.dumps({'results': results, 'by_kind': by_kind,

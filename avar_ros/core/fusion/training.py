@@ -72,7 +72,9 @@ def train_fusion(labels: Sequence[str], p_vision: np.ndarray, similarities: np.n
 
 
 def evaluate(y: np.ndarray, probabilities: np.ndarray, labels: Sequence[str]) -> Dict:
-    """Return accuracy, per-class recall and the confusion matrix (rows = truth) of argmax answers.
+    """Return accuracy, per-class recall, NLL and the confusion matrix (rows = truth).
+
+    `nll` is the mean -log p(true class) over the answered rows (the calibration of confidences).
 
     Args:
         y: (N,) true class indices.
@@ -88,7 +90,9 @@ def evaluate(y: np.ndarray, probabilities: np.ndarray, labels: Sequence[str]) ->
         confusion[t, g] += 1
     support = np.bincount(y, minlength=len(labels))
     recall = np.diag(confusion) / np.maximum(support, 1)
+    true_p = p[answered, y[answered]] if answered.any() else np.ones(1)
     return {'accuracy': float(np.mean(guess == y)) if len(y) else float('nan'),
+            'nll': float(-np.log(np.maximum(true_p, 1e-12)).mean()),
             'per_class': {label: float(r) for label, r in zip(labels, recall)},
             'support': {label: int(s) for label, s in zip(labels, support)},
             'confusion': confusion.tolist()}

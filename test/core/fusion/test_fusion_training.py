@@ -101,3 +101,4 @@ def test_evaluate_counts_confusion_and_unanswered_as_wrong():
     assert result['accuracy'] == 0.5
     assert result['confusion'][0] == [1, 1, 0, 0]
     assert result['per_class']['cut'] == 0.0
+    assert result['nll'] == pytest.approx(-np.log([0.9, 1e-12, 1.0]).mean())
