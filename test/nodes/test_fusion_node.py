@@ -145,3 +145,16 @@ def test_missing_model_falls_back_to_unit_weights_visibly(domain_id, tmp_path):
         status = pipe.status(lambda s: True)
         assert status.level == DiagnosticStatus.WARN and 'fallback unit weights' in status.message
         assert 'UNTRAINED unit weights' in node.output()
+
+
+def test_installed_default_model_is_used_without_model_path(domain_id):
+    default = FusionModel.load(CONFIG.parent / 'models' / 'fusion_default.npz', LABELS, LABELS)
+    with NodeProcess('fusion_node', domain_id, PARAMS) as node, RosProbe(domain_id) as probe:
+        pipe = Pipeline(probe, node)
+        vision = result('vision', 5.0, 3.0, 'roll')
+        pipe.send(vision=[vision])
+        assert len(pipe.activities) == 1, node.output()
+        np.testing.assert_allclose(pipe.activities[0].probabilities,
+                                   default.fuse(np.asarray(vision.probabilities)), atol=1e-6)
+        status = pipe.status(lambda s: True)
+        assert status.level == DiagnosticStatus.OK and values(status)['model'] == 'trained'
