@@ -6,7 +6,7 @@
     smoothing_window: 5
     # Detected joints a skeleton needs to be a candidate ('robust').
     min_joints: 8
-    # Torso lengths the tracked person may move between frames.
+    # Body sizes (RMS spread of the detected joints) the tracked person may move between frames.
     continuity_radius: 1.0
     # Keep the tracked person while its score >= margin x the best score.
     continuity_margin: 0.5

@@ -18,7 +18,8 @@ PARAMETERS = (
     Param('smoothing_window', 5, 'frames N of the smoothing window (Algorithm 3)', at_least(1)),
     Param('min_joints', 8, "detected joints a skeleton needs to be a candidate ('robust')",
           in_range(1, 25)),
-    Param('continuity_radius', 1.0, 'torso lengths the tracked person may move between frames',
+    Param('continuity_radius', 1.0, 'body sizes (RMS spread of the detected joints) the tracked '
+          'person may move between frames',
           greater_than(0.0)),
     Param('continuity_margin', 0.5, 'keep the tracked person while its score >= margin x best',
           in_range(0.0, 1.0)),

@@ -5,7 +5,8 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 
 from avar_ros.core.data.sequence import SkeletonSequence
-from avar_ros.core.pose.selection import SELECTIONS, select_robust, select_thesis
+from avar_ros.core.pose.selection import (detected_quality, SELECTIONS, select_robust,
+                                          select_thesis)
 from avar_ros.core.pose.smoothing import SkeletonSmoother
 from avar_ros.core.pose.validation import sanitise_detections
 from avar_ros.core.skeleton.body25 import LAYOUTS, NUM_JOINTS
@@ -28,10 +29,12 @@ class PoseRefiner:
             selection: 'robust' (default) or 'thesis' (highest minimum confidence, Algorithm 2).
             smoothing_window: N frames of the smoothing window (Algorithm 3).
             min_joints: detected joints a skeleton needs to be a candidate ('robust').
-            continuity_radius: in torso lengths: how far the tracked person may move per frame.
+            continuity_radius: in body sizes (RMS joint spread): how far the tracked person's
+                centre may move per frame.
             continuity_margin: the tracked person is kept while scoring >= margin x the best.
             max_skeletons: frames with more detections are rejected as malformed.
-            max_gap: seconds without output after which smoothing and tracking restart.
+            max_gap: seconds without the followed person after which smoothing and tracking
+                restart.
         """
         if selection not in SELECTIONS:
             raise ValueError(f'selection must be one of {list(SELECTIONS)}, got {selection!r}')
@@ -48,6 +51,8 @@ class PoseRefiner:
         self._last_stamp: Optional[float] = None
         self._previous: Optional[np.ndarray] = None
         self._previous_id = -1
+        self._previous_score = 0.0
+        self._followed_stamp = -np.inf
         self.last_person_id = -1
 
     def process(self, stamp: float, detections: Sequence[np.ndarray],
@@ -77,12 +82,13 @@ class PoseRefiner:
         if len(skeletons) == 0:
             return self._reject('wrong_joint_count' if repairs['wrong_joint_count']
                                 else 'no_skeleton')
-        if self._last_stamp is not None and stamp - self._last_stamp > self.max_gap:
+        if stamp - self._followed_stamp > self.max_gap:
             self._forget_person()
         self._last_stamp = stamp
         index = self._select(skeletons, ids)
         if index is None:
-            return self._reject('no_qualifying_skeleton')
+            return self._reject(self.last_rejection)
+        self._followed_stamp = stamp
         self._previous, self._previous_id = skeletons[index], int(ids[index])
         self.last_person_id = self._previous_id
         self.counters['frames_out'] += 1
@@ -115,15 +121,28 @@ class PoseRefiner:
         return None
 
     def _select(self, skeletons: np.ndarray, ids: np.ndarray) -> Optional[int]:
-        """Index of the person to follow; restarts smoothing when the followed person changes."""
+        """Index of the person to follow, or None (see `last_rejection`).
+
+        In 'robust' mode a newcomer replaces the followed person only when it scores at least
+        `continuity_margin` x what the followed person last scored (after `max_gap` s without
+        the followed person anyone qualifies); a change of person restarts the smoothing window.
+        """
         if self.selection == 'thesis':
             return select_thesis(skeletons)
         index, continues = select_robust(
             skeletons, ids, self.min_joints, self._previous, self._previous_id,
             self.continuity_radius, self.continuity_margin)
-        if index is not None and self._previous is not None and not continues:
+        if index is None:
+            self.last_rejection = 'no_qualifying_skeleton'
+            return None
+        score = float(detected_quality(skeletons[index:index + 1], self.min_joints)[0])
+        if self._previous is not None and not continues:
+            if score < self.continuity_margin * self._previous_score:
+                self.last_rejection = 'followed_person_lost'
+                return None
             self.counters['person_switches'] += 1
             self._forget_person()
+        self._previous_score = score
         return index
 
     def _forget_person(self) -> None:

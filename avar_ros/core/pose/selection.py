@@ -42,20 +42,16 @@ def detected_quality(skeletons: np.ndarray, min_joints: int) -> np.ndarray:
     return np.where(count >= min_joints, score, 0.0)
 
 
-def body_centre(skeleton: np.ndarray) -> Optional[np.ndarray]:
-    """Mean position of the detected centre joints (Neck, MidHip), or of all detected joints."""
-    detected = skeleton[:, 3] > 0
-    centre = np.asarray(BODY_25.centre)
-    use = centre[detected[centre]] if detected[centre].any() else np.flatnonzero(detected)
-    return skeleton[use, :3].mean(axis=0) if len(use) else None
+def body_size(skeleton: np.ndarray) -> float:
+    """RMS distance of the detected joints from their mean: the unit of the continuity radius.
 
-
-def body_scale(skeleton: np.ndarray) -> float:
-    """Neck-MidHip distance (torso length), the unit of the continuity radius; 0 if unknown."""
-    neck, hip = BODY_25.centre
-    if skeleton[neck, 3] > 0 and skeleton[hip, 3] > 0:
-        return float(np.linalg.norm(skeleton[neck, :3] - skeleton[hip, :3]))
-    return 0.0
+    Always defined with two or more detected joints, unlike the torso length (MidHip is often
+    hidden by the table); 0 when fewer are detected.
+    """
+    points = skeleton[skeleton[:, 3] > 0, :3]
+    if len(points) < 2:
+        return 0.0
+    return float(np.sqrt(((points - points.mean(axis=0)) ** 2).sum(axis=1).mean()))
 
 
 def select_robust(skeletons: np.ndarray, person_ids: np.ndarray, min_joints: int,
@@ -65,8 +61,8 @@ def select_robust(skeletons: np.ndarray, person_ids: np.ndarray, min_joints: int
     """Index of the real person, preferring continuity with the previously selected one.
 
     The best `detected_quality` wins, unless the candidate that continues the previous selection
-    (same known person_id, or centre within `continuity_radius` torso lengths of the previous
-    centre) scores at least `continuity_margin` x the best; then that candidate is kept.
+    (same known person_id, or joints within `continuity_radius` body sizes of the previous
+    ones) scores at least `continuity_margin` x the best; then that candidate is kept.
     Ties go to more detected joints, then to the lower index.
 
     Returns:
@@ -92,12 +88,21 @@ def _continuing(skeletons, person_ids, score, previous, previous_id, radius) -> 
         same = [i for i in candidates if person_ids[i] == previous_id]
         if same:
             return int(same[0])
-    centre, scale = body_centre(previous), body_scale(previous)
-    if centre is None or scale <= 0:
+    scale = body_size(previous)
+    if scale <= 0:
         return None
-    distances = []
-    for i in candidates:
-        c = body_centre(skeletons[i])
-        distances.append(np.inf if c is None else float(np.linalg.norm(c - centre)) / scale)
+    distances = [joint_distance(skeletons[i], previous) / scale for i in candidates]
     nearest = int(np.argmin(distances))
     return int(candidates[nearest]) if distances[nearest] <= radius else None
+
+
+def joint_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Median distance between the joints detected in both skeletons (inf if fewer than 3).
+
+    Comparing the same joints keeps the distance small for one person whose hand is hidden in
+    one frame and back in the next, where the centres of all detected joints would jump.
+    """
+    common = (a[:, 3] > 0) & (b[:, 3] > 0)
+    if common.sum() < 3:
+        return float('inf')
+    return float(np.median(np.linalg.norm(a[common, :3] - b[common, :3], axis=1)))

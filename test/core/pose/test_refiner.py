@@ -159,3 +159,31 @@ def test_robust_selection_wins_on_frames_with_ghosts():
 def test_layout_table_has_24_bones_over_25_joints():
     assert BODY_25.num_joints == 25 and len(BODY_25.bones) == 24
     assert {j for bone in BODY_25.bones for j in bone} == set(range(25))
+
+
+def test_weak_ghost_does_not_take_over_when_the_person_is_missed_for_a_frame():
+    rng = np.random.default_rng(9)
+    refiner = PoseRefiner(smoothing_window=1)
+    weak = ghost(rng)
+    weak[:10, 3] = 0.0  # a ghost of 15 joints, one of them very unsure
+    assert refiner.process(0.0, [person(rng), weak]) is not None
+    assert refiner.process(1 / 30, [weak]) is None
+    assert refiner.last_rejection == 'followed_person_lost'
+    assert refiner.process(2 / 30, [weak, person(rng)]) is not None
+    assert refiner.counters['person_switches'] == 0
+    # gone for longer than max_gap: whoever is there is followed
+    assert refiner.process(2.0, [weak]) is not None
+
+
+def test_hidden_hand_does_not_count_as_a_change_of_person():
+    rng = np.random.default_rng(10)
+    refiner = PoseRefiner()
+    base = person(rng)
+    for i in range(30):
+        frame = base.copy()
+        frame[:, 0] += 0.005 * i
+        if i % 3 == 0:
+            frame[[JOINT_INDEX['RWrist'], JOINT_INDEX['RElbow']]] = 0.0
+        refiner.process(i / 30, [frame])
+    assert refiner.counters['person_switches'] == 0
+    assert refiner.counters['frames_out'] == 30
