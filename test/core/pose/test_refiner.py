@@ -164,8 +164,8 @@ def test_layout_table_has_24_bones_over_25_joints():
 def test_weak_ghost_does_not_take_over_when_the_person_is_missed_for_a_frame():
     rng = np.random.default_rng(9)
     refiner = PoseRefiner(smoothing_window=1)
-    weak = ghost(rng)
-    weak[:10, 3] = 0.0  # a ghost of 15 joints, one of them very unsure
+    weak = ghost(rng, unsure_joint=12)
+    weak[:10] = 0.0  # a ghost of 15 joints, one of them very unsure
     assert refiner.process(0.0, [person(rng), weak]) is not None
     assert refiner.process(1 / 30, [weak]) is None
     assert refiner.last_rejection == 'followed_person_lost'
