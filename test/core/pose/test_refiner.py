@@ -166,10 +166,11 @@ def test_weak_ghost_does_not_take_over_when_the_person_is_missed_for_a_frame():
     refiner = PoseRefiner(smoothing_window=1)
     weak = ghost(rng, unsure_joint=12)
     weak[:10] = 0.0  # a ghost of 15 joints, one of them very unsure
-    assert refiner.process(0.0, [person(rng), weak]) is not None
+    real = person(rng)
+    assert refiner.process(0.0, [real, weak]) is not None
     assert refiner.process(1 / 30, [weak]) is None
     assert refiner.last_rejection == 'followed_person_lost'
-    assert refiner.process(2 / 30, [weak, person(rng)]) is not None
+    assert refiner.process(2 / 30, [weak, real]) is not None
     assert refiner.counters['person_switches'] == 0
     # gone for longer than max_gap: whoever is there is followed
     assert refiner.process(2.0, [weak]) is not None
