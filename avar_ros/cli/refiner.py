@@ -24,9 +24,56 @@ def synthetic_frames(count: int, skeletons: int, seed: int = 0) -> np.ndarray:
     return frames
 
 
+def selection_hits(selection: str, ghost_kind: str, seed: int = 3) -> tuple:
+    """Frames (of a synthetic session) in which `selection` follows the real person.
+
+    The session is generated without ghosts, so the person's index is known; each frame then gets
+    two ghosts of `ghost_kind`: 'partial' (8 joints on an object, some very unsure: the
+    generator's ghosts) or 'whole' (all 25 joints weakly detected, 0.05-0.3: a poster or chair
+    silhouette), inserted at random positions.
+
+    Returns:
+        (frames with the real person followed, frames with output, frames).
+    """
+    from avar_ros.core.data.synthetic import generate_session
+    from avar_ros.core.pose.refiner import PoseRefiner
+    rng = np.random.default_rng(seed)
+    session = generate_session(seed, duration=40.0, ghosts=0)
+    refiner = PoseRefiner(selection=selection, smoothing_window=1)
+    hits = outputs = frames = 0
+    for stamp, detections in zip(session.stamps, session.frames):
+        if len(detections) != 1:
+            continue
+        real = detections[0]
+        ghosts = rng.normal((0.8, 0.2, 2.6), 0.15, (2, 25, 3))
+        conf = rng.uniform(0.05, 0.3, (2, 25))
+        if ghost_kind == 'partial':
+            conf[:, 8:] = 0.0
+            conf[:, 0] = rng.uniform(0.01, 0.05, 2)
+            conf = conf[:, rng.permutation(25)]
+        ghosts = np.concatenate([ghosts, conf[..., None]], axis=2) * (conf[..., None] > 0)
+        position = int(rng.integers(3))
+        frame = np.insert(ghosts, position, real, axis=0).astype(np.float32)
+        out = refiner.process(float(stamp), frame)
+        frames += 1
+        if out is not None:
+            outputs += 1
+            detected = real[:, 3] > 0
+            hits += bool(np.allclose(out[detected], real[detected]))
+    return hits, outputs, frames
+
+
 def bench_refiner(args) -> int:
     """Measure the core per frame, then the installed node fed over Fast DDS at several rates."""
     from avar_ros.core.pose.refiner import PoseRefiner
+    print('person selection on a SYNTHETIC session (40 s, legs behind the table undetected) with '
+          'two ghosts per frame:')
+    print('| ghosts | rule | real person followed | frames with output |')
+    print('|---|---|---|---|')
+    for kind in ('partial', 'whole'):
+        for selection in ('thesis', 'robust'):
+            hits, outputs, frames = selection_hits(selection, kind)
+            print(f'| {kind} | {selection} | {hits / frames:.1%} | {outputs / frames:.1%} |')
     frames = synthetic_frames(3000, args.skeletons)
     refiner = PoseRefiner()
     start_cpu, start = time.process_time(), time.perf_counter()
