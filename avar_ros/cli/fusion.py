@@ -10,7 +10,10 @@ from pathlib import Path
 
 from avar_ros.cli.main import command_group
 
-ROOT = Path(__file__).resolve().parents[2]
+# Paths are relative to the working directory (the repository root when training, as for vision).
+VISION_MODEL = 'models/vision_default.npz'
+FUSION_MODEL = 'models/fusion_default.npz'
+FIGURE = 'docs/figures/fusion.png'
 KIND_RATES = (0.3, 0.45, 0.1, 0.15)  # silent, right, neutral, wrong
 
 
@@ -19,7 +22,7 @@ def register(commands, bench) -> None:
     train = command_group(commands, 'train', 'train the models')
     parser = train.add_parser('fusion', help='fit the fusion weights and the audio temperature '
                                              'on aligned (synthetic) samples')
-    parser.add_argument('--vision-model', default=str(ROOT / 'models' / 'vision_default.npz'),
+    parser.add_argument('--vision-model', default=VISION_MODEL,
                         help='vision model file (its split and data are used)')
     parser.add_argument('--data', default=None,
                         help='dataset the vision model was trained on (default: as recorded in '
@@ -27,8 +30,8 @@ def register(commands, bench) -> None:
     parser.add_argument('--fasttext-model', default=None,
                         help='fastText model of the audio classifier (default: '
                              '$AVAR_FASTTEXT_MODEL)')
-    parser.add_argument('--output', default=str(ROOT / 'models' / 'fusion_default.npz'))
-    parser.add_argument('--figure', default=str(ROOT / 'docs' / 'figures' / 'fusion.png'),
+    parser.add_argument('--output', default=FUSION_MODEL, help='fusion model file (.npz + .json)')
+    parser.add_argument('--figure', default=FIGURE,
                         help='PNG of the confusion matrices (empty: none)')
     parser.add_argument('--json', default=None, help='also write every figure to this file')
     parser.add_argument('--rates', type=float, nargs=4, default=KIND_RATES,
@@ -89,12 +92,10 @@ def audio_classifier(args, activities):
     """Return the audio classifier as the audio node builds it (config/audio_classifier.yaml)."""
     import os
 
-    import yaml
-
+    from avar_ros.cli.audio import config_defaults
     from avar_ros.core.audio.classifier import AudioClassifier
     from avar_ros.core.audio.vectors import FastTextVectors
-    config = yaml.safe_load((ROOT / 'config' / 'audio_classifier.yaml').read_text())
-    params = config['/audio_classifier']['ros__parameters']
+    params = config_defaults()
     path = args.fasttext_model or params['model_path'] or os.environ.get('AVAR_FASTTEXT_MODEL')
     if not path:
         raise ValueError('no --fasttext-model and $AVAR_FASTTEXT_MODEL is unset '
