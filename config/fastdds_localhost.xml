@@ -6,6 +6,9 @@
     <transport_descriptor>
       <transport_id>avar_loopback_udp</transport_id>
       <type>UDPv4</type>
+      <!-- Initial peers without a port reach participant ids 0..N-1 only (default N = 4):
+           with more processes on one domain, ids >= 4 would never discover each other. -->
+      <maxInitialPeersRange>64</maxInitialPeersRange>
       <interfaceWhiteList>
         <address>127.0.0.1</address>
       </interfaceWhiteList>
