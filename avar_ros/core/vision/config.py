@@ -144,7 +144,8 @@ def block_parameter_shapes(prefix: str, kind: str, size_in: int, size_out: int,
         for k, c_in in enumerate((1, channels, channels)):
             shapes[f'{prefix}.convs.{k}.conv.weight'] = (channels, c_in, 3, 3)
             shapes[f'{prefix}.convs.{k}.conv.bias'] = (channels,)
-            shapes.update(_norm_shapes(f'{prefix}.convs.{k}.norm', channels))
+            shapes[f'{prefix}.convs.{k}.norm.weight'] = (channels,)
+            shapes[f'{prefix}.convs.{k}.norm.bias'] = (channels,)
         shapes[f'{prefix}.hidden.weight'] = (tab['hidden'], channels * (side // 4) ** 2)
         shapes[f'{prefix}.hidden.bias'] = (tab['hidden'],)
         hidden = tab['hidden']
