@@ -62,10 +62,8 @@ def _classifier_arguments(parser) -> None:
 def config_defaults() -> dict:
     """Return the parameters of config/audio_classifier.yaml (the node's defaults)."""
     import yaml
-    path = Path(__file__).resolve().parents[2] / 'config' / 'audio_classifier.yaml'
-    if not path.is_file():
-        from ament_index_python.packages import get_package_share_directory
-        path = Path(get_package_share_directory('avar_ros')) / 'config' / path.name
+    from avar_ros.core.share import share_path
+    path = share_path('config', 'audio_classifier.yaml')
     return yaml.safe_load(path.read_text())['/audio_classifier']['ros__parameters']
 
 

@@ -7,6 +7,8 @@ from typing import Dict, List
 
 import numpy as np
 
+from avar_ros.core.share import share_path
+
 PIPELINE_NODES = (
     ('pose_refiner_node', 'pose_refiner.yaml'),
     ('vision_node', 'vision_classifier.yaml'),
@@ -58,7 +60,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     from avar_ros.ros.conversions import stamp_to_sec
     from diagnostic_msgs.msg import DiagnosticArray
 
-    config = _share('config')
+    config = share_path('config')
     logs = Path(tempfile.mkdtemp(prefix='avar_run_'))
     nodes = [('avar_all_node', [a for _, yaml in PIPELINE_NODES
                                 for a in ('--params-file', str(config / yaml))])] if all_in_one \
@@ -102,7 +104,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
         _wait_until_ready(probe, processes, logs)
         sim = start_node('sensor_sim_node', [
             '--params-file', str(config / 'sensor_sim.yaml'),
-            '-p', f'recording:={recording or _share("data", "demo_session.npz")}',
+            '-p', f'recording:={recording or share_path("data", "demo_session.npz")}',
             '-p', f'rate:={float(rate)}'], logs / 'sensor_sim_node.log')
         processes['sensor_sim_node'] = sim
         while sim.poll() is None:
@@ -119,11 +121,6 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
         for process in processes.values():
             stop_node(process)
     return run
-
-
-def _share(*parts) -> Path:
-    from ament_index_python.packages import get_package_share_directory
-    return Path(get_package_share_directory('avar_ros'), *parts)
 
 
 def _wait_until_ready(probe, processes, logs, timeout=90.0) -> None:

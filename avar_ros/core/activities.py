@@ -6,8 +6,9 @@ from typing import Sequence, Tuple
 import numpy as np
 import yaml
 
+from avar_ros.core.share import share_path
+
 UNKNOWN = 'unknown'  # label of a rejected answer (none of the known activities)
-DEFAULT_ACTIVITIES_FILE = Path(__file__).resolve().parents[2] / 'config' / 'activities.yaml'
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,7 @@ def load_activities(path=None) -> Tuple[ActivityClass, ...]:
     Raises:
         ValueError: the file is missing, malformed, or repeats a label.
     """
-    path = Path(path) if path else _default_file()
+    path = Path(path) if path else share_path('config', 'activities.yaml')
     try:
         entries = yaml.safe_load(path.read_text())['activities']
         classes = tuple(ActivityClass(label=str(e['label']), verb=str(e.get('verb', e['label'])),
@@ -37,14 +38,6 @@ def load_activities(path=None) -> Tuple[ActivityClass, ...]:
     if len(set(labels)) != len(labels) or not labels:
         raise ValueError(f'{path}: labels must be unique and non-empty, got {labels}')
     return classes
-
-
-def _default_file() -> Path:
-    """Return config/activities.yaml of the source tree, else of the installed share/avar_ros."""
-    if DEFAULT_ACTIVITIES_FILE.is_file():
-        return DEFAULT_ACTIVITIES_FILE
-    from ament_index_python.packages import get_package_share_directory
-    return Path(get_package_share_directory('avar_ros')) / 'config' / 'activities.yaml'
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,6 @@
 """audio_classifier: transcribed utterances -> activity probabilities (source "audio")."""
 import os
 import sys
-from pathlib import Path
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -35,11 +34,6 @@ PARAMETERS = (
 )
 
 
-def _default_activities() -> str:
-    from ament_index_python.packages import get_package_share_directory
-    return str(Path(get_package_share_directory('avar_ros')) / 'config' / 'activities.yaml')
-
-
 class AudioNode(Node):
     """Classifies each utterance by its content verb and publishes the probabilities."""
 
@@ -53,7 +47,7 @@ class AudioNode(Node):
             raise FileNotFoundError('no model_path and $AVAR_FASTTEXT_MODEL is unset')
         self.classifier = AudioClassifier(
             FastTextVectors(model),
-            load_activities(self.params['activities_file'] or _default_activities()),
+            load_activities(self.params['activities_file'] or None),
             self.params['temperature'], self.params['min_similarity'], self.params['max_chars'],
             self.params['light_verb_resolution'])
         self.publisher = self.create_publisher(

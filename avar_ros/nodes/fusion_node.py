@@ -1,9 +1,7 @@
 """fusion: fuses each vision result with the speech heard around its window into /avar/activity."""
-from pathlib import Path
 
 import numpy as np
 import rclpy
-from ament_index_python.packages import get_package_share_directory, PackageNotFoundError
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
@@ -11,6 +9,7 @@ from avar_msgs.msg import Activity, ActivityProbabilities
 from avar_ros.core.activities import load_activities, UNKNOWN
 from avar_ros.core.fusion.matching import AudioBuffer
 from avar_ros.core.fusion.model import FusionModel, probability_problem
+from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import stamp_to_sec
 from avar_ros.ros.diagnostics import ERROR, NodeDiagnostics, OK, ReasonLogger, WARN
@@ -28,14 +27,6 @@ PARAMETERS = (
     Param('audio_buffer_size', 32, 'audio results kept for matching; the oldest go first',
           at_least(1), read_only=True),
 )
-
-
-def share_path(*parts) -> Path:
-    """Return a path inside the installed share/avar_ros (the source tree when not installed)."""
-    try:
-        return Path(get_package_share_directory('avar_ros'), *parts)
-    except PackageNotFoundError:
-        return Path(__file__).resolve().parents[2].joinpath(*parts)
 
 
 class FusionNode(Node):

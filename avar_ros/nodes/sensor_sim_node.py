@@ -7,7 +7,6 @@ import time
 from pathlib import Path
 
 import rclpy
-from ament_index_python.packages import get_package_share_directory
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.task import Future
@@ -16,6 +15,7 @@ from avar_msgs.msg import GroundTruth, SkeletonArray, Transcript
 from avar_ros.core.data.readers import load_recording
 from avar_ros.core.data.replay import FRAME, ReplaySchedule
 from avar_ros.core.data.synthetic import generate_session
+from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp, stamp_to_sec
 from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
@@ -42,7 +42,7 @@ PARAMETERS = (
 
 def find_recording(path: str) -> Path:
     """Return `path`, or the bundled recording of that name in share/avar_ros/data."""
-    bundled = Path(get_package_share_directory('avar_ros')) / 'data' / path
+    bundled = share_path('data', path)
     return Path(path) if Path(path).exists() or not bundled.exists() else bundled
 
 
