@@ -1,0 +1,41 @@
+"""The whole pipeline as installed executables over Fast DDS, on a short generated session."""
+import numpy as np
+import pytest
+
+from avar_ros.cli.pipeline import run_pipeline, scored
+from avar_ros.core.data.synthetic import generate_session
+from avar_ros.core.scoring import accuracy
+from avar_ros.ros.conversions import stamp_to_sec
+
+pytestmark = pytest.mark.ros
+
+
+def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_chance(
+        domain_id, monkeypatch, tmp_path):
+    monkeypatch.setenv('ROS_DOMAIN_ID', str(domain_id))
+    session = generate_session(11, duration=24.0)
+    recording = tmp_path / 'session.npz'
+    session.save(recording)
+    run = run_pipeline(str(recording), rate=1.0)  # faster replay also speeds the motion up
+
+    activities = [m for _, m in run.activities]
+    assert len(activities) >= 8, len(activities)
+    assert len(activities) == len(run.vision)
+    ends = [stamp_to_sec(m.header.stamp) for m in activities]
+    assert ends == sorted(ends) and len(set(ends)) == len(ends)
+    assert set(ends) == set(run.vision)
+    for msg in activities:
+        end, start = stamp_to_sec(msg.header.stamp), stamp_to_sec(msg.vision.window_start)
+        assert msg.vision.header.stamp == msg.header.stamp
+        assert 0.5 < end - start <= 5.0
+        assert end in run.raw or end in run.refined
+        assert abs(sum(msg.probabilities) - 1.0) < 1e-4
+        assert msg.label in list(msg.labels) + ['unknown']
+        assert msg.used_audio == bool(msg.audio.labels)
+
+    rows = scored(run)
+    truth = [t for _, _, t, _ in rows]
+    fused = accuracy([m.label for _, m, _, _ in rows], truth)
+    chance = 1 / len(activities[0].labels)
+    assert fused > chance + 0.25, (fused, truth, [m.label for m in activities])
+    assert np.median([lat for *_, lat in rows]) < 0.5
