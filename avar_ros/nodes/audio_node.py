@@ -2,8 +2,6 @@
 import os
 import sys
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from std_msgs.msg import String
 
@@ -15,6 +13,7 @@ from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import probabilities_message, stamp_to_sec
 from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than, in_range
+from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'audio_classifier'
 SLOW_MS = 50.0  # median processing time per utterance above which diagnostics warn, ms
@@ -110,20 +109,11 @@ class AudioNode(Node):
 
 
 def main(args=None):
-    """Run the audio classifier node."""
+    """Run the audio classifier node; exit 1 with a message when the model cannot be loaded."""
     # spaCy's thinc imports torch when it can (~190 MB); this node needs none of it.
     sys.modules.setdefault('torch', None)
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = AudioNode()
-        rclpy.spin(node)
-    except (FileNotFoundError, ValueError) as err:
-        print(f'[{NODE_NAME}] fatal: {err}', file=sys.stderr)
-        sys.exit(1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(AudioNode, NODE_NAME, args)
+
+
+if __name__ == '__main__':
+    main()

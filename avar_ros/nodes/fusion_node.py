@@ -1,8 +1,6 @@
 """fusion: fuses each vision result with the speech heard around its window into /avar/activity."""
 
 import numpy as np
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from avar_msgs.msg import Activity, ActivityProbabilities
@@ -14,6 +12,7 @@ from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import stamp_to_sec
 from avar_ros.ros.diagnostics import ERROR, NodeDiagnostics, OK, ReasonLogger, WARN
 from avar_ros.ros.params import at_least, in_range, NodeParameters, Param
+from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'fusion'
 PARAMETERS = (
@@ -125,15 +124,7 @@ class FusionNode(Node):
 
 def main(args=None):
     """Run the fusion node until Ctrl-C or shutdown."""
-    rclpy.init(args=args)
-    node = FusionNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(FusionNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':

@@ -1,6 +1,4 @@
 """pose_refiner: picks the real person among a frame's detections and smooths their skeleton."""
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from avar_msgs.msg import SkeletonArray, SkeletonStamped
@@ -10,6 +8,7 @@ from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, skeleton_to_array, stamp_to_sec
 from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics, ReasonLogger
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than, in_range, one_of
+from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'pose_refiner'
 PARAMETERS = (
@@ -80,15 +79,7 @@ class PoseRefinerNode(Node):
 
 def main(args=None):
     """Run the pose_refiner node until Ctrl-C or shutdown."""
-    rclpy.init(args=args)
-    node = PoseRefinerNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(PoseRefinerNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':

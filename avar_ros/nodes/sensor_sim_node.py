@@ -6,8 +6,6 @@ It stands in for the Kinect + OpenPose (skeleton frames) and the microphone + sp
 import time
 from pathlib import Path
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.task import Future
 
@@ -20,6 +18,7 @@ from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp, stamp_to_sec
 from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than
+from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'sensor_sim'
 LINGER = 0.5  # seconds to stay up after the last message, so reliable samples get delivered
@@ -129,21 +128,7 @@ class SensorSimNode(Node):
 
 def main(args=None):
     """Run sensor_sim until the recording ends (unless looping), Ctrl-C or shutdown."""
-    rclpy.init(args=args)
-    try:
-        node = SensorSimNode()
-    except (ValueError, FileNotFoundError) as err:
-        rclpy.logging.get_logger(NODE_NAME).error(f'cannot replay: {err}')
-        rclpy.try_shutdown()
-        return 1
-    try:
-        rclpy.spin_until_future_complete(node, node.done)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    run_node(SensorSimNode, NODE_NAME, args, until=lambda node: node.done)
 
 
 if __name__ == '__main__':

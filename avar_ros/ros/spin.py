@@ -1,0 +1,30 @@
+"""The main() of every node: init, build the node, spin, end quietly."""
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+
+
+def run_node(node_class, name: str, args=None, until=None) -> None:
+    """Run `node_class()` until Ctrl-C, an external shutdown, or the Future `until(node)` is done.
+
+    A node that cannot start (ValueError or FileNotFoundError: a missing or corrupt model, an
+    unreadable recording) logs why, and the process exits with status 1.
+    """
+    rclpy.init(args=args)
+    try:
+        node = node_class()
+    except (ValueError, FileNotFoundError) as err:
+        rclpy.logging.get_logger(name).fatal(f'cannot start: {err}')
+        rclpy.try_shutdown()
+        sys.exit(1)
+    try:
+        if until is None:
+            rclpy.spin(node)
+        else:
+            rclpy.spin_until_future_complete(node, until(node))
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
