@@ -1,11 +1,8 @@
 """vision_classifier: classifies windows of refined skeletons with the graph-network model."""
-import sys
 from pathlib import Path
 
 import numpy as np
-import rclpy
 from ament_index_python.packages import get_package_share_directory
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from avar_msgs.msg import ActivityProbabilities, SkeletonStamped
@@ -16,6 +13,7 @@ from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import probabilities_message, skeleton_to_array, stamp_to_sec
 from avar_ros.ros.diagnostics import NodeDiagnostics, OK, ReasonLogger, WARN
 from avar_ros.ros.params import at_least, in_range, NodeParameters, one_of, Param
+from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'vision_classifier'
 PARAMETERS = (
@@ -116,20 +114,7 @@ class VisionNode(Node):
 
 def main(args=None):
     """Run the vision_classifier node; exit 1 with a message when the model cannot be loaded."""
-    rclpy.init(args=args)
-    try:
-        node = VisionNode()
-    except ValueError as err:
-        rclpy.logging.get_logger(NODE_NAME).fatal(f'cannot start: {err}')
-        rclpy.try_shutdown()
-        sys.exit(1)
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(VisionNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':
