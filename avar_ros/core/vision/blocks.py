@@ -67,43 +67,20 @@ class UnrolledConv(nn.Module):
         return x @ matrix + self.bias.repeat(self.side ** 2)
 
 
-class ImageNorm(nn.Module):
-    """Per-sample normalisation of a flattened channels-last image, affine per channel.
-
-    Mean and variance over all pixels and channels of each image (GroupNorm with one group), so
-    training and inference compute the same thing. BatchNorm here left the TabCNN core's output
-    almost constant across windows in eval mode (conf3 stayed at chance on validation).
-    """
-
-    def __init__(self, channels: int, eps: float = 1e-5):
-        """Create the per-channel scale (ones) and shift (zeros)."""
-        super().__init__()
-        self.weight = nn.Parameter(torch.ones(channels))
-        self.bias = nn.Parameter(torch.zeros(channels))
-        self.eps = eps
-
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        """Normalise (M, pixels * channels)."""
-        mean = x.mean(1, keepdim=True)
-        var = x.var(1, unbiased=False, keepdim=True)
-        pixels = x.shape[1] // len(self.weight)
-        return ((x - mean) * torch.rsqrt(var + self.eps) * self.weight.repeat(pixels)
-                + self.bias.repeat(pixels))
-
-
 class _ConvLayer(nn.Module):
-    """Conv 3x3 -> ImageNorm -> ReLU -> dropout -> optional 2x2 max-pool."""
+    """Conv 3x3 -> BatchNorm over channels -> ReLU -> dropout -> optional 2x2 max-pool."""
 
     def __init__(self, c_in: int, c_out: int, side: int, dropout: float, pool: bool):
         super().__init__()
         self.conv = UnrolledConv(c_in, c_out, side)
-        self.norm = ImageNorm(c_out)
+        self.norm = nn.BatchNorm1d(c_out)
         self.dropout = nn.Dropout(dropout)
         self.side, self.c_out, self.pool = side, c_out, pool
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         m = len(x)
-        x = self.dropout(torch.relu(self.norm(self.conv(x))))
+        x = self.norm(self.conv(x).reshape(-1, self.c_out)).reshape(m, -1)
+        x = self.dropout(torch.relu(x))
         if self.pool:
             half = self.side // 2
             x = x.reshape(m, half, 2, half, 2, self.c_out).amax(dim=(2, 4)).reshape(m, -1)

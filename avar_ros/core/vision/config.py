@@ -105,7 +105,10 @@ def validate_config(config: Mapping) -> None:
 def block_sizes(latent: int, num_classes: int) -> Dict[str, Tuple[str, int, int]]:
     """Return every function of the network as name -> (role, input size, output size).
 
-    The role ('encoder' | 'core' | 'decoder') selects the block type in a configuration. The core
+    The role ('encoder' | 'core' | 'decoder') selects the block type in a configuration; role
+    'linear' is a plain linear map: the global encoder, whose input is always zeros, so it is a
+    learned constant (a BatchNorm on that constant batch has zero variance, and its running
+    statistics then turned the constant into a large offset in eval mode). The core
     sees concat(encoder output, previous core output), so its states have 2d entries; a message
     sees (sender state, edge type); a node update (own state, aggregate, global); the global
     update (aggregated nodes, global).
@@ -113,7 +116,7 @@ def block_sizes(latent: int, num_classes: int) -> Dict[str, Tuple[str, int, int]
     d = latent
     return {
         'encoder_node': ('encoder', NUM_NODE_FEATURES, d),
-        'encoder_global': ('encoder', num_classes, d),
+        'encoder_global': ('linear', num_classes, d),
         'core_edge': ('core', 2 * d + NUM_EDGE_TYPES, d),
         'core_node': ('core', 2 * d + d + 2 * d, d),
         'core_global': ('core', d + 2 * d, d),
@@ -144,8 +147,7 @@ def block_parameter_shapes(prefix: str, kind: str, size_in: int, size_out: int,
         for k, c_in in enumerate((1, channels, channels)):
             shapes[f'{prefix}.convs.{k}.conv.weight'] = (channels, c_in, 3, 3)
             shapes[f'{prefix}.convs.{k}.conv.bias'] = (channels,)
-            shapes[f'{prefix}.convs.{k}.norm.weight'] = (channels,)
-            shapes[f'{prefix}.convs.{k}.norm.bias'] = (channels,)
+            shapes.update(_norm_shapes(f'{prefix}.convs.{k}.norm', channels))
         shapes[f'{prefix}.hidden.weight'] = (tab['hidden'], channels * (side // 4) ** 2)
         shapes[f'{prefix}.hidden.bias'] = (tab['hidden'],)
         hidden = tab['hidden']
@@ -158,5 +160,8 @@ def parameter_shapes(config: Mapping, num_classes: int) -> Dict[str, tuple]:
     """Return every weight name -> shape of the network built from `config`."""
     shapes: Dict[str, tuple] = {}
     for name, (role, size_in, size_out) in block_sizes(config['latent'], num_classes).items():
-        shapes.update(block_parameter_shapes(name, config[role], size_in, size_out, config))
+        if role == 'linear':
+            shapes.update({f'{name}.weight': (size_out, size_in), f'{name}.bias': (size_out,)})
+        else:
+            shapes.update(block_parameter_shapes(name, config[role], size_in, size_out, config))
     return shapes

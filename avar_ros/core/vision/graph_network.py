@@ -1,6 +1,7 @@
 """Encode-process-decode graph network (torch), in the style of DeepMind's graph_nets.
 
-Encoder: independent maps of node features (9 -> d) and globals (C -> d); edges are not encoded.
+Encoder: independent maps of node features (9 -> d, the encoder block) and globals (C -> d, linear:
+the input globals are zeros, so this is a learned constant); edges are not encoded.
 Core, applied `steps` times with shared weights to concat(encoder output, previous core output):
 a message from each edge's sender state and edge type, aggregated per receiver ('avg' | 'sum');
 nodes update from (own state, aggregate, global); the global from (aggregated nodes, global).
@@ -41,7 +42,8 @@ class EncodeProcessDecode(nn.Module):
             raise ValueError(f'steps (message-passing steps) must be >= 1, got {steps}')
         self.num_classes, self.latent, self.steps = num_classes, latent, steps
         self.aggregation = aggregation
-        factories = {'encoder': encoder_fn, 'core': core_fn, 'decoder': decoder_fn}
+        factories = {'encoder': encoder_fn, 'core': core_fn, 'decoder': decoder_fn,
+                     'linear': nn.Linear}
         for name, (role, size_in, size_out) in block_sizes(latent, num_classes).items():
             setattr(self, name, factories[role](size_in, size_out))
         self._topologies: Dict[int, dict] = {}

@@ -14,7 +14,6 @@ from avar_ros.core.vision.config import AGGREGATIONS, block_sizes
 from avar_ros.core.vision.graph import NUM_EDGE_TYPES, topology
 
 BATCH_NORM_EPS = 1e-5  # torch.nn.BatchNorm default
-NORM_EPS = 1e-5  # blocks.ImageNorm default
 
 
 def _folded(weights: Mapping[str, np.ndarray], layer: str, norm: str):
@@ -93,12 +92,8 @@ class NumpyTabCNN:
         self.expand = _linear(weights, f'{prefix}.expand')
         self.convs = []
         for k, size in enumerate((side, side, side // 2)):
-            layer = f'{prefix}.convs.{k}'
-            w, b = weights[f'{layer}.conv.weight'], weights[f'{layer}.conv.bias']
-            norm = (np.tile(weights[f'{layer}.norm.weight'], size * size),
-                    np.tile(weights[f'{layer}.norm.bias'], size * size))
-            self.convs.append((conv_matrix(w, size), np.tile(b, size * size).astype(np.float32),
-                               norm, size, len(b)))
+            w, b = _folded(weights, f'{prefix}.convs.{k}.conv', f'{prefix}.convs.{k}.norm')
+            self.convs.append((conv_matrix(w, size), np.tile(b, size * size), size, len(b)))
         self.hidden_w, self.hidden_b = _linear(weights, f'{prefix}.hidden')
         self.out = _linear(weights, f'{prefix}.out')
 
@@ -113,10 +108,8 @@ class NumpyTabCNN:
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """Apply the block."""
         x = np.maximum(x @ self.expand[0] + self.expand[1], 0.0)
-        for k, (matrix, bias, (scale, shift), side, channels) in enumerate(self.convs):
-            x = x @ matrix + bias
-            x = (x - x.mean(1, keepdims=True)) / np.sqrt(x.var(1, keepdims=True) + NORM_EPS)
-            x = np.maximum(x * scale + shift, 0.0)
+        for k, (matrix, bias, side, channels) in enumerate(self.convs):
+            x = np.maximum(x @ matrix + bias, 0.0)
             if k > 0:
                 x = self._pool(x, side, channels)
         x = np.maximum(x @ self.hidden_w + self.hidden_b, 0.0)
@@ -134,7 +127,10 @@ class NumpyGraphNetwork:
         self.steps, self.aggregation = config['steps'], config['aggregation']
         self.blocks: Dict[str, object] = {}
         for name, (role, _, _) in block_sizes(config['latent'], num_classes).items():
-            if config[role] == 'nmlp':
+            if role == 'linear':
+                w, b = _linear(weights, name)
+                self.blocks[name] = lambda x, w=w, b=b: x @ w + b
+            elif config[role] == 'nmlp':
                 self.blocks[name] = NumpyNMLP(weights, name, config['nmlp']['layers'])
             else:
                 self.blocks[name] = NumpyTabCNN(weights, name, config['tabcnn']['side'])

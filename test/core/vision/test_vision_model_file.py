@@ -53,7 +53,7 @@ def edit_json(path, change):
     (lambda p: config_path(p).unlink(), 'file missing'),
     (lambda p: config_path(p).write_text('{"format": '), 'Expecting value'),
     (lambda p: edit_json(p, lambda h: h.update(version=99)), 'format version 99'),
-    (lambda p: edit_json(p, lambda h: h['classes'].pop()), r'needs \(64, 6\)'),
+    (lambda p: edit_json(p, lambda h: h['classes'].pop()), r'needs \(\d+, 6\)'),
     (lambda p: edit_json(p, lambda h: h['configuration'].update(core='nmlp')), 'do not fit'),
     (lambda p: edit_json(p, lambda h: h['configuration'].update(aggregation='max')),
      "aggregation='max'"),

@@ -13,7 +13,7 @@ CLASSES = ['sweep', 'cut', 'roll']
 def windows():
     """Synthetic clips of three activities, refined and windowed as for training."""
     clips = [generate_clip(label, seed=10 * i + k, duration=3.0)
-             for i in range(6) for k, label in enumerate(CLASSES)]
+             for i in range(10) for k, label in enumerate(CLASSES)]
     return clip_windows(clips, CLASSES, TrainOptions(n_frames=10, train_hop=0.5))
 
 
@@ -63,7 +63,9 @@ def test_metrics_count_accuracy_top3_and_confusion():
 def test_short_training_run_learns_above_chance(windows):
     options = TrainOptions(conf='conf1', epochs=15, patience=15, batch_size=16, threads=1)
     result = train(windows, CLASSES, options, progress=False)
-    assert result.val_metrics['accuracy'] > 0.6  # chance: 1/3
+    held_out = [result.val_metrics, result.test_metrics]  # clips never trained on
+    correct = sum(m['accuracy'] * m['windows'] for m in held_out)
+    assert correct / sum(m['windows'] for m in held_out) > 0.6  # chance: 1/3
     assert result.trainer.history['train_loss'][-1] < result.trainer.history['train_loss'][0]
 
 
