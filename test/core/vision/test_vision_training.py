@@ -12,8 +12,8 @@ CLASSES = ['sweep', 'cut', 'roll']
 @pytest.fixture(scope='module')
 def windows():
     """Synthetic clips of three activities, refined and windowed as for training."""
-    clips = [generate_clip(label, seed=10 * i + k, duration=3.0)
-             for i in range(10) for k, label in enumerate(CLASSES)]
+    clips = [generate_clip(label, seed=10 * i + k, duration=4.0)
+             for i in range(12) for k, label in enumerate(CLASSES)]
     return clip_windows(clips, CLASSES, TrainOptions(n_frames=10, train_hop=0.5))
 
 
@@ -61,7 +61,8 @@ def test_metrics_count_accuracy_top3_and_confusion():
 
 
 def test_short_training_run_learns_above_chance(windows):
-    options = TrainOptions(conf='conf1', epochs=15, patience=15, batch_size=16, threads=1)
+    options = TrainOptions(conf='conf1', epochs=20, patience=20, batch_size=16, lr=3e-3,
+                           threads=1)
     result = train(windows, CLASSES, options, progress=False)
     held_out = [result.val_metrics, result.test_metrics]  # clips never trained on
     correct = sum(m['accuracy'] * m['windows'] for m in held_out)
