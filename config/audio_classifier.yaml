@@ -4,8 +4,8 @@
     model_path: ''
     # Activities YAML (labels, verbs, synonyms); empty = the installed config/activities.yaml.
     activities_file: ''
-    # Softmax temperature over the cosine similarities (smaller = sharper); fitted by `avar evaluate audio`.
-    temperature: 0.06
+    # Softmax temperature over the cosine similarities (smaller = sharper); fitted by `avar train fusion`.
+    temperature: 0.0346
     # Answer "unknown" when the verb's best cosine similarity with a class is below this (fitted).
     min_similarity: 0.56
     # Transcripts longer than this many characters are cut (at a word boundary) before parsing.

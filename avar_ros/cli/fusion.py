@@ -41,6 +41,10 @@ def register(commands, bench) -> None:
     parser.add_argument('--repeats', type=int, default=3,
                         help='speech draws per window (validation and test): more samples, '
                              'steadier figures')
+    parser.add_argument('--temperature-start', type=float, default=None,
+                        help='audio temperature the fit starts from (default: the audio node\'s, '
+                             'config/audio_classifier.yaml); 100 epochs of Adam move it, they do '
+                             'not converge it')
     parser.add_argument('--epochs', type=int, default=100)
     parser.add_argument('--lr', type=float, default=1e-3)
     parser.add_argument('--seed', type=int, default=0)
@@ -164,15 +168,15 @@ def train_fusion(args) -> int:
                         activities, classifier, rng, args.rates, split='train')
     test = build_samples(np.tile(y_test, args.repeats), np.tile(p_test, (args.repeats, 1)),
                          activities, classifier, rng, args.rates, split='test')
+    start = args.temperature_start or classifier.temperature
     model, history = learn(classes, fit.p_vision, fit.similarities, fit.has_speech, fit.y,
-                           classifier.temperature, epochs=args.epochs, lr=args.lr,
-                           seed=args.seed)
+                           start, epochs=args.epochs, lr=args.lr, seed=args.seed)
     results, by_kind = evaluate_all(test, model, classes)
     kind = 'SYNTHETIC' if data['synthetic'] else 'recorded'
     print(f'{kind} skeletons + synthetic speech; {args.repeats} speech draws per window: '
           f'fitted on {len(y_val)} validation windows ({len(fit.y)} samples), scored on '
           f'{len(y_test)} test windows ({len(test.y)} samples); loss {history[0]:.3f} -> '
-          f'{history[-1]:.3f}; audio temperature {classifier.temperature:g} -> '
+          f'{history[-1]:.3f}; audio temperature {start:g} -> '
           f'{model.audio_temperature:.4f}')
     print_report(results, by_kind, classes)
     print(f'w_audio  {np.round(model.w_audio, 2).tolist()}')
@@ -181,7 +185,7 @@ def train_fusion(args) -> int:
         'data': {**data, 'speech': 'synthetic spoken lines (avar_ros.core.data.spoken_lines)'},
         'vision_model': Path(args.vision_model).name, 'rates': dict(zip(KINDS, args.rates)),
         'repeats': args.repeats, 'seed': args.seed,
-        'audio_temperature_start': classifier.temperature,
+        'audio_temperature_start': start,
         'test': {name: {k: r[k] for k in ('accuracy', 'nll', 'per_class')}
                  for name, r in results.items()},
         'test_by_kind': by_kind})

@@ -22,7 +22,7 @@ PARAMETERS = (
           read_only=True),
     Param('activities_file', '', 'activities YAML; empty = the installed config/activities.yaml',
           read_only=True),
-    Param('temperature', 0.06, 'softmax temperature over cosine similarities (smaller = sharper)',
+    Param('temperature', 0.0346, 'softmax temperature over cosine similarities (smaller = sharper)',
           greater_than(0.0)),
     Param('min_similarity', 0.56, 'answer "unknown" when the best cosine similarity is below this',
           in_range(-1.0, 1.0)),
