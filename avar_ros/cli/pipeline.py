@@ -105,7 +105,9 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
         sim = start_node('sensor_sim_node', [
             '--params-file', str(config / 'sensor_sim.yaml'),
             '-p', f'recording:={recording or share_path("data", "demo_session.npz")}',
-            '-p', f'rate:={float(rate)}'], logs / 'sensor_sim_node.log')
+            '-p', f'rate:={float(rate)}',
+            # time for the new participant to be discovered before its first frame
+            '-p', 'start_delay:=2.0'], logs / 'sensor_sim_node.log')
         processes['sensor_sim_node'] = sim
         while sim.poll() is None:
             rclpy.spin_once(probe, timeout_sec=0.05)
@@ -179,12 +181,13 @@ def run_demo(args) -> int:
     first = []
 
     def show(run, msg):
+        from avar_ros.core.scoring import window_truth
         from avar_ros.ros.conversions import stamp_to_sec
-        stamp = stamp_to_sec(msg.header.stamp)
-        first.append(min(run.truth_stamps or [stamp]))
-        truth = _truth_at(run, stamp)
+        end, start = stamp_to_sec(msg.header.stamp), stamp_to_sec(msg.vision.window_start)
+        first.append(run.truth_stamps[0] if run.truth_stamps else start)
+        truth = window_truth(np.asarray(run.truth_stamps), run.truth_labels, start, end)
         mark = '' if not truth else ('ok' if msg.label == truth else 'x')
-        print(f'{stamp - first[0]:7.1f}s  {msg.label:<9} {msg.confidence:5.2f}  '
+        print(f'{end - first[0]:7.1f}s  {msg.label:<9} {msg.confidence:5.2f}  '
               f"{'yes' if msg.used_audio else 'no':<7} {msg.vision.label:<9} "
               f"{truth or '-':<9} {mark}", flush=True)
 
@@ -205,19 +208,13 @@ def run_demo(args) -> int:
     return 0 if rows else 1
 
 
-def _truth_at(run: Run, stamp: float) -> str:
-    if not run.truth_stamps:
-        return ''
-    i = int(np.argmin(np.abs(np.asarray(run.truth_stamps) - stamp)))
-    return run.truth_labels[i]
-
-
 def bench_pipeline(args) -> int:
     """End-to-end latency split into hops at each replay rate, and whether anything was lost."""
     from avar_ros.core.scoring import latency_summary
     print('| replay rate | frames | refined | windows | activities | lost | '
-          'refiner hop | vision hop | fusion hop | end to end (median / p99) |')
-    print('|---|---|---|---|---|---|---|---|---|---|')
+          'refiner hop | vision hop | fusion hop | end to end (median / p99) | '
+          'processing in the nodes | DDS transport + scheduling |')
+    print('|---|---|---|---|---|---|---|---|---|---|---|---|')
     for rate in [float(r) for r in args.rates.split(',')]:
         run = run_pipeline(args.recording, rate)
         hops = {name: latency_summary([run_b[s] - run_a[s] for s in run_b if s in run_a])
@@ -227,12 +224,21 @@ def bench_pipeline(args) -> int:
                                             for stamp in [_stamp(m)]}))}
         e2e = latency_summary([lat for *_, lat in scored(run)])
         frames = len(run.truth_stamps)
-        lost = (frames - len(run.refined)) + (len(run.vision) - len(run.activities))
-        print(f'| {rate:g}x | {frames} | {len(run.refined)} | {len(run.vision)} | '
+        refiner = run.diagnostics.get('pose_refiner', {})
+        vision = run.diagnostics.get('vision_classifier', {})
+        processing = sum(float(run.diagnostics.get(node, {}).get('processing_ms_median', 'nan'))
+                         for node in ('pose_refiner', 'vision_classifier', 'fusion'))
+        # lost = messages a node never received (the refiner legitimately refines fewer frames
+        # than it receives: empty frames, ghost-only frames)
+        lost = (frames - int(refiner.get('frames_in', 0))
+                + int(refiner.get('frames_out', 0)) - int(vision.get('frames_in', 0))
+                + len(run.vision) - len(run.activities))
+        print(f'| {rate:g}x | {frames} | {refiner.get("frames_out", "?")} | {len(run.vision)} | '
               f'{len(run.activities)} | {lost} | '
               + ' | '.join(f"{hops[h]['median_ms']:.1f} ms"
                            for h in ('refiner', 'vision', 'fusion'))
-              + f" | {e2e['median_ms']:.1f} / {e2e['p99_ms']:.1f} ms |", flush=True)
+              + f" | {e2e['median_ms']:.1f} / {e2e['p99_ms']:.1f} ms | {processing:.1f} ms | "
+              f"{e2e['median_ms'] - processing:.1f} ms |", flush=True)
     return 0
 
 

@@ -1,8 +1,11 @@
 """QoS profiles: sensor-data for skeleton streams, reliable for results."""
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
-                       qos_profile_sensor_data)
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-SENSOR = qos_profile_sensor_data  # best effort, keep last 5
+# Sensor data: best effort, keep last 10 (rclpy's qos_profile_sensor_data keeps 5); 10 frames =
+# 1/3 s at 30 fps ride out a process being descheduled on a loaded 2-core machine.
+SENSOR = QoSProfile(
+    reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE,
+    history=HistoryPolicy.KEEP_LAST, depth=10)
 
 RESULTS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,

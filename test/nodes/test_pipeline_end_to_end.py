@@ -39,3 +39,16 @@ def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_ch
     chance = 1 / len(activities[0].labels)
     assert fused > chance + 0.25, (fused, truth, [m.label for m in activities])
     assert np.median([lat for *_, lat in rows]) < 0.5
+
+
+def test_all_in_one_executable_serves_the_same_topics(domain_id, monkeypatch, tmp_path):
+    monkeypatch.setenv('ROS_DOMAIN_ID', str(domain_id))
+    recording = tmp_path / 'session.npz'
+    generate_session(12, duration=10.0).save(recording)
+    run = run_pipeline(str(recording), rate=1.0, all_in_one=True)
+    activities = [m for _, m in run.activities]
+    assert len(activities) >= 2 and len(activities) == len(run.vision)
+    ends = [stamp_to_sec(m.header.stamp) for m in activities]
+    assert ends == sorted(ends) and set(ends) == set(run.vision)
+    assert run.diagnostics.keys() >= {'pose_refiner', 'vision_classifier', 'audio_classifier',
+                                      'fusion'}
