@@ -22,8 +22,8 @@ PARAMETERS = (
           read_only=True),
     Param('activities_file', '', 'activities YAML; empty = the installed config/activities.yaml',
           read_only=True),
-    Param('temperature', 0.0346, 'softmax temperature over cosine similarities (smaller = sharper)',
-          greater_than(0.0)),
+    Param('temperature', 0.0346, 'softmax temperature over cosine similarities (smaller = '
+          'sharper); fitted with the fusion', greater_than(0.0)),
     Param('min_similarity', 0.56, 'answer "unknown" when the best cosine similarity is below this',
           in_range(-1.0, 1.0)),
     Param('max_chars', 2000, 'longer transcripts are cut to this many characters', at_least(1)),

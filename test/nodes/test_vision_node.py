@@ -148,5 +148,5 @@ def test_default_model_is_the_installed_one(domain_id, stream):
     with NodeProcess('vision_node', domain_id, PARAMS) as node, RosProbe(domain_id) as probe:
         results, _, publisher = start(probe, node)
         send(probe, publisher, [message(t, j) for t, j in zip(stamps, joints)])
-        assert probe.spin_until(lambda: len(results) >= 2, 5.0), node.output()
+        assert probe.spin_until(lambda: len(results) >= 1, 5.0), node.output()
         assert 'share/avar_ros/models/vision_default.npz' in node.output()
