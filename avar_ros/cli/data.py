@@ -177,7 +177,7 @@ def describe(args) -> int:
     return 0
 
 
-def _clip_features(clip, absolute: bool):
+def clip_features(clip, absolute: bool):
     """Return motion features (body-relative hand/elbow/nose statistics) or mean positions."""
     import numpy as np
 
@@ -221,7 +221,7 @@ def bench_synthetic(args) -> int:
     print(f'generated {total} synthetic 4 s clips (half 30, half 15 fps) in {elapsed:.1f} s '
           f'({elapsed / total * 1e3:.1f} ms per clip)')
     for name, absolute in (('motion features', False), ('absolute position only', True)):
-        x = {s: np.nan_to_num([_clip_features(c, absolute) for c, _ in v])
+        x = {s: np.nan_to_num([clip_features(c, absolute) for c, _ in v])
              for s, v in clips.items()}
         y = {s: np.array([k for _, k in v]) for s, v in clips.items()}
         model = RandomForestClassifier(300, random_state=0).fit(x['train'], y['train'])

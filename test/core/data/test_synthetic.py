@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 from sklearn.ensemble import RandomForestClassifier
 
+from avar_ros.cli.data import clip_features
 from avar_ros.core.activities import load_activities
 from avar_ros.core.data.sequence import NO_LABEL
 from avar_ros.core.data.synthetic import (BEHIND_TABLE, FOREARM, MOTIONS, UPPER_ARM,
@@ -100,21 +101,9 @@ def test_unknown_label_and_option_are_refused():
         generate_clip('cut', 0, colour='red')
 
 
-def _features(clip, absolute: bool):
-    joints = [J[n] for n in ('RWrist', 'LWrist', 'RElbow', 'LElbow', 'Nose')]
-    tracks = np.stack([_track(clip, j) for j in joints + [J['Neck']]], axis=1)
-    if absolute:
-        return np.nanmean(tracks, axis=0).ravel()
-    rel = tracks[:, :-1] - tracks[:, -1:]
-    step = np.diff(rel, axis=0)
-    return np.concatenate([np.nanstd(rel, axis=0).ravel(), np.nanmean(rel, axis=0).ravel(),
-                           np.nanmean(np.abs(step), axis=0).ravel(),
-                           np.nanmean(np.abs(np.diff(step, axis=0)), axis=0).ravel()])
-
-
 def test_activities_are_learnable_from_motion_not_from_position():
     def dataset(seeds, absolute):
-        x = [_features(generate_clip(label, s * 10 + k), absolute)
+        x = [clip_features(generate_clip(label, s * 10 + k), absolute)
              for s in seeds for k, label in enumerate(LABELS)]
         return np.nan_to_num(np.array(x)), np.tile(np.arange(len(LABELS)), len(seeds))
 
