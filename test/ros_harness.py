@@ -92,6 +92,12 @@ class RosProbe:
         while time.monotonic() < end:
             self.executor.spin_once(timeout_sec=min(0.05, max(end - time.monotonic(), 0)))
 
+    def publish_paced(self, publisher, messages, period: float) -> None:
+        """Publish `messages` one every `period` seconds, processing callbacks in between."""
+        for msg in messages:
+            publisher.publish(msg)
+            self.spin_for(period)
+
     def spin_until(self, predicate, timeout: float) -> bool:
         """Process callbacks until `predicate()` is true or `timeout` seconds passed."""
         end = time.monotonic() + timeout

@@ -13,6 +13,7 @@ from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp, skeleton_to_array
 
 pytestmark = pytest.mark.ros
+PACE = 0.02  # seconds between published frames
 PARAMS = ['--params-file', str(CONFIG / 'pose_refiner.yaml')]
 FEET = list(range(19, 25)) + [11, 14]
 
@@ -56,13 +57,6 @@ def expected(ts, window=5):
     return out
 
 
-def send(probe, publisher, messages, period=0.02):
-    """Publish messages at a steady pace while processing callbacks."""
-    for msg in messages:
-        publisher.publish(msg)
-        probe.spin_for(period)
-
-
 def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
     with NodeProcess('pose_refiner_node', domain_id, PARAMS) as node, RosProbe(domain_id) as probe:
         out = probe.collect(SkeletonStamped, topics.REFINED_SKELETON, qos.SENSOR)
@@ -72,7 +66,7 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
             topics.REFINED_SKELETON), node.output()
         probe.spin_for(0.5)
         ts = [1000.0 + i / 30 for i in range(8)]
-        send(probe, pub, [frame(t, [ghost(), person(t)]) for t in ts])
+        probe.publish_paced(pub, [frame(t, [ghost(), person(t)]) for t in ts], PACE)
         assert probe.spin_until(lambda: len(out) == 8, 5.0), (len(out), node.output())
         for i, msg in enumerate(out):
             assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (
@@ -92,13 +86,13 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
                frame(1001.2, [nan_person, negative]),
                frame(1001.3, [ghost()] * 300),
                frame(1001.4, [])]
-        send(probe, pub, bad)
+        probe.publish_paced(pub, bad, PACE)
         probe.spin_for(0.5)
         assert node.alive(), node.output()
         assert len(out) == 8, [m.header.stamp for m in out[8:]]
 
         ts2 = [1002.0 + i / 30 for i in range(6)]
-        send(probe, pub, [frame(t, [person(t), ghost()]) for t in ts2])
+        probe.publish_paced(pub, [frame(t, [person(t), ghost()]) for t in ts2], PACE)
         assert probe.spin_until(lambda: len(out) == 14, 5.0), node.output()
         # the gap of more than max_gap (1 s) restarted the smoothing window
         np.testing.assert_allclose(skeleton_to_array(out[-1].skeleton), expected(ts2), atol=1e-5)
@@ -138,7 +132,7 @@ def test_invalid_parameter_is_refused_with_a_reason(domain_id):
         assert probe.wait_for_subscribers(pub)
         probe.spin_for(0.3)
         ts = [5.0 + i / 30 for i in range(6)]
-        send(probe, pub, [frame(t, [person(t)]) for t in ts])
+        probe.publish_paced(pub, [frame(t, [person(t)]) for t in ts], PACE)
         assert probe.spin_until(lambda: len(out) == 6, 5.0), node.output()
         # the default window of 5 is in force
         np.testing.assert_allclose(skeleton_to_array(out[-1].skeleton), expected(ts, 5),

@@ -20,6 +20,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'core' / 'vision'))
 from vision_helpers import random_model  # noqa: E402
 
 pytestmark = pytest.mark.ros
+PACE = 0.01  # seconds between published skeletons (stamps, not this pace, drive the windows)
 PARAMS = ['--params-file', str(CONFIG / 'vision_classifier.yaml')]
 START = 500.0  # s, stamp of the first frame
 
@@ -58,13 +59,6 @@ def start(probe, node):
     return results, diagnostics, publisher
 
 
-def send(probe, publisher, messages, period=0.01):
-    """Publish at a steady pace (stamps, not this pace, drive the windows)."""
-    for msg in messages:
-        publisher.publish(msg)
-        probe.spin_for(period)
-
-
 def test_windows_every_hop_stamped_with_their_last_frame_and_equal_to_the_core(
         domain_id, model_path, stream):
     stamps, joints = stream
@@ -73,7 +67,7 @@ def test_windows_every_hop_stamped_with_their_last_frame_and_equal_to_the_core(
         results, _, publisher = start(probe, node)
         expected = SlidingWindows(2.0, 1.0).windows(stamps, joints)
         assert len(expected) == 3
-        send(probe, publisher, [message(t, j) for t, j in zip(stamps, joints)])
+        probe.publish_paced(publisher, [message(t, j) for t, j in zip(stamps, joints)], PACE)
         assert probe.spin_until(lambda: len(results) == 3, 5.0), (len(results), node.output())
         classifier = VisionClassifier.load(model_path)
         ends = [stamp_to_sec(r.header.stamp) for r in results]
@@ -105,7 +99,8 @@ def test_bad_skeletons_are_counted_and_survived(domain_id, model_path, stream):
         flat = message(START, joints[0], is_3d=False)
         half = len(stamps) // 2
         good = [message(t, j) for t, j in zip(stamps, joints)]
-        send(probe, publisher, [short, nan, flat] + good[:half] + [good[half - 5]] + good[half:])
+        probe.publish_paced(
+            publisher, [short, nan, flat] + good[:half] + [good[half - 5]] + good[half:], PACE)
         assert probe.spin_until(lambda: len(results) >= 2, 5.0), node.output()
         assert node.alive()
 
@@ -128,7 +123,8 @@ def test_too_sparse_windows_are_skipped_not_guessed(domain_id, model_path, strea
     args = PARAMS + ['-p', f'model_path:={model_path}', '-p', 'min_frames:=40']
     with NodeProcess('vision_node', domain_id, args) as node, RosProbe(domain_id) as probe:
         results, diagnostics, publisher = start(probe, node)
-        send(probe, publisher, [message(t, j) for t, j in zip(stamps[::2], joints[::2])])
+        probe.publish_paced(
+            publisher, [message(t, j) for t, j in zip(stamps[::2], joints[::2])], PACE)
         probe.spin_for(1.5)
         assert results == []
         values = [kv for a in diagnostics for s in a.status for kv in s.values]
@@ -147,6 +143,6 @@ def test_default_model_is_the_installed_one(domain_id, stream):
     stamps, joints = stream
     with NodeProcess('vision_node', domain_id, PARAMS) as node, RosProbe(domain_id) as probe:
         results, _, publisher = start(probe, node)
-        send(probe, publisher, [message(t, j) for t, j in zip(stamps, joints)])
+        probe.publish_paced(publisher, [message(t, j) for t, j in zip(stamps, joints)], PACE)
         assert probe.spin_until(lambda: len(results) >= 1, 5.0), node.output()
         assert 'share/avar_ros/models/vision_default.npz' in node.output()
