@@ -5,14 +5,7 @@
 `sim:=true` adds sensor_sim_node replaying the bundled synthetic demo session.
 """
 
-# (executable, parameter file in share/avar_ros/config) of every pipeline node.
-PIPELINE = (
-    ('pose_refiner_node', 'pose_refiner.yaml'),
-    ('vision_node', 'vision_classifier.yaml'),
-    ('audio_node', 'audio_classifier.yaml'),
-    ('fusion_node', 'fusion.yaml'),
-)
-SIMULATOR = ('sensor_sim_node', 'sensor_sim.yaml')
+from avar_ros.nodes import PIPELINE, SIMULATOR
 
 
 def generate_launch_description():

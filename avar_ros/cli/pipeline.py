@@ -8,13 +8,7 @@ from typing import Dict, List
 import numpy as np
 
 from avar_ros.core.share import share_path
-
-PIPELINE_NODES = (
-    ('pose_refiner_node', 'pose_refiner.yaml'),
-    ('vision_node', 'vision_classifier.yaml'),
-    ('audio_node', 'audio_classifier.yaml'),
-    ('fusion_node', 'fusion.yaml'),
-)
+from avar_ros.nodes import PIPELINE, SIMULATOR
 
 
 def register(commands, bench) -> None:
@@ -62,9 +56,9 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
 
     config = share_path('config')
     logs = Path(tempfile.mkdtemp(prefix='avar_run_'))
-    nodes = [('avar_all_node', [a for _, yaml in PIPELINE_NODES
+    nodes = [('avar_all_node', [a for _, yaml in PIPELINE
                                 for a in ('--params-file', str(config / yaml))])] if all_in_one \
-        else [(exe, ['--params-file', str(config / yaml)]) for exe, yaml in PIPELINE_NODES]
+        else [(exe, ['--params-file', str(config / yaml)]) for exe, yaml in PIPELINE]
     processes = {exe: start_node(exe, args, logs / f'{exe}.log') for exe, args in nodes}
     run = Run()
     rclpy.init()
@@ -102,16 +96,17 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     probe.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, diagnostics, 50)
     try:
         _wait_until_ready(probe, processes, logs)
-        sim = start_node('sensor_sim_node', [
-            '--params-file', str(config / 'sensor_sim.yaml'),
+        sim_exe, sim_yaml = SIMULATOR
+        sim = start_node(sim_exe, [
+            '--params-file', str(config / sim_yaml),
             '-p', f'recording:={recording or share_path("data", "demo_session.npz")}',
             '-p', f'rate:={float(rate)}',
             # time for the new participant to be discovered before its first frame
-            '-p', 'start_delay:=2.0'], logs / 'sensor_sim_node.log')
-        processes['sensor_sim_node'] = sim
+            '-p', 'start_delay:=2.0'], logs / f'{sim_exe}.log')
+        processes[sim_exe] = sim
         while sim.poll() is None:
             rclpy.spin_once(probe, timeout_sec=0.05)
-            _check_alive(processes, logs, allow_exit='sensor_sim_node')
+            _check_alive(processes, logs, allow_exit=sim_exe)
         tail = time.monotonic() + 2.5
         while time.monotonic() < tail:
             rclpy.spin_once(probe, timeout_sec=0.05)
@@ -211,6 +206,7 @@ def run_demo(args) -> int:
 def bench_pipeline(args) -> int:
     """End-to-end latency split into hops at each replay rate, and whether anything was lost."""
     from avar_ros.core.scoring import latency_summary
+    from avar_ros.ros.conversions import stamp_to_sec
     print('| replay rate | frames | refined | windows | activities | lost | '
           'refiner hop | vision hop | fusion hop | end to end (median / p99) | '
           'processing in the nodes | DDS transport + scheduling |')
@@ -220,8 +216,8 @@ def bench_pipeline(args) -> int:
         hops = {name: latency_summary([run_b[s] - run_a[s] for s in run_b if s in run_a])
                 for name, run_a, run_b in (
                     ('refiner', run.raw, run.refined), ('vision', run.refined, run.vision),
-                    ('fusion', run.vision, {stamp: t for t, m in run.activities
-                                            for stamp in [_stamp(m)]}))}
+                    ('fusion', run.vision, {stamp_to_sec(m.header.stamp): t
+                                            for t, m in run.activities}))}
         e2e = latency_summary([lat for *_, lat in scored(run)])
         frames = len(run.truth_stamps)
         refiner = run.diagnostics.get('pose_refiner', {})
@@ -240,8 +236,3 @@ def bench_pipeline(args) -> int:
               + f" | {e2e['median_ms']:.1f} / {e2e['p99_ms']:.1f} ms | {processing:.1f} ms | "
               f"{e2e['median_ms'] - processing:.1f} ms |", flush=True)
     return 0
-
-
-def _stamp(msg) -> float:
-    from avar_ros.ros.conversions import stamp_to_sec
-    return stamp_to_sec(msg.header.stamp)
