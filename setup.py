@@ -30,6 +30,8 @@ setup(
             'audio_node = avar_ros.nodes.audio_node:main',
             'fusion_node = avar_ros.nodes.fusion_node:main',
             'sensor_sim_node = avar_ros.nodes.sensor_sim_node:main',
+            'speech_node = avar_ros.nodes.speech_node:main',
+            'markers_node = avar_ros.nodes.markers_node:main',
             'avar_all_node = avar_ros.nodes.all_in_one:main',
             'avar = avar_ros.cli.main:main',
         ],

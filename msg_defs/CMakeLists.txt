@@ -15,6 +15,9 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ActivityProbabilities.msg"
   "msg/Activity.msg"
   "msg/GroundTruth.msg"
+  "msg/AudioChunk.msg"
+  "msg/ActivitySet.msg"
+  "srv/Enroll.srv"
   DEPENDENCIES std_msgs builtin_interfaces
 )
 

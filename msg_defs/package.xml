@@ -3,7 +3,7 @@
 <package format="3">
   <name>avar_msgs</name>
   <version>0.1.0</version>
-  <description>Messages of avar_ros: skeleton frames, transcripts and activity probabilities.</description>
+  <description>Messages of avar_ros: skeleton frames, audio chunks, transcripts, activity probabilities and the enrolment service.</description>
   <maintainer email="avar@example.com">avar_ros developers</maintainer>
   <license>Apache-2.0</license>
 
