@@ -206,7 +206,8 @@ def _bench_node(model, texts):
     from avar_msgs.msg import ActivityProbabilities, Transcript
     from avar_ros.cli.processes import resident_mb, start_node, stop_node
     from avar_ros.ros import qos, topics
-    from avar_ros.ros.conversions import sec_to_stamp
+    from avar_ros.core.stamps import NS_PER_S
+    from avar_ros.ros.conversions import ns_to_stamp
 
     process = start_node('audio_node', ['-p', f'model_path:={model}'])
     rclpy.init()
@@ -226,8 +227,8 @@ def _bench_node(model, texts):
             rclpy.spin_once(node, timeout_sec=0.1)
         rss_idle = resident_mb(process.pid)
         for i, text in enumerate(texts):
-            msg = Transcript(text=text, confidence=1.0, start=sec_to_stamp(1000 + i))
-            msg.header.stamp = sec_to_stamp(1000 + i + 0.5)
+            msg = Transcript(text=text, confidence=1.0, start=ns_to_stamp((1000 + i) * NS_PER_S))
+            msg.header.stamp = ns_to_stamp((1000 + i) * NS_PER_S + NS_PER_S // 2)
             sent[1000 + i] = time.perf_counter()
             publisher.publish(msg)
             end = time.monotonic() + 0.05  # 20 utterances/s, far above speech rates

@@ -30,14 +30,17 @@ def register(commands, bench) -> None:
 
 @dataclass
 class Run:
-    """What a probe saw on every topic of one pipeline run (times are receive times, seconds)."""
+    """What a probe saw on every topic of one pipeline run.
 
-    raw: Dict[float, float] = field(default_factory=dict)
-    refined: Dict[float, float] = field(default_factory=dict)
-    vision: Dict[float, float] = field(default_factory=dict)
+    The tables map a message's stamp (int ns) to its receive time (wall clock, float seconds).
+    """
+
+    raw: Dict[int, float] = field(default_factory=dict)
+    refined: Dict[int, float] = field(default_factory=dict)
+    vision: Dict[int, float] = field(default_factory=dict)
     activities: List[tuple] = field(default_factory=list)  # (receive time, Activity)
     audio: int = 0
-    truth_stamps: List[float] = field(default_factory=list)
+    truth_stamps: List[int] = field(default_factory=list)
     truth_labels: List[str] = field(default_factory=list)
     diagnostics: Dict[str, Dict[str, str]] = field(default_factory=dict)
 
@@ -51,7 +54,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     from avar_msgs.msg import SkeletonStamped
     from avar_ros.cli.processes import start_node, stop_node
     from avar_ros.ros import qos, topics
-    from avar_ros.ros.conversions import stamp_to_sec
+    from avar_ros.ros.conversions import stamp_to_ns
     from diagnostic_msgs.msg import DiagnosticArray
 
     config = share_path('config')
@@ -66,7 +69,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.BEST_EFFORT)
 
     def seen(table):
-        return lambda m: table.setdefault(stamp_to_sec(m.header.stamp), time.time())
+        return lambda m: table.setdefault(stamp_to_ns(m.header.stamp), time.time())
 
     def activity(msg):
         run.activities.append((time.time(), msg))
@@ -74,7 +77,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
             on_activity(run, msg)
 
     def truth(msg):
-        run.truth_stamps.append(stamp_to_sec(msg.header.stamp))
+        run.truth_stamps.append(stamp_to_ns(msg.header.stamp))
         run.truth_labels.append(msg.label)
 
     def diagnostics(msg):
@@ -152,16 +155,16 @@ def _check_alive(processes, logs, allow_exit='') -> None:
 def scored(run: Run):
     """Per activity: (stamp, Activity, ground truth of its window, latency from its last frame)."""
     from avar_ros.core.scoring import window_truth
-    from avar_ros.ros.conversions import stamp_to_sec
+    from avar_ros.ros.conversions import stamp_to_ns
 
-    stamps = np.asarray(run.truth_stamps)
+    stamps = np.asarray(run.truth_stamps, np.int64)
     order = np.argsort(stamps)
     stamps, labels = stamps[order], [run.truth_labels[i] for i in order]
     rows = []
     for received, msg in run.activities:
-        end, start = stamp_to_sec(msg.header.stamp), stamp_to_sec(msg.vision.window_start)
+        end, start = stamp_to_ns(msg.header.stamp), stamp_to_ns(msg.vision.window_start)
         rows.append((end, msg, window_truth(stamps, labels, start, end),
-                     received - run.raw.get(end, end)))
+                     received - run.raw.get(end, end * 1e-9)))
     return rows
 
 
@@ -177,12 +180,12 @@ def run_demo(args) -> int:
 
     def show(run, msg):
         from avar_ros.core.scoring import window_truth
-        from avar_ros.ros.conversions import stamp_to_sec
-        end, start = stamp_to_sec(msg.header.stamp), stamp_to_sec(msg.vision.window_start)
+        from avar_ros.ros.conversions import stamp_to_ns
+        end, start = stamp_to_ns(msg.header.stamp), stamp_to_ns(msg.vision.window_start)
         first.append(run.truth_stamps[0] if run.truth_stamps else start)
-        truth = window_truth(np.asarray(run.truth_stamps), run.truth_labels, start, end)
+        truth = window_truth(np.asarray(run.truth_stamps, np.int64), run.truth_labels, start, end)
         mark = '' if not truth else ('ok' if msg.label == truth else 'x')
-        print(f'{end - first[0]:7.1f}s  {msg.label:<9} {msg.confidence:5.2f}  '
+        print(f'{(end - first[0]) * 1e-9:7.1f}s  {msg.label:<9} {msg.confidence:5.2f}  '
               f"{'yes' if msg.used_audio else 'no':<7} {msg.vision.label:<9} "
               f"{truth or '-':<9} {mark}", flush=True)
 
@@ -206,7 +209,7 @@ def run_demo(args) -> int:
 def bench_pipeline(args) -> int:
     """End-to-end latency split into hops at each replay rate, and whether anything was lost."""
     from avar_ros.core.scoring import latency_summary
-    from avar_ros.ros.conversions import stamp_to_sec
+    from avar_ros.ros.conversions import stamp_to_ns
     print('| replay rate | frames | refined | windows | activities | lost | '
           'refiner hop | vision hop | fusion hop | end to end (median / p99) | '
           'processing in the nodes | DDS transport + scheduling |')
@@ -216,7 +219,7 @@ def bench_pipeline(args) -> int:
         hops = {name: latency_summary([run_b[s] - run_a[s] for s in run_b if s in run_a])
                 for name, run_a, run_b in (
                     ('refiner', run.raw, run.refined), ('vision', run.refined, run.vision),
-                    ('fusion', run.vision, {stamp_to_sec(m.header.stamp): t
+                    ('fusion', run.vision, {stamp_to_ns(m.header.stamp): t
                                             for t, m in run.activities}))}
         e2e = latency_summary([lat for *_, lat in scored(run)])
         frames = len(run.truth_stamps)

@@ -37,6 +37,7 @@ def selection_hits(selection: str, ghost_kind: str, seed: int = 3) -> tuple:
     """
     from avar_ros.core.data.synthetic import generate_session
     from avar_ros.core.pose.refiner import PoseRefiner
+    from avar_ros.core.stamps import seconds_to_ns
     rng = np.random.default_rng(seed)
     session = generate_session(seed, duration=40.0, ghosts=0)
     refiner = PoseRefiner(selection=selection, smoothing_window=1)
@@ -54,7 +55,7 @@ def selection_hits(selection: str, ghost_kind: str, seed: int = 3) -> tuple:
         ghosts = np.concatenate([ghosts, conf[..., None]], axis=2) * (conf[..., None] > 0)
         position = int(rng.integers(3))
         frame = np.insert(ghosts, position, real, axis=0).astype(np.float32)
-        out = refiner.process(float(stamp), frame)
+        out = refiner.process(seconds_to_ns(stamp), frame)
         frames += 1
         if out is not None:
             outputs += 1
@@ -66,6 +67,7 @@ def selection_hits(selection: str, ghost_kind: str, seed: int = 3) -> tuple:
 def bench_refiner(args) -> int:
     """Measure the core per frame, then the installed node fed over Fast DDS at several rates."""
     from avar_ros.core.pose.refiner import PoseRefiner
+    from avar_ros.core.stamps import seconds_to_ns
     print('person selection on a SYNTHETIC session (40 s, legs behind the table undetected) with '
           'two ghosts per frame:')
     print('| ghosts | rule | real person followed | frames with output |')
@@ -78,7 +80,7 @@ def bench_refiner(args) -> int:
     refiner = PoseRefiner()
     start_cpu, start = time.process_time(), time.perf_counter()
     for i, frame in enumerate(frames):
-        refiner.process(i / 30, frame)
+        refiner.process(seconds_to_ns(i / 30), frame)
     core_wall = (time.perf_counter() - start) / len(frames)
     core_cpu = (time.process_time() - start_cpu) / len(frames)
     print(f'core PoseRefiner.process, {args.skeletons} skeletons/frame: '
@@ -101,7 +103,8 @@ def _bench_node(frames, rates, seconds):
     from avar_msgs.msg import SkeletonArray, SkeletonStamped
     from avar_ros.cli.processes import cpu_seconds, start_node, stop_node
     from avar_ros.ros import qos, topics
-    from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp
+    from avar_ros.core.stamps import seconds_to_ns
+    from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp
 
     messages = [SkeletonArray(model='BODY_25', is_3d=True,
                               skeletons=[array_to_skeleton(s) for s in frame]) for frame in frames]
@@ -113,7 +116,7 @@ def _bench_node(frames, rates, seconds):
     node.create_subscription(SkeletonStamped, topics.REFINED_SKELETON,
                              lambda m: received.append(time.perf_counter()), deep)
     publisher = node.create_publisher(SkeletonArray, topics.OPENPOSE_SKELETONS, qos.SENSOR)
-    rows, stamp = [], 1.0
+    rows, stamp = [], seconds_to_ns(1.0)
     try:
         deadline = time.monotonic() + 30
         while (publisher.get_subscription_count() == 0
@@ -128,8 +131,8 @@ def _bench_node(frames, rates, seconds):
             cpu_before = cpu_seconds(process.pid)
             start = time.perf_counter()
             for i, msg in enumerate(messages[:count]):
-                stamp += 1 / 30
-                msg.header.stamp = sec_to_stamp(stamp)
+                stamp += seconds_to_ns(1 / 30)
+                msg.header.stamp = ns_to_stamp(stamp)
                 publisher.publish(msg)
                 while rate > 0 and time.perf_counter() < start + (i + 1) / rate:
                     rclpy.spin_once(node, timeout_sec=0)

@@ -7,16 +7,16 @@ import numpy as np
 from avar_ros.core.data.sequence import NO_LABEL
 
 
-def window_truth(stamps: np.ndarray, labels: Sequence[str], start: float, end: float) -> str:
+def window_truth(stamps: np.ndarray, labels: Sequence[str], start: int, end: int) -> str:
     """Majority ground-truth label of the frames stamped in [start, end] (NO_LABEL if none).
 
     Args:
-        stamps: (F,) frame stamps in seconds, increasing.
+        stamps: (F,) frame stamps, increasing, in the unit of start and end (int ns).
         labels: F per-frame ground-truth labels.
-        start: first stamp of the window, seconds.
-        end: last stamp of the window, seconds.
+        start: first stamp of the window.
+        end: last stamp of the window.
     """
-    lo, hi = np.searchsorted(stamps, [start, end + 1e-9])
+    lo, hi = np.searchsorted(stamps, start, 'left'), np.searchsorted(stamps, end, 'right')
     if hi <= lo:
         return NO_LABEL
     return Counter(labels[lo:hi]).most_common(1)[0][0]

@@ -10,7 +10,7 @@ from avar_ros.core.activities import UNKNOWN, load_activities
 from avar_ros.core.audio.classifier import AudioClassifier
 from avar_ros.core.audio.vectors import FastTextVectors
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import probabilities_message, stamp_to_sec
+from avar_ros.ros.conversions import probabilities_message, stamp_to_ns
 from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than, in_range
 from avar_ros.ros.spin import run_node
@@ -68,16 +68,16 @@ class AudioNode(Node):
 
     def transcript_callback(self, msg: Transcript) -> None:
         """Classify one recognised utterance; stamp = its end, window_start = its start."""
-        end = stamp_to_sec(msg.header.stamp)
-        self.classify(msg.text, end, min(stamp_to_sec(msg.start), end))
+        end = stamp_to_ns(msg.header.stamp)
+        self.classify(msg.text, end, min(stamp_to_ns(msg.start), end))
 
     def text_callback(self, msg: String) -> None:
         """Classify plain text; it carries no time, so its receive time stamps the output."""
-        now = self.get_clock().now().nanoseconds * 1e-9
+        now = self.get_clock().now().nanoseconds
         self.classify(msg.data, now, now)
 
-    def classify(self, text: str, end: float, start: float) -> None:
-        """Classify `text`, count what happened, publish when there is evidence."""
+    def classify(self, text: str, end: int, start: int) -> None:
+        """Classify `text` said from `start` to `end` (int ns); publish when there is evidence."""
         counters = self.diagnostics.counters
         counters['utterances'] += 1
         try:

@@ -9,7 +9,8 @@ from avar_ros.core.fusion.matching import AudioBuffer
 from avar_ros.core.fusion.model import FusionModel, probability_problem
 from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import stamp_to_sec
+from avar_ros.core.stamps import seconds_to_ns
+from avar_ros.ros.conversions import stamp_to_ns
 from avar_ros.ros.diagnostics import ERROR, NodeDiagnostics, OK, ReasonLogger, WARN
 from avar_ros.ros.params import at_least, in_range, NodeParameters, Param
 from avar_ros.ros.spin import run_node
@@ -83,7 +84,7 @@ class FusionNode(Node):
         if msg.label == UNKNOWN:
             self.diagnostics.counters['audio_rejected'] += 1
         elif self.accepted(msg, 'audio'):
-            self.audio.add(stamp_to_sec(msg.header.stamp), msg)
+            self.audio.add(stamp_to_ns(msg.header.stamp), msg)
 
     def vision_callback(self, msg: ActivityProbabilities) -> None:
         """Fuse a vision result with the latest matching utterance; publish with its stamp."""
@@ -91,8 +92,9 @@ class FusionNode(Node):
         with self.diagnostics.timer:
             if not self.accepted(msg, 'vision'):
                 return
-            start, memory = stamp_to_sec(msg.window_start), self.params['audio_memory']
-            audio = self.audio.latest(start, stamp_to_sec(msg.header.stamp), memory)
+            start = stamp_to_ns(msg.window_start)
+            memory = seconds_to_ns(self.params['audio_memory'])
+            audio = self.audio.latest(start, stamp_to_ns(msg.header.stamp), memory)
             self.audio.drop_before(start - memory)
             p_audio = None if audio is None else np.asarray(audio.probabilities)
             fused = self.model.predict(np.asarray(msg.probabilities), p_audio,

@@ -5,7 +5,7 @@ from avar_msgs.msg import SkeletonArray, SkeletonStamped
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.pose.selection import SELECTIONS
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import array_to_skeleton, skeleton_to_array, stamp_to_sec
+from avar_ros.ros.conversions import array_to_skeleton, skeleton_to_array, stamp_to_ns
 from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics, ReasonLogger
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than, in_range, one_of
 from avar_ros.ros.spin import run_node
@@ -48,9 +48,9 @@ class PoseRefinerNode(Node):
         """Refine one frame; publish the result stamped with the frame's capture time."""
         with self.diagnostics.timer:
             refined = self.refiner.process(
-                stamp_to_sec(msg.header.stamp), [skeleton_to_array(s) for s in msg.skeletons],
+                stamp_to_ns(msg.header.stamp), [skeleton_to_array(s) for s in msg.skeletons],
                 [s.person_id for s in msg.skeletons], msg.model)
-        stamp = stamp_to_sec(msg.header.stamp)
+        stamp = stamp_to_ns(msg.header.stamp) * 1e-9  # for the log only
         for repair, count in self.refiner.last_repairs.items():
             self.warnings.warning(repair, f'frame at {stamp:.3f} s: {count} x {repair} '
                                           '(bad joints blanked, malformed skeletons dropped)')

@@ -15,7 +15,8 @@ from avar_ros.core.data.replay import FRAME, ReplaySchedule
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp, stamp_to_sec
+from avar_ros.core.stamps import seconds_to_ns
+from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp
 from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than
 from avar_ros.ros.spin import run_node
@@ -65,7 +66,7 @@ class SensorSimNode(Node):
                                                  qos.RESULTS)
         self.truth = self.create_publisher(GroundTruth, topics.GROUND_TRUTH, qos.RESULTS)
         self.start_mono = time.monotonic() + p['start_delay']
-        self.start_stamp = stamp_to_sec(self.get_clock().now().to_msg()) + p['start_delay']
+        self.start_stamp = self.get_clock().now().nanoseconds + seconds_to_ns(p['start_delay'])
         self.next_report = 0.0
         self.finished_at = None
         self.get_logger().info(
@@ -80,10 +81,11 @@ class SensorSimNode(Node):
         elapsed = time.monotonic() - self.start_mono
         for event in self.schedule.due(elapsed):
             if event.kind == FRAME:
-                self.publish_frame(event.index, self.start_stamp + event.time)
+                self.publish_frame(event.index, self.start_stamp + seconds_to_ns(event.time))
             else:
-                self.publish_utterance(event.index, self.start_stamp + event.start,
-                                       self.start_stamp + event.time)
+                self.publish_utterance(event.index,
+                                       self.start_stamp + seconds_to_ns(event.start),
+                                       self.start_stamp + seconds_to_ns(event.time))
         if elapsed >= self.next_report:
             self.next_report += 10.0
             self.get_logger().info(
@@ -96,12 +98,12 @@ class SensorSimNode(Node):
         if self.finished_at is not None and elapsed > self.finished_at + LINGER:
             self.done.set_result(True)
 
-    def publish_frame(self, index: int, stamp: float) -> None:
-        """Publish frame `index` (and its ground truth) stamped `stamp`."""
+    def publish_frame(self, index: int, stamp: int) -> None:
+        """Publish frame `index` (and its ground truth) stamped `stamp` (int ns)."""
         msg = SkeletonArray(model='BODY_25', is_3d=self.sequence.is_3d, skeletons=[
             array_to_skeleton(s, pid) for s, pid in zip(self.sequence.frames[index],
                                                         self.sequence.person_ids[index])])
-        msg.header.stamp = sec_to_stamp(stamp)
+        msg.header.stamp = ns_to_stamp(stamp)
         msg.header.frame_id = self.params['frame_id']
         self.skeletons.publish(msg)
         self.diagnostics.counters['frames_published'] += 1
@@ -109,11 +111,11 @@ class SensorSimNode(Node):
             self.truth.publish(GroundTruth(header=msg.header,
                                            label=str(self.sequence.labels[index])))
 
-    def publish_utterance(self, index: int, start: float, end: float) -> None:
-        """Publish utterance `index` stamped with its mapped end."""
+    def publish_utterance(self, index: int, start: int, end: int) -> None:
+        """Publish utterance `index` stamped with its mapped end (int ns)."""
         u = self.sequence.utterances[index]
-        msg = Transcript(start=sec_to_stamp(start), text=u.text, confidence=float(u.confidence))
-        msg.header.stamp = sec_to_stamp(end)
+        msg = Transcript(start=ns_to_stamp(start), text=u.text, confidence=float(u.confidence))
+        msg.header.stamp = ns_to_stamp(end)
         self.transcripts.publish(msg)
         self.diagnostics.counters['transcripts_published'] += 1
 

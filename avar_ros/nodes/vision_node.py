@@ -10,7 +10,7 @@ from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.vision.classifier import BACKENDS, VisionClassifier
 from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import probabilities_message, skeleton_to_array, stamp_to_sec
+from avar_ros.ros.conversions import probabilities_message, skeleton_to_array, stamp_to_ns
 from avar_ros.ros.diagnostics import NodeDiagnostics, OK, ReasonLogger, WARN
 from avar_ros.ros.params import at_least, in_range, NodeParameters, one_of, Param
 from avar_ros.ros.spin import run_node
@@ -67,14 +67,14 @@ class VisionNode(Node):
         """Buffer one skeleton; classify and publish when it completes a window."""
         counters = self.diagnostics.counters
         counters['frames_in'] += 1
-        stamp, joints = stamp_to_sec(msg.header.stamp), skeleton_to_array(msg.skeleton)
+        stamp, joints = stamp_to_ns(msg.header.stamp), skeleton_to_array(msg.skeleton)
         if joints.shape != (NUM_JOINTS, 4):
             return self._bad('wrong_joint_count', f'{len(joints)} keypoints, need {NUM_JOINTS}')
         if not np.all(np.isfinite(joints)):
             return self._bad('non_finite', 'NaN or infinite keypoint')
         if msg.is_3d != self.model.is_3d:
             return self._bad('wrong_dimension', f'is_3d={msg.is_3d}, model: {self.model.is_3d}')
-        if len(self.windows) and stamp < self.windows.newest - self.windows.window_duration:
+        if len(self.windows) and stamp < self.windows.newest - self.windows.duration_ns:
             counters['time_jumped_back'] += 1  # a replay restarted: start over
             self.windows.reset()
         try:
@@ -87,7 +87,7 @@ class VisionNode(Node):
             counters[f'skipped_{window.skip_reason}'] += 1
             return
         with self.diagnostics.timer:
-            prediction = self.classifier.predict(window.stamps, window.joints,
+            prediction = self.classifier.predict(window.seconds, window.joints,
                                                  self.params['reject_threshold'])
         self.publisher.publish(probabilities_message(prediction, window.end, window.start,
                                                      'vision', msg.header.frame_id))

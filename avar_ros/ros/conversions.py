@@ -5,17 +5,18 @@ import numpy as np
 from builtin_interfaces.msg import Time
 
 from avar_msgs.msg import ActivityProbabilities, Keypoint, Skeleton
+from avar_ros.core.stamps import NS_PER_S
 
 
-def stamp_to_sec(stamp: Time) -> float:
-    """Return a builtin_interfaces/Time as float seconds."""
-    return stamp.sec + stamp.nanosec * 1e-9
+def stamp_to_ns(stamp: Time) -> int:
+    """Return a builtin_interfaces/Time as int nanoseconds (exact; see core/stamps.py)."""
+    return stamp.sec * NS_PER_S + stamp.nanosec
 
 
-def sec_to_stamp(seconds: float) -> Time:
-    """Return float seconds as builtin_interfaces/Time (rounded to the nanosecond)."""
-    nanos = int(round(seconds * 1e9))
-    return Time(sec=nanos // 1_000_000_000, nanosec=nanos % 1_000_000_000)
+def ns_to_stamp(nanoseconds: int) -> Time:
+    """Return int nanoseconds as builtin_interfaces/Time; `stamp_to_ns` inverts it exactly."""
+    nanoseconds = int(nanoseconds)
+    return Time(sec=nanoseconds // NS_PER_S, nanosec=nanoseconds % NS_PER_S)
 
 
 def skeleton_to_array(skeleton: Skeleton) -> np.ndarray:
@@ -31,13 +32,13 @@ def array_to_skeleton(joints: np.ndarray, person_id: int = -1) -> Skeleton:
         for x, y, z, c in np.asarray(joints, dtype=np.float64)])
 
 
-def probabilities_message(result, stamp_sec: float, window_start_sec: float,
+def probabilities_message(result, stamp_ns: int, window_start_ns: int,
                           source: str, frame_id: str = '') -> ActivityProbabilities:
-    """Build an ActivityProbabilities from a core `Prediction`-like result."""
+    """Build an ActivityProbabilities from a core `Prediction`-like result (stamps in int ns)."""
     msg = ActivityProbabilities()
-    msg.header.stamp = sec_to_stamp(stamp_sec)
+    msg.header.stamp = ns_to_stamp(stamp_ns)
     msg.header.frame_id = frame_id
-    msg.window_start = sec_to_stamp(window_start_sec)
+    msg.window_start = ns_to_stamp(window_start_ns)
     msg.source = source
     msg.labels = list(result.labels)
     msg.probabilities = [float(p) for p in result.probabilities]

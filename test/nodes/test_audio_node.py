@@ -11,17 +11,30 @@ from std_msgs.msg import String
 from avar_msgs.msg import ActivityProbabilities, Transcript
 from avar_ros.core.activities import load_activities
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import sec_to_stamp, stamp_to_sec
+from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
+from avar_ros.ros.conversions import ns_to_stamp, stamp_to_ns
 
 pytestmark = pytest.mark.ros
 PARAMS = ['--params-file', str(CONFIG / 'audio_classifier.yaml')]
 LABELS = [a.label for a in load_activities()]
+EPOCH = 1_780_000_000 * NS_PER_S + 555_555_555  # ns added to every stamp: odd nanoseconds
+
+
+def at(t):
+    """(sec, nanosec) of the stamp t seconds after EPOCH."""
+    stamp = ns_to_stamp(EPOCH + seconds_to_ns(t))
+    return stamp.sec, stamp.nanosec
+
+
+def fields(stamp):
+    """(sec, nanosec) of a builtin_interfaces/Time."""
+    return stamp.sec, stamp.nanosec
 
 
 def transcript(text, start, end):
-    """A Transcript of `text` spoken from `start` to `end` seconds."""
-    msg = Transcript(text=text, confidence=1.0, start=sec_to_stamp(start))
-    msg.header.stamp = sec_to_stamp(end)
+    """A Transcript of `text` spoken from `start` to `end` seconds after EPOCH."""
+    msg = Transcript(text=text, confidence=1.0, start=ns_to_stamp(EPOCH + seconds_to_ns(start)))
+    msg.header.stamp = ns_to_stamp(EPOCH + seconds_to_ns(end))
     return msg
 
 
@@ -56,8 +69,9 @@ def test_node_publishes_probabilities_stamped_with_the_utterance(domain_id):
         sweep, cut = out
         assert sweep.source == 'audio' and list(sweep.labels) == LABELS
         assert sweep.label == 'sweep' and cut.label == 'cut'
-        assert stamp_to_sec(sweep.header.stamp) == pytest.approx(101.5)
-        assert stamp_to_sec(sweep.window_start) == pytest.approx(100.25)
+        assert fields(sweep.header.stamp) == at(101.5)
+        assert fields(sweep.window_start) == at(100.25)
+        assert fields(cut.header.stamp) == at(103.0) and fields(cut.window_start) == at(102.0)
         assert sum(sweep.probabilities) == pytest.approx(1.0, abs=1e-5)
         assert sweep.confidence == pytest.approx(max(sweep.probabilities))
         assert probe.spin_until(lambda: diagnostics and counters(diagnostics).get(
@@ -80,7 +94,7 @@ def test_node_survives_bad_transcripts_and_publishes_only_evidence(domain_id):
         pub.publish(transcript('stir the soup', 26.0, 27.0))
         assert probe.spin_until(lambda: len(out) == 4, 15.0), node.output()
         assert [m.label for m in out] == ['peel', 'wipe', 'unknown', 'stir']
-        assert [stamp_to_sec(m.header.stamp) for m in out] == [21.0, 23.0, 25.0, 27.0]
+        assert [fields(m.header.stamp) for m in out] == [at(t) for t in (21.0, 23.0, 25.0, 27.0)]
         probe.spin_for(1.5)
         assert len(out) == 4 and node.alive(), node.output()
         c = counters(diagnostics)
@@ -100,7 +114,7 @@ def test_plain_text_topic_is_stamped_with_its_receive_time(domain_id):
         pub.publish(String(data='now I roll the dough'))
         assert probe.spin_until(lambda: len(out) == 1, 10.0), node.output()
         assert out[0].label == 'roll'
-        assert stamp_to_sec(out[0].header.stamp) == pytest.approx(sent, abs=2.0)
+        assert stamp_to_ns(out[0].header.stamp) * 1e-9 == pytest.approx(sent, abs=2.0)
         assert out[0].window_start == out[0].header.stamp
 
 

@@ -8,20 +8,26 @@ from avar_msgs.msg import Activity, ActivityProbabilities
 from avar_ros.core.activities import load_activities, Prediction
 from avar_ros.core.fusion.model import FusionModel, softmax
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import probabilities_message, stamp_to_sec
+from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
+from avar_ros.ros.conversions import probabilities_message
 
 pytestmark = pytest.mark.ros
 LABELS = tuple(c.label for c in load_activities(CONFIG / 'activities.yaml'))
 PARAMS = ['--params-file', str(CONFIG / 'fusion.yaml')]
+EPOCH = 1_780_000_000 * NS_PER_S + 333_333_333  # ns added to every stamp: odd nanoseconds
 
 
 def result(source, end, start, peak_on, labels=LABELS, p=None, label=None):
-    """An ActivityProbabilities of `source` peaked (0.6) on class `peak_on`, or holding `p`."""
+    """An ActivityProbabilities of `source` peaked (0.6) on class `peak_on`, or holding `p`.
+
+    `end` and `start` are seconds after EPOCH.
+    """
     if p is None:
         p = np.full(len(labels), 0.4 / (len(labels) - 1))
         p[labels.index(peak_on)] = 0.6
     prediction = Prediction(tuple(labels), np.asarray(p), label or peak_on, 0.6)
-    return probabilities_message(prediction, end, start, source)
+    return probabilities_message(prediction, EPOCH + seconds_to_ns(end),
+                                 EPOCH + seconds_to_ns(start), source)
 
 
 class Pipeline:
@@ -87,7 +93,10 @@ def test_speech_inside_and_shortly_before_window_is_fused_older_and_later_is_not
         pipe.send(audio, vision)
         out = pipe.activities
         assert len(out) == len(windows), node.output()
-        assert [stamp_to_sec(a.header.stamp) for a in out] == [end for _, end in windows]
+        # each answer carries its vision window's stamps, field for field
+        assert [(a.header.stamp.sec, a.header.stamp.nanosec) for a in out] == [
+            (v.header.stamp.sec, v.header.stamp.nanosec) for v in vision]
+        assert [a.vision.window_start for a in out] == [v.window_start for v in vision]
         assert [a.used_audio for a in out] == [True, False, True, False, True, False, False]
         assert [a.audio.label for a in out] == ['cut', '', 'mix', '', 'roll', '', '']
         assert [a.label for a in out] == ['cut', 'wipe', 'mix', 'wipe', 'roll', 'wipe', 'wipe']

@@ -5,7 +5,8 @@ import pytest
 from avar_ros.cli.pipeline import run_pipeline, scored
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.scoring import accuracy
-from avar_ros.ros.conversions import stamp_to_sec
+from avar_ros.core.stamps import NS_PER_S
+from avar_ros.ros.conversions import stamp_to_ns
 
 pytestmark = pytest.mark.ros
 
@@ -21,14 +22,19 @@ def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_ch
     activities = [m for _, m in run.activities]
     assert len(activities) >= 8, len(activities)
     assert len(activities) == len(run.vision)
-    ends = [stamp_to_sec(m.header.stamp) for m in activities]
+    ends = [stamp_to_ns(m.header.stamp) for m in activities]
     assert ends == sorted(ends) and len(set(ends)) == len(ends)
     assert set(ends) == set(run.vision)
+    # sensor_sim stamps from the wall clock: epoch-scale seconds with arbitrary nanoseconds
+    assert min(ends) > 1_700_000_000 * NS_PER_S
+    frames = set(run.raw) | set(run.refined)
     for msg in activities:
-        end, start = stamp_to_sec(msg.header.stamp), stamp_to_sec(msg.vision.window_start)
-        assert msg.vision.header.stamp == msg.header.stamp
-        assert 0.5 < end - start <= 5.0
-        assert end in run.raw or end in run.refined
+        end, start = stamp_to_ns(msg.header.stamp), stamp_to_ns(msg.vision.window_start)
+        assert (msg.vision.header.stamp.sec, msg.vision.header.stamp.nanosec) == (
+            msg.header.stamp.sec, msg.header.stamp.nanosec)
+        assert 0.5 * NS_PER_S < end - start <= 5 * NS_PER_S
+        # exactly the stamps of the window's last and first frames, through four nodes
+        assert end in frames and start in frames
         assert abs(sum(msg.probabilities) - 1.0) < 1e-4
         assert msg.label in list(msg.labels) + ['unknown']
         assert msg.used_audio == bool(msg.audio.labels)
@@ -48,7 +54,8 @@ def test_all_in_one_executable_serves_the_same_topics(domain_id, monkeypatch, tm
     run = run_pipeline(str(recording), rate=1.0, all_in_one=True)
     activities = [m for _, m in run.activities]
     assert len(activities) >= 2 and len(activities) == len(run.vision)
-    ends = [stamp_to_sec(m.header.stamp) for m in activities]
+    ends = [stamp_to_ns(m.header.stamp) for m in activities]
     assert ends == sorted(ends) and set(ends) == set(run.vision)
+    assert all(end in run.raw or end in run.refined for end in ends)
     assert run.diagnostics.keys() >= {'pose_refiner', 'vision_classifier', 'audio_classifier',
                                       'fusion'}

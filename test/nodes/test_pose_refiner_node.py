@@ -10,12 +10,19 @@ from ros_harness import CONFIG, NodeProcess, RosProbe
 
 from avar_msgs.msg import SkeletonArray, SkeletonStamped
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp, skeleton_to_array
+from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
+from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp, skeleton_to_array
 
 pytestmark = pytest.mark.ros
 PACE = 0.02  # seconds between published frames
 PARAMS = ['--params-file', str(CONFIG / 'pose_refiner.yaml')]
 FEET = list(range(19, 25)) + [11, 14]
+EPOCH = 1_780_000_000 * NS_PER_S + 987_654_321  # ns added to every stamp: odd nanoseconds
+
+
+def stamp(t):
+    """The frame stamp at t seconds after EPOCH (builtin_interfaces/Time)."""
+    return ns_to_stamp(EPOCH + seconds_to_ns(t))
 
 
 def person(t):
@@ -39,9 +46,9 @@ def ghost():
 
 
 def frame(t, skeletons, model='BODY_25'):
-    """A SkeletonArray stamped t seconds."""
+    """A SkeletonArray stamped t seconds after EPOCH."""
     msg = SkeletonArray(model=model, is_3d=True)
-    msg.header.stamp = sec_to_stamp(t)
+    msg.header.stamp = stamp(t)
     msg.header.frame_id = 'head_camera'
     msg.skeletons = [array_to_skeleton(s, i) for i, s in enumerate(skeletons)]
     return msg
@@ -70,7 +77,7 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
         assert probe.spin_until(lambda: len(out) == 8, 5.0), (len(out), node.output())
         for i, msg in enumerate(out):
             assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (
-                sec_to_stamp(ts[i]).sec, sec_to_stamp(ts[i]).nanosec)
+                stamp(ts[i]).sec, stamp(ts[i]).nanosec)
             assert msg.header.frame_id == 'head_camera' and msg.is_3d
             assert msg.skeleton.person_id == 1
             np.testing.assert_allclose(skeleton_to_array(msg.skeleton), expected(ts[:i + 1]),

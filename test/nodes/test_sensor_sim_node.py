@@ -10,7 +10,8 @@ from avar_msgs.msg import GroundTruth, SkeletonArray, Transcript
 from avar_ros.core.data.rosbag import write_bag
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.ros import topics
-from avar_ros.ros.conversions import skeleton_to_array, stamp_to_sec
+from avar_ros.core.stamps import seconds_to_ns
+from avar_ros.ros.conversions import skeleton_to_array, stamp_to_ns
 
 pytestmark = pytest.mark.ros
 PARAMS = ['--params-file', str(CONFIG / 'sensor_sim.yaml')]
@@ -54,13 +55,15 @@ def test_replays_every_frame_at_the_recorded_rate_then_exits(domain_id, session,
     assert rc == 0, log
     assert len(truth) == len(session), f'{len(truth)} ground truth messages\n{log}'
     assert len(frames) >= 0.9 * len(session), f'{len(frames)} of {len(session)} frames'
-    stamps = np.array([stamp_to_sec(m.header.stamp) for m in truth])
-    assert np.allclose(np.diff(stamps), np.diff(session.stamps) / RATE, atol=1e-6)
+    stamps = np.array([stamp_to_ns(m.header.stamp) for m in truth])
+    # integer nanoseconds: start + the recorded offset / rate, exactly
+    np.testing.assert_array_equal(stamps - stamps[0],
+                                  seconds_to_ns((session.stamps - session.stamps[0]) / RATE))
     assert [m.label for m in truth] == list(session.labels)
     wall = arrivals[-1] - arrivals[0]  # shared 2-core CI machine: allow scheduling slack
     assert wall == pytest.approx(session.duration / RATE, rel=0.25), f'{wall:.2f} s'
-    first = next(m for m in frames if stamp_to_sec(m.header.stamp) == stamps[0])
-    index = int(np.argmax(np.isclose(stamps, stamp_to_sec(first.header.stamp))))
+    first = frames[0]
+    index = int(np.flatnonzero(stamps == stamp_to_ns(first.header.stamp))[0])
     got = np.array([skeleton_to_array(s) for s in first.skeletons]).reshape(-1, 25, 4)
     assert np.allclose(got, session.frames[index], atol=1e-6)
     assert first.model == 'BODY_25' and first.is_3d and first.header.frame_id == 'camera'
@@ -71,11 +74,11 @@ def test_transcripts_are_stamped_at_the_mapped_utterance_times(domain_id, sessio
     _, _, transcripts, truth, rc, log = _replay(domain_id, tmp_path / 'session.npz')
     assert rc == 0 and len(transcripts) == len(session.utterances) == 1, log
     t0 = session.stamps[0]
-    start = stamp_to_sec(truth[-1].header.stamp) - (session.stamps[-1] - t0) / RATE
+    start = stamp_to_ns(truth[0].header.stamp)  # the first frame is at the replay start
     (u,), (msg,) = session.utterances, transcripts
     assert msg.text == u.text
-    assert stamp_to_sec(msg.header.stamp) - start == pytest.approx((u.end - t0) / RATE, abs=1e-6)
-    assert stamp_to_sec(msg.start) - start == pytest.approx((u.start - t0) / RATE, abs=1e-6)
+    assert stamp_to_ns(msg.header.stamp) - start == seconds_to_ns(max(u.end - t0, 0.0) / RATE)
+    assert stamp_to_ns(msg.start) - start == seconds_to_ns(max(u.start - t0, 0.0) / RATE)
 
 
 def test_replays_a_rosbag_and_refuses_a_missing_recording(domain_id, session, tmp_path):

@@ -14,7 +14,8 @@ from avar_ros.core.vision.classifier import VisionClassifier
 from avar_ros.core.vision.model_file import save_model
 from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp, stamp_to_sec
+from avar_ros.core.stamps import NS_PER_S
+from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp, stamp_to_ns
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'core' / 'vision'))
 from vision_helpers import random_model  # noqa: E402
@@ -22,7 +23,7 @@ from vision_helpers import random_model  # noqa: E402
 pytestmark = pytest.mark.ros
 PACE = 0.01  # seconds between published skeletons (stamps, not this pace, drive the windows)
 PARAMS = ['--params-file', str(CONFIG / 'vision_classifier.yaml')]
-START = 500.0  # s, stamp of the first frame
+START = 1_780_000_000 * NS_PER_S + 123_456_789  # ns: an epoch-scale first stamp, odd nanoseconds
 
 
 @pytest.fixture(scope='module')
@@ -35,15 +36,15 @@ def model_path(tmp_path_factory):
 
 @pytest.fixture(scope='module')
 def stream():
-    """A refined SYNTHETIC clip of 5 s at 30 fps, restamped from START."""
+    """A refined SYNTHETIC clip of 5 s at 30 fps, restamped from START (int ns)."""
     stamps, joints = PoseRefiner().refine_sequence(generate_clip('wipe', seed=3, duration=5.0))
     return stamps - stamps[0] + START, joints
 
 
 def message(stamp, joints, is_3d=True):
-    """A SkeletonStamped at `stamp` seconds."""
+    """A SkeletonStamped at `stamp` (int ns)."""
     msg = SkeletonStamped(is_3d=is_3d, skeleton=array_to_skeleton(joints))
-    msg.header.stamp = sec_to_stamp(stamp)
+    msg.header.stamp = ns_to_stamp(stamp)
     msg.header.frame_id = 'head_camera'
     return msg
 
@@ -70,19 +71,22 @@ def test_windows_every_hop_stamped_with_their_last_frame_and_equal_to_the_core(
         probe.publish_paced(publisher, [message(t, j) for t, j in zip(stamps, joints)], PACE)
         assert probe.spin_until(lambda: len(results) == 3, 5.0), (len(results), node.output())
         classifier = VisionClassifier.load(model_path)
-        ends = [stamp_to_sec(r.header.stamp) for r in results]
-        np.testing.assert_allclose(np.diff(ends), 1.0, atol=0.05)
-        assert ends[0] == pytest.approx(START + 2.0, abs=0.05)
+        ends = [stamp_to_ns(r.header.stamp) for r in results]
+        np.testing.assert_allclose(np.diff(ends) / NS_PER_S, 1.0, atol=0.05)
+        assert abs(ends[0] - (START + 2 * NS_PER_S)) < 0.05 * NS_PER_S
+        frames = {(s.sec, s.nanosec) for s in map(ns_to_stamp, stamps)}
         matched = 0
         for r in results:
             assert r.source == 'vision' and list(r.labels) == classifier.classes
             assert sum(r.probabilities) == pytest.approx(1.0, abs=1e-5)
             assert r.label == r.labels[int(np.argmax(r.probabilities))]
-            assert min(abs(stamp_to_sec(r.header.stamp) - stamps)) < 1e-6  # a frame's stamp
-            window = [w for w in expected if abs(w.end - stamp_to_sec(r.header.stamp)) < 1e-6]
-            assert stamp_to_sec(r.window_start) >= stamp_to_sec(r.header.stamp) - 2.0 - 2e-3
-            if window and abs(window[0].start - stamp_to_sec(r.window_start)) < 1e-6:
-                p = classifier.probabilities([(window[0].stamps, window[0].joints)])[0]
+            # both stamps are a frame's stamp, field for field
+            assert (r.header.stamp.sec, r.header.stamp.nanosec) in frames
+            assert (r.window_start.sec, r.window_start.nanosec) in frames
+            assert stamp_to_ns(r.window_start) >= stamp_to_ns(r.header.stamp) - 2_002_000_000
+            window = [w for w in expected if w.end == stamp_to_ns(r.header.stamp)]
+            if window and window[0].start == stamp_to_ns(r.window_start):
+                p = classifier.probabilities([(window[0].seconds, window[0].joints)])[0]
                 matched += np.allclose(r.probabilities, p, atol=1e-5)
         assert matched >= 2, node.output()  # the node computes what the core computes
 

@@ -10,6 +10,7 @@ from avar_ros.core.pose.selection import (detected_quality, SELECTIONS, select_r
 from avar_ros.core.pose.smoothing import SkeletonSmoother
 from avar_ros.core.pose.validation import sanitise_detections
 from avar_ros.core.skeleton.body25 import LAYOUTS, NUM_JOINTS
+from avar_ros.core.stamps import seconds_to_ns
 
 
 class PoseRefiner:
@@ -44,24 +45,25 @@ class PoseRefiner:
         self.continuity_margin = continuity_margin
         self.max_skeletons = max_skeletons
         self.max_gap = max_gap
+        self._max_gap_ns = seconds_to_ns(max_gap)
         self.smoother = SkeletonSmoother(smoothing_window)
         self.counters = Counter()
         self.last_rejection: Optional[str] = None
         self.last_repairs = Counter()
-        self._last_stamp: Optional[float] = None
+        self._last_stamp: Optional[int] = None
         self._previous: Optional[np.ndarray] = None
         self._previous_id = -1
         self._previous_score = 0.0
-        self._followed_stamp = -np.inf
+        self._followed_stamp: Optional[int] = None
         self.last_person_id = -1
 
-    def process(self, stamp: float, detections: Sequence[np.ndarray],
+    def process(self, stamp: int, detections: Sequence[np.ndarray],
                 person_ids: Optional[Sequence[int]] = None,
                 model: str = 'BODY_25') -> Optional[np.ndarray]:
         """Refine one frame.
 
         Args:
-            stamp: frame capture time in seconds; must increase from frame to frame.
+            stamp: frame capture time in int nanoseconds; must increase from frame to frame.
             detections: S arrays (K, 4) of x, y, z, confidence, or one (S, 25, 4) array.
             person_ids: S ids from the pose estimator (-1 = unknown), or None.
             model: keypoint layout name of the frame.
@@ -82,7 +84,7 @@ class PoseRefiner:
         if len(skeletons) == 0:
             return self._reject('wrong_joint_count' if repairs['wrong_joint_count']
                                 else 'no_skeleton')
-        if stamp - self._followed_stamp > self.max_gap:
+        if self._followed_stamp is None or stamp - self._followed_stamp > self._max_gap_ns:
             self._forget_person()
         self._last_stamp = stamp
         index = self._select(skeletons, ids)
@@ -98,22 +100,24 @@ class PoseRefiner:
         """Refine a whole recording, as the pose_refiner node does frame by frame.
 
         Returns:
-            (F',) stamps in seconds and (F', 25, 4) refined skeletons of the frames with output.
+            (F',) int64 nanosecond stamps and (F', 25, 4) refined skeletons of the frames with
+            output.
         """
         stamps, joints = [], []
-        for stamp, frame, ids in zip(sequence.stamps, sequence.frames, sequence.person_ids):
-            out = self.process(float(stamp), frame, ids)
+        for stamp, frame, ids in zip(seconds_to_ns(sequence.stamps), sequence.frames,
+                                     sequence.person_ids):
+            out = self.process(stamp, frame, ids)
             if out is not None:
                 stamps.append(stamp)
                 joints.append(out)
-        return (np.asarray(stamps, np.float64),
+        return (np.asarray(stamps, np.int64),
                 np.asarray(joints, np.float32).reshape(-1, NUM_JOINTS, 4))
 
     def _frame_rejection(self, stamp, detections, model) -> Optional[str]:
         if model not in LAYOUTS:
             return 'unknown_model'
-        if not np.isfinite(stamp):
-            return 'non_finite_stamp'
+        if not isinstance(stamp, (int, np.integer)):
+            raise TypeError(f'stamp must be int nanoseconds, got {type(stamp).__name__}')
         if self._last_stamp is not None and stamp <= self._last_stamp:
             return 'stamp_not_increasing'
         if len(detections) > self.max_skeletons:

@@ -140,7 +140,7 @@ def bench_windows(model: VisionModel, count: int, seed: int = 0) -> List[tuple]:
         clip = generate_clip(model.classes[k % len(model.classes)], seed=seed + k, duration=6.0)
         stamps, joints = PoseRefiner().refine_sequence(clip)
         cutter = SlidingWindows(model.window_duration, 0.5)
-        windows += [(w.stamps, w.joints) for w in cutter.windows(stamps, joints)
+        windows += [(w.seconds, w.joints) for w in cutter.windows(stamps, joints)
                     if w.skip_reason is None]
         k += 1
     return windows[:count]

@@ -26,6 +26,7 @@ from avar_ros.core.vision.graph import node_features
 from avar_ros.core.vision.graph_network import build_network
 from avar_ros.core.vision.model_file import VisionModel
 from avar_ros.core.vision.torch_backend import network_arrays
+from avar_ros.core.stamps import seconds_to_ns
 from avar_ros.core.vision.window import resample, SlidingWindows
 
 SPLITS = ('train', 'val', 'test')
@@ -103,7 +104,7 @@ def clip_windows(sequences: Sequence[SkeletonSequence], classes: Sequence[str],
     clip_labels, skipped = [], Counter()
     for clip, sequence in enumerate(sequences):
         stamps, joints = PoseRefiner().refine_sequence(sequence)
-        frame_labels = sequence.labels[np.searchsorted(sequence.stamps, stamps)]
+        frame_labels = sequence.labels[np.searchsorted(seconds_to_ns(sequence.stamps), stamps)]
         windower = SlidingWindows(options.window_duration, options.train_hop,
                                   options.min_frames, options.max_missing_fraction)
         clip_label = Counter(frame_labels[frame_labels != NO_LABEL]).most_common(1)
@@ -118,7 +119,7 @@ def clip_windows(sequences: Sequence[SkeletonSequence], classes: Sequence[str],
             if label not in index:
                 skipped['unknown_label'] += 1
                 continue
-            times, resampled = resample(window.stamps, window.joints, options.n_frames)
+            times, resampled = resample(window.seconds, window.joints, options.n_frames)
             for key, value in (('stamps', times), ('joints', resampled),
                                ('labels', index[label]), ('clips', clip)):
                 out[key].append(value)

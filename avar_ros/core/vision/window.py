@@ -3,7 +3,8 @@
 The thesis recorded D_v seconds, stopped, classified and started again, losing the frames that
 arrived during inference. Here every frame goes into a ring buffer, and a window over the last
 `window_duration` seconds is cut every `hop` seconds of *stamp* time (never wall clock), so windows
-may overlap and no frame is lost.
+may overlap and no frame is lost. Stamps are int nanoseconds (core/stamps.py), so a window's first
+and last stamps equal their frames' stamps exactly.
 """
 from collections import deque
 from dataclasses import dataclass
@@ -12,8 +13,9 @@ from typing import List, Optional
 import numpy as np
 
 from avar_ros.core.skeleton.body25 import NUM_JOINTS
+from avar_ros.core.stamps import relative_seconds, seconds_to_ns
 
-STAMP_TOLERANCE = 1e-3  # s: stamp jitter allowed at window boundaries (2 s at 30 fps = 61 frames)
+STAMP_TOLERANCE = 1_000_000  # ns (1 ms): stamp jitter allowed at window boundaries
 
 
 @dataclass
@@ -21,7 +23,7 @@ class Window:
     """One cut window.
 
     Attributes:
-        stamps: (F,) float64 seconds of the buffered frames inside the window.
+        stamps: (F,) int64 nanosecond stamps of the buffered frames inside the window.
         joints: (F, 25, 4) float32 x, y, z, confidence of those frames.
         skip_reason: why the window must not be classified, or None.
     """
@@ -31,14 +33,19 @@ class Window:
     skip_reason: Optional[str] = None
 
     @property
-    def start(self) -> float:
-        """Stamp of the first frame (seconds)."""
-        return float(self.stamps[0])
+    def start(self) -> int:
+        """Stamp of the first frame (int ns)."""
+        return int(self.stamps[0])
 
     @property
-    def end(self) -> float:
-        """Stamp of the last frame (seconds): the stamp of the newest evidence."""
-        return float(self.stamps[-1])
+    def end(self) -> int:
+        """Stamp of the last frame (int ns): the stamp of the newest evidence."""
+        return int(self.stamps[-1])
+
+    @property
+    def seconds(self) -> np.ndarray:
+        """(F,) float64 seconds of the frames after the first one, for features."""
+        return relative_seconds(self.stamps)
 
 
 def skip_reason(stamps: np.ndarray, joints: np.ndarray, min_frames: int,
@@ -89,7 +96,7 @@ def resample(stamps: np.ndarray, joints: np.ndarray, n_frames: int):
 
 
 class SlidingWindows:
-    """Ring buffer of refined skeletons that cuts a window every `hop` seconds of stamp time.
+    """Ring buffer of refined skeletons (int ns stamps) that cuts a window every `hop` seconds.
 
     The first window ends at the first frame with stamp >= first stamp + window_duration; each next
     one at the first frame >= previous end + hop (re-synchronised after gaps). A window holds the
@@ -106,9 +113,11 @@ class SlidingWindows:
         self.hop = float(hop)
         self.min_frames = int(min_frames)
         self.max_missing_fraction = float(max_missing_fraction)
+        self.duration_ns = seconds_to_ns(self.window_duration)
+        self.hop_ns = seconds_to_ns(self.hop)
         self._stamps: deque = deque()
         self._joints: deque = deque()
-        self._due: Optional[float] = None
+        self._due: Optional[int] = None
 
     def reset(self) -> None:
         """Forget every buffered frame and the schedule."""
@@ -121,50 +130,53 @@ class SlidingWindows:
         return len(self._stamps)
 
     @property
-    def newest(self) -> float:
-        """Stamp of the newest buffered frame (seconds).
+    def newest(self) -> int:
+        """Stamp of the newest buffered frame (int ns).
 
         Raises:
             IndexError: the buffer is empty.
         """
         return self._stamps[-1]
 
-    def push(self, stamp: float, joints: np.ndarray) -> Optional[Window]:
+    def push(self, stamp: int, joints: np.ndarray) -> Optional[Window]:
         """Add one refined skeleton; return the window it completes, if any.
 
         Args:
-            stamp: seconds; must be greater than the previous stamp.
+            stamp: int nanoseconds; must be greater than the previous stamp.
             joints: (25, 4) x, y, z, confidence.
 
         Raises:
+            TypeError: the stamp is not an integer (float seconds lose nanoseconds).
             ValueError: the stamp does not increase or the skeleton has the wrong shape.
         """
+        if not isinstance(stamp, (int, np.integer)):
+            raise TypeError(f'stamp must be int nanoseconds, got {type(stamp).__name__}')
+        stamp = int(stamp)
         joints = np.asarray(joints, np.float32)
         if joints.shape != (NUM_JOINTS, 4):
             raise ValueError(f'skeleton of shape {joints.shape}, expected ({NUM_JOINTS}, 4)')
         if self._stamps and stamp <= self._stamps[-1]:
-            raise ValueError(
-                f'stamp {stamp:.6f} s not after the previous {self._stamps[-1]:.6f} s')
+            raise ValueError(f'stamp {stamp} ns not after the previous {self._stamps[-1]} ns')
         if self._due is None:
-            self._due = stamp + self.window_duration - STAMP_TOLERANCE
-        self._stamps.append(float(stamp))
+            self._due = stamp + self.duration_ns - STAMP_TOLERANCE
+        self._stamps.append(stamp)
         self._joints.append(joints)
         # A frame older than a window can never be used again.
-        while self._stamps[0] <= stamp - self.window_duration - STAMP_TOLERANCE:
+        while self._stamps[0] <= stamp - self.duration_ns - STAMP_TOLERANCE:
             self._stamps.popleft()
             self._joints.popleft()
         if stamp < self._due:
             return None
-        self._due += self.hop
+        self._due += self.hop_ns
         if self._due <= stamp:  # behind after a gap in the stream
-            self._due = stamp + self.hop
-        stamps = np.fromiter(self._stamps, np.float64, len(self._stamps))
+            self._due = stamp + self.hop_ns
+        stamps = np.fromiter(self._stamps, np.int64, len(self._stamps))
         frames = np.stack(self._joints)
         return Window(stamps, frames,
                       skip_reason(stamps, frames, self.min_frames, self.max_missing_fraction))
 
     def windows(self, stamps: np.ndarray, joints: np.ndarray) -> List[Window]:
-        """Push a whole refined sequence; return every window it completes (for training)."""
+        """Push a whole refined sequence (int ns stamps); return every window it completes."""
         self.reset()
-        out = [self.push(float(t), j) for t, j in zip(stamps, joints)]
+        out = [self.push(t, j) for t, j in zip(np.asarray(stamps), joints)]
         return [w for w in out if w is not None]

@@ -46,3 +46,10 @@ def test_drop_before_forgets_old_results():
 
 def test_empty_buffer_matches_nothing():
     assert AudioBuffer().latest(0.0, 1.0, 5.0) is None
+
+
+def test_int_nanosecond_stamps_match_exactly_at_the_memory_limit():
+    epoch = 1_780_000_000_123_456_789  # ns
+    start, end, memory = epoch, epoch + 2_000_000_000, 1_000_000_000
+    buffer = buffer_with(start - memory - 1, start - memory, end, end + 1)
+    assert [e for e, _ in buffer.matching(start, end, memory)] == [start - memory, end]

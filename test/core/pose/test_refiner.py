@@ -7,9 +7,16 @@ from avar_ros.core.pose.selection import select_robust, select_thesis
 from avar_ros.core.pose.smoothing import SkeletonSmoother
 from avar_ros.core.pose.validation import sanitise_detections
 from avar_ros.core.skeleton.body25 import BODY_25, JOINT_INDEX
+from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
 
 FEET = [JOINT_INDEX[n] for n in ('LBigToe', 'LSmallToe', 'LHeel', 'RBigToe', 'RSmallToe',
                                  'RHeel', 'LAnkle', 'RAnkle')]
+EPOCH = 1_780_000_000 * NS_PER_S + 987_654_321  # ns: today's epoch with odd nanoseconds
+
+
+def ns(t):
+    """The stamp (int ns) t seconds after EPOCH."""
+    return EPOCH + seconds_to_ns(t)
 
 
 def person(rng, centre=(0.0, 0.0, 2.0), confidence=0.8, feet_missing=True):
@@ -115,16 +122,16 @@ def test_refiner_rejects_bad_frames_without_losing_good_ones():
     rng = np.random.default_rng(6)
     real = person(rng)
     refiner = PoseRefiner(smoothing_window=1)
-    assert refiner.process(1.0, [real, ghost(rng)]) is not None
-    assert refiner.process(0.5, [real]) is None
+    assert refiner.process(ns(1.0), [real, ghost(rng)]) is not None
+    assert refiner.process(ns(0.5), [real]) is None
     assert refiner.last_rejection == 'stamp_not_increasing'
-    assert refiner.process(1.1, [real], model='COCO') is None
+    assert refiner.process(ns(1.1), [real], model='COCO') is None
     assert refiner.last_rejection == 'unknown_model'
-    assert refiner.process(1.2, [real] * 500) is None
+    assert refiner.process(ns(1.2), [real] * 500) is None
     assert refiner.last_rejection == 'too_many_skeletons'
-    assert refiner.process(1.3, []) is None
+    assert refiner.process(ns(1.3), []) is None
     assert refiner.last_rejection == 'no_skeleton'
-    out = refiner.process(1.4, [real])
+    out = refiner.process(ns(1.4), [real])
     detected = real[:, 3] > 0
     np.testing.assert_allclose(out[detected], real[detected])
     assert refiner.counters['frames_in'] == 6 and refiner.counters['frames_out'] == 2
@@ -135,7 +142,7 @@ def test_refiner_works_on_2d_pixels():
     real = person(rng, centre=(640, 360, 0), confidence=0.7)
     real[:, 2] = 0
     real[:, :2] = np.asarray([640, 360]) + rng.normal(0, 60, (25, 2))
-    out = PoseRefiner().process(0.0, [ghost(rng), real])
+    out = PoseRefiner().process(ns(0.0), [ghost(rng), real])
     detected = real[:, 3] > 0
     np.testing.assert_allclose(out[detected], real[detected])
 
@@ -149,7 +156,7 @@ def test_robust_selection_wins_on_frames_with_ghosts():
         for t in range(100):
             real = person(rng, centre=(0.01 * t, 0, 2))
             frame = [ghost(rng, unsure=float(rng.uniform(0.02, 0.2))), real]
-            out = refiner.process(t / 30, frame)
+            out = refiner.process(ns(t / 30), frame)
             detected = real[:, 3] > 0
             hits[selection] += bool(np.allclose(out[detected], real[detected]))
     assert hits['robust'] == 100
@@ -167,13 +174,13 @@ def test_weak_ghost_does_not_take_over_when_the_person_is_missed_for_a_frame():
     weak = ghost(rng, unsure_joint=12)
     weak[:10] = 0.0  # a ghost of 15 joints, one of them very unsure
     real = person(rng)
-    assert refiner.process(0.0, [real, weak]) is not None
-    assert refiner.process(1 / 30, [weak]) is None
+    assert refiner.process(ns(0.0), [real, weak]) is not None
+    assert refiner.process(ns(1 / 30), [weak]) is None
     assert refiner.last_rejection == 'followed_person_lost'
-    assert refiner.process(2 / 30, [weak, real]) is not None
+    assert refiner.process(ns(2 / 30), [weak, real]) is not None
     assert refiner.counters['person_switches'] == 0
     # gone for longer than max_gap: whoever is there is followed
-    assert refiner.process(2.0, [weak]) is not None
+    assert refiner.process(ns(2.0), [weak]) is not None
 
 
 def test_hidden_hand_does_not_count_as_a_change_of_person():
@@ -185,6 +192,24 @@ def test_hidden_hand_does_not_count_as_a_change_of_person():
         frame[:, 0] += 0.005 * i
         if i % 3 == 0:
             frame[[JOINT_INDEX['RWrist'], JOINT_INDEX['RElbow']]] = 0.0
-        refiner.process(i / 30, [frame])
+        refiner.process(ns(i / 30), [frame])
     assert refiner.counters['person_switches'] == 0
     assert refiner.counters['frames_out'] == 30
+
+
+def test_stamps_are_int_nanoseconds_and_max_gap_counts_exactly():
+    rng = np.random.default_rng(11)
+    real = person(rng)
+    refiner = PoseRefiner(smoothing_window=2, max_gap=1.0)
+    with pytest.raises(TypeError, match='int nanoseconds'):
+        refiner.process(1.78e9, [real])
+    refiner.process(EPOCH, [real])
+    moved = real.copy()
+    moved[:, 0] += 0.1
+    # exactly max_gap later: still the same smoothing window (mean of both frames)
+    out = refiner.process(EPOCH + NS_PER_S, [moved])
+    detected = real[:, 3] > 0
+    np.testing.assert_allclose(out[detected, 0], real[detected, 0] + 0.05, atol=1e-6)
+    # one nanosecond more than max_gap: the window restarts
+    out = refiner.process(EPOCH + 2 * NS_PER_S + 1, [real])
+    np.testing.assert_allclose(out[detected, :3], real[detected, :3], atol=1e-6)
