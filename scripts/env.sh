@@ -1,5 +1,11 @@
-# Source this file (bash): the venv, the ROS prefix, the colcon install tree and loopback-only Fast DDS.
-#   source scripts/env.sh
+# Source this file (bash): the venv, the ROS prefix, the colcon install tree and the DDS settings.
+#   source scripts/env.sh                    # loopback-only Fast DDS (tests, the demo, one machine)
+#   AVAR_DDS=network source scripts/env.sh   # on a robot: the machine's own DDS settings, untouched
+case "${AVAR_DDS:-loopback}" in
+  loopback|network) ;;
+  *) echo "scripts/env.sh: AVAR_DDS must be 'loopback' (default) or 'network', got '${AVAR_DDS}'" >&2
+     return 2 2>/dev/null || exit 2 ;;
+esac
 _avar_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export AVAR_ROOT="$_avar_root"
 export AVAR_VENV="${AVAR_VENV:-$_avar_root/.venv}"
@@ -19,12 +25,25 @@ if [ -f "$_avar_root/install/setup.bash" ]; then
 fi
 # `ros2 run avar_ros <exe>` needs ros2cli, which is not on PyPI: put the executables on PATH instead.
 export PATH="$_avar_root/install/avar_ros/lib/avar_ros:$PATH"
-export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
-# Loopback only: the profile pins every locator to 127.0.0.1 + shared memory. The discovery-range
-# variable must stay unset, or Fast DDS opens a socket on the external interface again.
-unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_STATIC_PEERS
-export FASTRTPS_DEFAULT_PROFILES_FILE="$_avar_root/config/fastdds_localhost.xml"
-export FASTDDS_DEFAULT_PROFILES_FILE="$FASTRTPS_DEFAULT_PROFILES_FILE"
+_avar_profile="$_avar_root/config/fastdds_localhost.xml"
+if [ "${AVAR_DDS:-loopback}" = network ]; then
+  # Across machines: ROS_DOMAIN_ID, ROS_AUTOMATIC_DISCOVERY_RANGE, ROS_STATIC_PEERS and any Fast DDS
+  # profile stay as the user set them; only our loopback profile (from an earlier loopback source
+  # in this shell) is taken away. Fast DDS is the one RMW the venv holds.
+  export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+  for _avar_var in FASTRTPS_DEFAULT_PROFILES_FILE FASTDDS_DEFAULT_PROFILES_FILE; do
+    if [ "${!_avar_var:-}" = "$_avar_profile" ]; then unset "$_avar_var"; fi
+  done
+  unset _avar_var
+else
+  export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
+  # Loopback only: the profile pins every locator to 127.0.0.1 + shared memory. The discovery-range
+  # variable must stay unset, or Fast DDS opens a socket on the external interface again.
+  unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_STATIC_PEERS
+  export FASTRTPS_DEFAULT_PROFILES_FILE="$_avar_profile"
+  export FASTDDS_DEFAULT_PROFILES_FILE="$_avar_profile"
+fi
+unset _avar_profile
 export AVAR_CACHE="${AVAR_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/avar_ros}"
 export AVAR_FASTTEXT_MODEL="${AVAR_FASTTEXT_MODEL:-$AVAR_CACHE/fasttext/avar_en_100d.bin}"
 unset _avar_root
