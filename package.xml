@@ -14,6 +14,8 @@
   <depend>std_msgs</depend>
   <depend>builtin_interfaces</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>avar_msgs</depend>
 
   <exec_depend>python3-numpy</exec_depend>

@@ -22,7 +22,7 @@ def test_launch_file_names_installed_executables_and_their_parameter_files():
     module = load_launch_module()
     entries = list(module.PIPELINE) + [module.SIMULATOR]
     assert [e for e, _ in entries] == ['pose_refiner_node', 'vision_node', 'audio_node',
-                                       'fusion_node', 'sensor_sim_node']
+                                       'fusion_node', 'markers_node', 'sensor_sim_node']
     for exe, config in entries:
         executable(exe)
         assert (ROOT / 'install' / 'avar_ros' / 'share' / 'avar_ros' / 'config' / config).is_file()

@@ -38,6 +38,7 @@ class Run:
     raw: Dict[int, float] = field(default_factory=dict)
     refined: Dict[int, float] = field(default_factory=dict)
     vision: Dict[int, float] = field(default_factory=dict)
+    markers: Dict[int, float] = field(default_factory=dict)  # stamp of the marker arrays
     activities: List[tuple] = field(default_factory=list)  # (receive time, Activity)
     audio: int = 0
     truth_stamps: List[int] = field(default_factory=list)
@@ -52,6 +53,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
 
     from avar_msgs.msg import Activity, ActivityProbabilities, GroundTruth, SkeletonArray
     from avar_msgs.msg import SkeletonStamped
+    from visualization_msgs.msg import MarkerArray
     from avar_ros.cli.processes import start_node, stop_node
     from avar_ros.ros import qos, topics
     from avar_ros.ros.conversions import stamp_to_ns
@@ -93,6 +95,9 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
                               seen(run.vision), deep)
     probe.create_subscription(ActivityProbabilities, topics.AUDIO_PROBABILITIES, audio,
                               qos.RESULTS)
+    probe.create_subscription(MarkerArray, topics.MARKERS,
+                              lambda m: run.markers.setdefault(
+                                  stamp_to_ns(m.markers[0].header.stamp), time.time()), deep)
     probe.create_subscription(Activity, topics.ACTIVITY, activity, qos.RESULTS)
     probe.create_subscription(GroundTruth, topics.GROUND_TRUTH, truth,
                               QoSProfile(depth=10000))
@@ -129,9 +134,9 @@ def _wait_until_ready(probe, processes, logs, timeout=90.0) -> None:
 
     from avar_ros.ros import topics
     needed = (topics.REFINED_SKELETON, topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES,
-              topics.ACTIVITY)
+              topics.ACTIVITY, topics.MARKERS)
     listened = (topics.OPENPOSE_SKELETONS, topics.SPEECH_TRANSCRIPT, topics.REFINED_SKELETON,
-                topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES)
+                topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES, topics.ACTIVITY)
     deadline = time.monotonic() + timeout
     while not (all(probe.count_publishers(t) for t in needed)
                and all(probe.count_subscribers(t) >= 2 if t in needed else

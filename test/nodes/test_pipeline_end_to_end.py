@@ -35,6 +35,7 @@ def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_ch
         assert 0.5 * NS_PER_S < end - start <= 5 * NS_PER_S
         # exactly the stamps of the window's last and first frames, through four nodes
         assert end in frames and start in frames
+    assert len(run.markers) >= 0.5 * len(run.refined) and set(run.markers) <= frames
         assert abs(sum(msg.probabilities) - 1.0) < 1e-4
         assert msg.label in list(msg.labels) + ['unknown']
         assert msg.used_audio == bool(msg.audio.labels)
@@ -57,5 +58,6 @@ def test_all_in_one_executable_serves_the_same_topics(domain_id, monkeypatch, tm
     ends = [stamp_to_ns(m.header.stamp) for m in activities]
     assert ends == sorted(ends) and set(ends) == set(run.vision)
     assert all(end in run.raw or end in run.refined for end in ends)
+    assert run.markers and set(run.markers) <= set(run.raw) | set(run.refined)
     assert run.diagnostics.keys() >= {'pose_refiner', 'vision_classifier', 'audio_classifier',
                                       'fusion'}

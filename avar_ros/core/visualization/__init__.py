@@ -1,0 +1,1 @@
+"""Pure drawing helpers: RViz marker geometry and the session timeline picture."""
