@@ -35,10 +35,11 @@ def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_ch
         assert 0.5 * NS_PER_S < end - start <= 5 * NS_PER_S
         # exactly the stamps of the window's last and first frames, through four nodes
         assert end in frames and start in frames
-    assert len(run.markers) >= 0.5 * len(run.refined) and set(run.markers) <= frames
         assert abs(sum(msg.probabilities) - 1.0) < 1e-4
         assert msg.label in list(msg.labels) + ['unknown']
         assert msg.used_audio == bool(msg.audio.labels)
+    # the RViz markers of the refined skeletons, stamped with their frames
+    assert len(run.markers) >= 0.5 * len(run.refined) and set(run.markers) <= frames
 
     rows = scored(run)
     truth = [t for _, _, t, _ in rows]
