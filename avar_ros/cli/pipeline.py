@@ -19,7 +19,10 @@ def register(commands, bench) -> None:
                       help='recording to replay (default: the bundled synthetic demo session)')
     demo.add_argument('--rate', type=float, default=1.0, help='replay speed factor')
     demo.add_argument('--all-in-one', action='store_true',
-                      help='run the four nodes in one process (avar_all_node)')
+                      help='run the pipeline nodes in one process (avar_all_node)')
+    demo.add_argument('--figure', default='', help='write the session timeline to this PNG')
+    demo.add_argument('--activities', default='',
+                      help='write the activity log (JSON lines) that `avar plot` reads')
     demo.set_defaults(handler=run_demo)
     parser = bench.add_parser('pipeline', help='end-to-end latency per hop and the fastest '
                                                'lossless replay rate')
@@ -41,6 +44,7 @@ class Run:
     markers: Dict[int, float] = field(default_factory=dict)  # stamp of the marker arrays
     activities: List[tuple] = field(default_factory=list)  # (receive time, Activity)
     audio: int = 0
+    audio_answers: Dict[int, tuple] = field(default_factory=dict)  # end: (start, label, conf)
     truth_stamps: List[int] = field(default_factory=list)
     truth_labels: List[str] = field(default_factory=list)
     diagnostics: Dict[str, Dict[str, str]] = field(default_factory=dict)
@@ -86,8 +90,10 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
         for status in msg.status:
             run.diagnostics[status.name] = {kv.key: kv.value for kv in status.values}
 
-    def audio(_):
+    def audio(msg):
         run.audio += 1
+        run.audio_answers[stamp_to_ns(msg.header.stamp)] = (
+            stamp_to_ns(msg.window_start), msg.label, float(msg.confidence))
 
     probe.create_subscription(SkeletonArray, topics.OPENPOSE_SKELETONS, seen(run.raw), deep)
     probe.create_subscription(SkeletonStamped, topics.REFINED_SKELETON, seen(run.refined), deep)
@@ -176,9 +182,13 @@ def scored(run: Run):
 def run_demo(args) -> int:
     """Replay the demo session, print every /avar/activity, then the summary."""
     from avar_ros.core.scoring import accuracy, latency_summary
+    import os
+    dds = 'network' if os.environ.get('AVAR_DDS') == 'network' else 'loopback'
     print('avar demo: replaying the bundled SYNTHETIC session (generated people, not real '
-          'recordings) through pose_refiner, vision_classifier, audio_classifier and fusion, '
-          'each its own process over Fast DDS (loopback)')
+          'recordings) through pose_refiner, vision_classifier, audio_classifier and fusion '
+          '(markers draws /avar/markers for RViz), '
+          f"{'in one process' if args.all_in_one else 'each its own process'} over Fast DDS "
+          f'({dds})')
     print(f"{'time':>8}  {'activity':<9} {'conf':>5}  {'speech':<7} {'vision':<9} "
           f"{'truth':<9}")
     first = []
@@ -208,6 +218,21 @@ def run_demo(args) -> int:
     print(f"  latency last frame of a window -> /avar/activity: median {latency['median_ms']:.1f} "
           f"ms, p99 {latency['p99_ms']:.1f} ms")
     print('  (synthetic data: these figures are not results on real people)')
+    recording = args.recording or share_path('data', 'demo_session.npz')
+    if args.activities or args.figure:
+        from avar_ros.cli.plot import activity_log, session_figure, write_log
+        entries = activity_log(run, recording, args.rate)
+    if args.activities:
+        write_log(args.activities, entries)
+        print(f'activity log: {args.activities}')
+    if args.figure:
+        from avar_ros.core.data.readers import load_recording
+        from avar_ros.nodes.sensor_sim_node import find_recording
+        session_figure(load_recording(find_recording(str(recording))), entries, args.figure,
+                       f'avar demo, SYNTHETIC session {Path(recording).name}: fused '
+                       f'{accuracy([m.label for _, m, _, _ in rows], truth):.1%}, '
+                       f'vision alone {vision:.1%}')
+        print(f'session picture: {args.figure}')
     return 0 if rows else 1
 
 
