@@ -42,6 +42,7 @@ class Run:
     refined: Dict[int, float] = field(default_factory=dict)
     vision: Dict[int, float] = field(default_factory=dict)
     markers: Dict[int, float] = field(default_factory=dict)  # stamp of the marker arrays
+    transcripts: Dict[int, float] = field(default_factory=dict)  # utterance end
     activities: List[tuple] = field(default_factory=list)  # (receive time, Activity)
     audio: int = 0
     audio_answers: Dict[int, tuple] = field(default_factory=dict)  # end: (start, label, conf)
@@ -56,7 +57,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
     from avar_msgs.msg import Activity, ActivityProbabilities, GroundTruth, SkeletonArray
-    from avar_msgs.msg import SkeletonStamped
+    from avar_msgs.msg import SkeletonStamped, Transcript
     from visualization_msgs.msg import MarkerArray
     from avar_ros.cli.processes import start_node, stop_node
     from avar_ros.ros import qos, topics
@@ -101,6 +102,8 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
                               seen(run.vision), deep)
     probe.create_subscription(ActivityProbabilities, topics.AUDIO_PROBABILITIES, audio,
                               qos.RESULTS)
+    probe.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT, seen(run.transcripts),
+                              qos.RESULTS)
     probe.create_subscription(MarkerArray, topics.MARKERS,
                               lambda m: run.markers.setdefault(
                                   stamp_to_ns(m.markers[0].header.stamp), time.time()), deep)
@@ -144,9 +147,9 @@ def _wait_until_ready(probe, processes, logs, timeout=90.0) -> None:
     listened = (topics.OPENPOSE_SKELETONS, topics.SPEECH_TRANSCRIPT, topics.REFINED_SKELETON,
                 topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES, topics.ACTIVITY)
     deadline = time.monotonic() + timeout
+    # the probe subscribes to every listened topic too: a node's subscription makes it 2
     while not (all(probe.count_publishers(t) for t in needed)
-               and all(probe.count_subscribers(t) >= 2 if t in needed else
-                       probe.count_subscribers(t) >= 1 for t in listened)):
+               and all(probe.count_subscribers(t) >= 2 for t in listened)):
         rclpy.spin_once(probe, timeout_sec=0.1)
         _check_alive(processes, logs)
         if time.monotonic() > deadline:

@@ -38,6 +38,12 @@ def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_ch
         assert abs(sum(msg.probabilities) - 1.0) < 1e-4
         assert msg.label in list(msg.labels) + ['unknown']
         assert msg.used_audio == bool(msg.audio.labels)
+        if msg.used_audio:  # the utterance's end, through audio_node and fusion
+            assert stamp_to_ns(msg.audio.header.stamp) in run.transcripts
+            assert stamp_to_ns(msg.audio.header.stamp) <= end
+    # every audio answer carries its utterance's end and start, exactly
+    assert run.audio_answers and set(run.audio_answers) <= set(run.transcripts)
+    assert any(msg.used_audio for msg in activities)
     # the RViz markers of the refined skeletons, stamped with their frames
     assert len(run.markers) >= 0.5 * len(run.refined) and set(run.markers) <= frames
 
