@@ -67,4 +67,4 @@ def test_all_in_one_executable_serves_the_same_topics(domain_id, monkeypatch, tm
     assert all(end in run.raw or end in run.refined for end in ends)
     assert run.markers and set(run.markers) <= set(run.raw) | set(run.refined)
     assert run.diagnostics.keys() >= {'pose_refiner', 'vision_classifier', 'audio_classifier',
-                                      'fusion'}
+                                      'fusion', 'markers'}
