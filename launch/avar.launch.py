@@ -9,7 +9,7 @@ from avar_ros.nodes import PIPELINE, SIMULATOR
 
 
 def generate_launch_description():
-    """Return the launch description: the four nodes, and the simulator when sim:=true."""
+    """Return the launch description: the pipeline nodes, and the simulator when sim:=true."""
     import os
 
     from ament_index_python.packages import get_package_share_directory
