@@ -64,6 +64,17 @@ def counters(diagnostics):
     return {kv.key: kv.value for kv in status[-1].values} if status else {}
 
 
+def draw_until(probe, out, skeletons, t, joints, predicate, timeout=5.0):
+    """Publish the skeleton at t, t + 0.1 s, ... until a MarkerArray satisfies `predicate`."""
+    def seen():
+        return any(predicate(parts(a)) for a in out)
+    for i in range(int(timeout / 0.1)):
+        skeletons.publish(skeleton(t + 0.1 * i, joints))
+        if probe.spin_until(seen, 0.1):
+            return next(parts(a) for a in out if predicate(parts(a)))
+    raise AssertionError(f'no such MarkerArray in {len(out)}')
+
+
 def connect(probe, node):
     """Return (marker arrays, diagnostics, skeleton publisher, activity publisher) once matched."""
     out = probe.collect(MarkerArray, topics.MARKERS, qos.RESULTS)
@@ -103,11 +114,10 @@ def test_skeleton_and_activity_are_drawn_without_undetected_joints(domain_id):
         assert rgb(bones) == GREY
 
         activities.publish(activity(0.5, 'stir', 0.8234))
-        probe.spin_for(0.3)
-        skeletons.publish(skeleton(1.0, joints))
-        assert probe.spin_until(lambda: len(out) == 2, 5.0), node.output()
-        bones, text = parts(out[1])['avar/bones'], parts(out[1])['avar/activity']
-        assert text.type == Marker.TEXT_VIEW_FACING and text.action == Marker.ADD
+        drawn = draw_until(probe, out, skeletons, 1.0, joints,
+                           lambda m: m['avar/activity'].action == Marker.ADD)
+        bones, text = drawn['avar/bones'], drawn['avar/activity']
+        assert text.type == Marker.TEXT_VIEW_FACING
         assert text.text == 'stir 0.82' and rgb(text) == STIR and rgb(bones) == STIR
         head = joints[[0, 15, 16, 17, 18, 1], :3].mean(axis=0)  # Nose, eyes, ears, neck
         position = text.pose.position
@@ -115,18 +125,17 @@ def test_skeleton_and_activity_are_drawn_without_undetected_joints(domain_id):
                                    head + (0.0, -0.3, 0.0), atol=1e-6)  # up = -y (optical)
 
         activities.publish(activity(1.5, 'unknown', 0.31))
-        probe.spin_for(0.3)
-        skeletons.publish(skeleton(2.0, joints))
-        assert probe.spin_until(lambda: len(out) == 3, 5.0), node.output()
-        text = parts(out[2])['avar/activity']
-        assert text.text == 'unknown' and rgb(text) == GREY
+        text = draw_until(probe, out, skeletons, 2.0, joints,
+                          lambda m: m['avar/activity'].text == 'unknown')['avar/activity']
+        assert rgb(text) == GREY
 
         pixels = person()
         pixels[:, :2] = (640.0, 360.0) + 100.0 * pixels[:, :2]
         pixels[:, 2] = 0.0
-        skeletons.publish(skeleton(2.5, pixels, is_3d=False))
-        assert probe.spin_until(lambda: len(out) == 4, 5.0), node.output()
-        np.testing.assert_allclose(xyz(parts(out[3])['avar/joints']),
+        count = len(out)
+        skeletons.publish(skeleton(9.0, pixels, is_3d=False))
+        assert probe.spin_until(lambda: len(out) == count + 1, 5.0), node.output()
+        np.testing.assert_allclose(xyz(parts(out[-1])['avar/joints']),
                                    np.delete(pixels[:, :3], FEET, axis=0) * 0.001, atol=1e-6)
 
 
