@@ -19,7 +19,10 @@ def register(commands, bench) -> None:
                       help='recording to replay (default: the bundled synthetic demo session)')
     demo.add_argument('--rate', type=float, default=1.0, help='replay speed factor')
     demo.add_argument('--all-in-one', action='store_true',
-                      help='run the four nodes in one process (avar_all_node)')
+                      help='run the pipeline nodes in one process (avar_all_node)')
+    demo.add_argument('--figure', default='', help='write the session timeline to this PNG')
+    demo.add_argument('--activities', default='',
+                      help='write the activity log (JSON lines) that `avar plot` reads')
     demo.set_defaults(handler=run_demo)
     parser = bench.add_parser('pipeline', help='end-to-end latency per hop and the fastest '
                                                'lossless replay rate')
@@ -30,14 +33,20 @@ def register(commands, bench) -> None:
 
 @dataclass
 class Run:
-    """What a probe saw on every topic of one pipeline run (times are receive times, seconds)."""
+    """What a probe saw on every topic of one pipeline run.
 
-    raw: Dict[float, float] = field(default_factory=dict)
-    refined: Dict[float, float] = field(default_factory=dict)
-    vision: Dict[float, float] = field(default_factory=dict)
+    The tables map a message's stamp (int ns) to its receive time (wall clock, float seconds).
+    """
+
+    raw: Dict[int, float] = field(default_factory=dict)
+    refined: Dict[int, float] = field(default_factory=dict)
+    vision: Dict[int, float] = field(default_factory=dict)
+    markers: Dict[int, float] = field(default_factory=dict)  # stamp of the marker arrays
+    transcripts: Dict[int, float] = field(default_factory=dict)  # utterance end
     activities: List[tuple] = field(default_factory=list)  # (receive time, Activity)
     audio: int = 0
-    truth_stamps: List[float] = field(default_factory=list)
+    audio_answers: Dict[int, tuple] = field(default_factory=dict)  # end: (start, label, conf)
+    truth_stamps: List[int] = field(default_factory=list)
     truth_labels: List[str] = field(default_factory=list)
     diagnostics: Dict[str, Dict[str, str]] = field(default_factory=dict)
 
@@ -48,10 +57,11 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
     from avar_msgs.msg import Activity, ActivityProbabilities, GroundTruth, SkeletonArray
-    from avar_msgs.msg import SkeletonStamped
+    from avar_msgs.msg import SkeletonStamped, Transcript
+    from visualization_msgs.msg import MarkerArray
     from avar_ros.cli.processes import start_node, stop_node
     from avar_ros.ros import qos, topics
-    from avar_ros.ros.conversions import stamp_to_sec
+    from avar_ros.ros.conversions import stamp_to_ns
     from diagnostic_msgs.msg import DiagnosticArray
 
     config = share_path('config')
@@ -66,7 +76,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.BEST_EFFORT)
 
     def seen(table):
-        return lambda m: table.setdefault(stamp_to_sec(m.header.stamp), time.time())
+        return lambda m: table.setdefault(stamp_to_ns(m.header.stamp), time.time())
 
     def activity(msg):
         run.activities.append((time.time(), msg))
@@ -74,15 +84,17 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
             on_activity(run, msg)
 
     def truth(msg):
-        run.truth_stamps.append(stamp_to_sec(msg.header.stamp))
+        run.truth_stamps.append(stamp_to_ns(msg.header.stamp))
         run.truth_labels.append(msg.label)
 
     def diagnostics(msg):
         for status in msg.status:
             run.diagnostics[status.name] = {kv.key: kv.value for kv in status.values}
 
-    def audio(_):
+    def audio(msg):
         run.audio += 1
+        run.audio_answers[stamp_to_ns(msg.header.stamp)] = (
+            stamp_to_ns(msg.window_start), msg.label, float(msg.confidence))
 
     probe.create_subscription(SkeletonArray, topics.OPENPOSE_SKELETONS, seen(run.raw), deep)
     probe.create_subscription(SkeletonStamped, topics.REFINED_SKELETON, seen(run.refined), deep)
@@ -90,6 +102,11 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
                               seen(run.vision), deep)
     probe.create_subscription(ActivityProbabilities, topics.AUDIO_PROBABILITIES, audio,
                               qos.RESULTS)
+    probe.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT, seen(run.transcripts),
+                              qos.RESULTS)
+    probe.create_subscription(MarkerArray, topics.MARKERS,
+                              lambda m: run.markers.setdefault(
+                                  stamp_to_ns(m.markers[0].header.stamp), time.time()), deep)
     probe.create_subscription(Activity, topics.ACTIVITY, activity, qos.RESULTS)
     probe.create_subscription(GroundTruth, topics.GROUND_TRUTH, truth,
                               QoSProfile(depth=10000))
@@ -126,13 +143,13 @@ def _wait_until_ready(probe, processes, logs, timeout=90.0) -> None:
 
     from avar_ros.ros import topics
     needed = (topics.REFINED_SKELETON, topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES,
-              topics.ACTIVITY)
+              topics.ACTIVITY, topics.MARKERS)
     listened = (topics.OPENPOSE_SKELETONS, topics.SPEECH_TRANSCRIPT, topics.REFINED_SKELETON,
-                topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES)
+                topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES, topics.ACTIVITY)
     deadline = time.monotonic() + timeout
+    # the probe subscribes to every listened topic too: a node's subscription makes it 2
     while not (all(probe.count_publishers(t) for t in needed)
-               and all(probe.count_subscribers(t) >= 2 if t in needed else
-                       probe.count_subscribers(t) >= 1 for t in listened)):
+               and all(probe.count_subscribers(t) >= 2 for t in listened)):
         rclpy.spin_once(probe, timeout_sec=0.1)
         _check_alive(processes, logs)
         if time.monotonic() > deadline:
@@ -152,37 +169,41 @@ def _check_alive(processes, logs, allow_exit='') -> None:
 def scored(run: Run):
     """Per activity: (stamp, Activity, ground truth of its window, latency from its last frame)."""
     from avar_ros.core.scoring import window_truth
-    from avar_ros.ros.conversions import stamp_to_sec
+    from avar_ros.ros.conversions import stamp_to_ns
 
-    stamps = np.asarray(run.truth_stamps)
+    stamps = np.asarray(run.truth_stamps, np.int64)
     order = np.argsort(stamps)
     stamps, labels = stamps[order], [run.truth_labels[i] for i in order]
     rows = []
     for received, msg in run.activities:
-        end, start = stamp_to_sec(msg.header.stamp), stamp_to_sec(msg.vision.window_start)
+        end, start = stamp_to_ns(msg.header.stamp), stamp_to_ns(msg.vision.window_start)
         rows.append((end, msg, window_truth(stamps, labels, start, end),
-                     received - run.raw.get(end, end)))
+                     received - run.raw.get(end, end * 1e-9)))
     return rows
 
 
 def run_demo(args) -> int:
     """Replay the demo session, print every /avar/activity, then the summary."""
     from avar_ros.core.scoring import accuracy, latency_summary
+    import os
+    dds = 'network' if os.environ.get('AVAR_DDS') == 'network' else 'loopback'
     print('avar demo: replaying the bundled SYNTHETIC session (generated people, not real '
-          'recordings) through pose_refiner, vision_classifier, audio_classifier and fusion, '
-          'each its own process over Fast DDS (loopback)')
+          'recordings) through pose_refiner, vision_classifier, audio_classifier and fusion '
+          '(markers draws /avar/markers for RViz), '
+          f"{'in one process' if args.all_in_one else 'each its own process'} over Fast DDS "
+          f'({dds})')
     print(f"{'time':>8}  {'activity':<9} {'conf':>5}  {'speech':<7} {'vision':<9} "
           f"{'truth':<9}")
     first = []
 
     def show(run, msg):
         from avar_ros.core.scoring import window_truth
-        from avar_ros.ros.conversions import stamp_to_sec
-        end, start = stamp_to_sec(msg.header.stamp), stamp_to_sec(msg.vision.window_start)
+        from avar_ros.ros.conversions import stamp_to_ns
+        end, start = stamp_to_ns(msg.header.stamp), stamp_to_ns(msg.vision.window_start)
         first.append(run.truth_stamps[0] if run.truth_stamps else start)
-        truth = window_truth(np.asarray(run.truth_stamps), run.truth_labels, start, end)
+        truth = window_truth(np.asarray(run.truth_stamps, np.int64), run.truth_labels, start, end)
         mark = '' if not truth else ('ok' if msg.label == truth else 'x')
-        print(f'{end - first[0]:7.1f}s  {msg.label:<9} {msg.confidence:5.2f}  '
+        print(f'{(end - first[0]) * 1e-9:7.1f}s  {msg.label:<9} {msg.confidence:5.2f}  '
               f"{'yes' if msg.used_audio else 'no':<7} {msg.vision.label:<9} "
               f"{truth or '-':<9} {mark}", flush=True)
 
@@ -200,13 +221,28 @@ def run_demo(args) -> int:
     print(f"  latency last frame of a window -> /avar/activity: median {latency['median_ms']:.1f} "
           f"ms, p99 {latency['p99_ms']:.1f} ms")
     print('  (synthetic data: these figures are not results on real people)')
+    recording = args.recording or share_path('data', 'demo_session.npz')
+    if args.activities or args.figure:
+        from avar_ros.cli.plot import activity_log, session_figure, write_log
+        entries = activity_log(run, recording, args.rate)
+    if args.activities:
+        write_log(args.activities, entries)
+        print(f'activity log: {args.activities}')
+    if args.figure:
+        from avar_ros.core.data.readers import load_recording
+        from avar_ros.nodes.sensor_sim_node import find_recording
+        session_figure(load_recording(find_recording(str(recording))), entries, args.figure,
+                       f'avar demo, SYNTHETIC session {Path(recording).name}: fused '
+                       f'{accuracy([m.label for _, m, _, _ in rows], truth):.1%}, '
+                       f'vision alone {vision:.1%}')
+        print(f'session picture: {args.figure}')
     return 0 if rows else 1
 
 
 def bench_pipeline(args) -> int:
     """End-to-end latency split into hops at each replay rate, and whether anything was lost."""
     from avar_ros.core.scoring import latency_summary
-    from avar_ros.ros.conversions import stamp_to_sec
+    from avar_ros.ros.conversions import stamp_to_ns
     print('| replay rate | frames | refined | windows | activities | lost | '
           'refiner hop | vision hop | fusion hop | end to end (median / p99) | '
           'processing in the nodes | DDS transport + scheduling |')
@@ -216,7 +252,7 @@ def bench_pipeline(args) -> int:
         hops = {name: latency_summary([run_b[s] - run_a[s] for s in run_b if s in run_a])
                 for name, run_a, run_b in (
                     ('refiner', run.raw, run.refined), ('vision', run.refined, run.vision),
-                    ('fusion', run.vision, {stamp_to_sec(m.header.stamp): t
+                    ('fusion', run.vision, {stamp_to_ns(m.header.stamp): t
                                             for t, m in run.activities}))}
         e2e = latency_summary([lat for *_, lat in scored(run)])
         frames = len(run.truth_stamps)
