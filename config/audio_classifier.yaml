@@ -1,4 +1,4 @@
-/audio_classifier:
+/**/audio_classifier:
   ros__parameters:
     # fastText .bin model; empty = $AVAR_FASTTEXT_MODEL (setup builds it; cc.en.300.bin works too).
     model_path: ''

@@ -1,4 +1,4 @@
-/fusion:
+/**/fusion:
   ros__parameters:
     # Fusion model file (.npz); empty = the installed share/avar_ros/models/fusion_default.npz.
     # When it cannot be loaded the node falls back to untrained unit weights (logged, on /diagnostics).
@@ -10,3 +10,6 @@
     reject_threshold: 0.0
     # Audio results kept for matching; the oldest go first.
     audio_buffer_size: 32
+    # A vision or audio stamp more than this many seconds before the newest one empties the audio
+    # buffer (the streams started over, e.g. a looped replay).
+    max_gap: 1.0

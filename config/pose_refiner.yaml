@@ -1,4 +1,4 @@
-/pose_refiner:
+/**/pose_refiner:
   ros__parameters:
     # Person selection: 'robust' (detected-joint quality + continuity) or 'thesis' (Algorithm 2).
     selection: robust
@@ -12,5 +12,9 @@
     continuity_margin: 0.5
     # Frames with more detections are rejected as malformed.
     max_skeletons: 64
-    # Seconds without a frame after which tracking and smoothing restart.
+    # Seconds without a frame after which tracking and smoothing restart; a stamp more than this
+    # before the last one restarts them too (the stream started over), a smaller step back is dropped.
     max_gap: 1.0
+    # Frames/s the pose estimator sends: longer stamp gaps (up to max_gap) count the frames lost on
+    # the way (upstream, or by an overloaded executor) as frames_missing; 0 = do not count.
+    nominal_rate: 30.0

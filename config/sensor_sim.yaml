@@ -1,4 +1,4 @@
-/sensor_sim:
+/**/sensor_sim:
   ros__parameters:
     # Recording to replay: .npz sequence, .mcap bag (or rosbag2 directory), OpenPose JSON directory
     # or bimacs take (a bare name such as demo_session.npz is also looked up in
@@ -18,3 +18,6 @@
     seed: 0
     # Seconds of the generated synthetic session (recording empty).
     duration: 60.0
+    # Publish /clock from a steady replay clock (run the other nodes with use_sim_time:=true); a
+    # looped replay then repeats its stamps and /clock jumps back at every loop (ros2 bag play --clock).
+    publish_clock: false

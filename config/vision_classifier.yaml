@@ -1,4 +1,4 @@
-/vision_classifier:
+/**/vision_classifier:
   ros__parameters:
     # Vision model .npz with its .json beside it; empty = share/avar_ros/models/vision_default.npz.
     model_path: ''
@@ -14,3 +14,8 @@
     max_missing_fraction: 0.7
     # Answer 'unknown' when the best probability is below this.
     reject_threshold: 0.0
+    # A stamp more than this many seconds before the newest one restarts the windows (the stream
+    # started over, e.g. a looped replay); a smaller step back is dropped as out of order.
+    max_gap: 1.0
+    # Most frames the ring buffer holds whatever their stamps (bounded memory); the oldest go first.
+    max_buffered_frames: 1000

@@ -29,4 +29,4 @@ def test_launch_file_names_installed_executables_and_their_parameter_files():
         (entry,) = importlib.metadata.entry_points(group='console_scripts', name=exe)
         module = importlib.import_module(entry.module)
         in_yaml = list(yaml.safe_load((CONFIG / config).read_text()))
-        assert in_yaml == [f'/{module.NODE_NAME}'], (exe, config)
+        assert in_yaml == [f'/**/{module.NODE_NAME}'], (exe, config)

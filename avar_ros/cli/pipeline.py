@@ -20,6 +20,10 @@ def register(commands, bench) -> None:
     demo.add_argument('--rate', type=float, default=1.0, help='replay speed factor')
     demo.add_argument('--all-in-one', action='store_true',
                       help='run the four nodes in one process (avar_all_node)')
+    demo.add_argument('--namespace', default='',
+                      help='run the pipeline in this namespace (e.g. left: /left/avar/activity)')
+    demo.add_argument('--sim-time', action='store_true',
+                      help='run the nodes on /clock, published by sensor_sim (use_sim_time)')
     demo.set_defaults(handler=run_demo)
     parser = bench.add_parser('pipeline', help='end-to-end latency per hop and the fastest '
                                                'lossless replay rate')
@@ -40,10 +44,24 @@ class Run:
     truth_stamps: List[float] = field(default_factory=list)
     truth_labels: List[str] = field(default_factory=list)
     diagnostics: Dict[str, Dict[str, str]] = field(default_factory=dict)
+    levels: Dict[str, bytes] = field(default_factory=dict)  # last diagnostic level per node
 
 
-def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False) -> Run:
-    """Start the nodes and sensor_sim as processes, replay `recording`, return what was seen."""
+def node_ros_args(namespace: str = '', sim_time: bool = False) -> List[str]:
+    """--ros-args that put a node into `namespace` and onto /clock when `sim_time`."""
+    return ((['-r', f'__ns:=/{namespace.strip("/")}'] if namespace.strip('/') else [])
+            + (['-p', 'use_sim_time:=true'] if sim_time else []))
+
+
+def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False,
+                 namespace: str = '', sim_time: bool = False, sim_args=(),
+                 stop_when=None) -> Run:
+    """Start the nodes and sensor_sim as processes, replay `recording`, return what was seen.
+
+    `namespace` moves every node (and the probe) there; `sim_time` runs the nodes on the /clock
+    that sensor_sim then publishes; `sim_args` are more --ros-args for sensor_sim;
+    `stop_when(run)` true ends the replay early (a looped one, say).
+    """
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -56,13 +74,15 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
 
     config = share_path('config')
     logs = Path(tempfile.mkdtemp(prefix='avar_run_'))
+    extra = node_ros_args(namespace, sim_time)
     nodes = [('avar_all_node', [a for _, yaml in PIPELINE
-                                for a in ('--params-file', str(config / yaml))])] if all_in_one \
-        else [(exe, ['--params-file', str(config / yaml)]) for exe, yaml in PIPELINE]
+                                for a in ('--params-file', str(config / yaml))] + extra)] \
+        if all_in_one else [(exe, ['--params-file', str(config / yaml)] + extra)
+                            for exe, yaml in PIPELINE]
     processes = {exe: start_node(exe, args, logs / f'{exe}.log') for exe, args in nodes}
     run = Run()
     rclpy.init()
-    probe = rclpy.create_node('avar_pipeline_probe')
+    probe = rclpy.create_node('avar_pipeline_probe', namespace=f'/{namespace.strip("/")}')
     deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.BEST_EFFORT)
 
     def seen(table):
@@ -80,6 +100,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     def diagnostics(msg):
         for status in msg.status:
             run.diagnostics[status.name] = {kv.key: kv.value for kv in status.values}
+            run.levels[status.name] = status.level
 
     def audio(_):
         run.audio += 1
@@ -102,11 +123,14 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
             '-p', f'recording:={recording or share_path("data", "demo_session.npz")}',
             '-p', f'rate:={float(rate)}',
             # time for the new participant to be discovered before its first frame
-            '-p', 'start_delay:=2.0'], logs / f'{sim_exe}.log')
+            '-p', 'start_delay:=2.0', *node_ros_args(namespace),
+            *(['-p', 'publish_clock:=true'] if sim_time else []), *sim_args],
+            logs / f'{sim_exe}.log')
         processes[sim_exe] = sim
-        while sim.poll() is None:
+        while sim.poll() is None and not (stop_when and stop_when(run)):
             rclpy.spin_once(probe, timeout_sec=0.05)
             _check_alive(processes, logs, allow_exit=sim_exe)
+        stop_node(sim)
         tail = time.monotonic() + 2.5
         while time.monotonic() < tail:
             rclpy.spin_once(probe, timeout_sec=0.05)
@@ -186,7 +210,8 @@ def run_demo(args) -> int:
               f"{'yes' if msg.used_audio else 'no':<7} {msg.vision.label:<9} "
               f"{truth or '-':<9} {mark}", flush=True)
 
-    run = run_pipeline(args.recording, args.rate, show, args.all_in_one)
+    run = run_pipeline(args.recording, args.rate, show, args.all_in_one, args.namespace,
+                       args.sim_time)
     rows = scored(run)
     truth = [t for _, _, t, _ in rows]
     latency = latency_summary([lat for *_, lat in rows])

@@ -1,33 +1,63 @@
 """avar_all_node: pose_refiner, vision_classifier, audio_classifier and fusion in one process.
 
-For robots that want fewer processes: the four nodes share one executor and talk over the same
-topics as the separate executables. Parameters per node as usual:
+For robots that want fewer processes: the four nodes talk over the same topics as the separate
+executables. Parameters per node as usual:
 `--ros-args --params-file pose_refiner.yaml --params-file vision_classifier.yaml ...`.
+They spin on a MultiThreadedExecutor; each node's callbacks stay in that node's own (mutually
+exclusive) default callback group, so a long spaCy parse or a vision inference runs beside the
+refiner instead of blocking it. A node that cannot start (the fastText model missing, say) is
+replaced by a stand-in that reports why on /diagnostics at ERROR; the others run on.
 torch is kept out of the process (spaCy would otherwise load it), so the vision node runs its
 numpy backend here.
 """
 import sys
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+
+from avar_ros.ros.diagnostics import ERROR, NodeDiagnostics
+from avar_ros.ros.guard import GuardedNode
+
+THREADS = 4  # one per node: none waits for another's callback
+
+
+class NotStarted(GuardedNode):
+    """Stands in for a node that could not start: /diagnostics at ERROR, with the reason."""
+
+    def __init__(self, name: str, reason: str):
+        """Publish `reason` as the health of node `name`."""
+        super().__init__(name)
+        self.reason = reason
+        self.diagnostics = NodeDiagnostics(self, lambda: (ERROR, f'not started: {reason}', {}))
+
+
+def build_nodes():
+    """Return the four nodes, stand-ins where one cannot start."""
+    from avar_ros.nodes import audio_node, fusion_node, pose_refiner_node, vision_node
+    nodes = []
+    for module, node_class in ((pose_refiner_node, pose_refiner_node.PoseRefinerNode),
+                               (vision_node, vision_node.VisionNode),
+                               (audio_node, audio_node.AudioNode),
+                               (fusion_node, fusion_node.FusionNode)):
+        try:
+            nodes.append(node_class())
+        except (ValueError, FileNotFoundError, ImportError) as err:
+            rclpy.logging.get_logger('avar_all_node').error(
+                f'{module.NODE_NAME} cannot start, the other nodes run on: {err}')
+            nodes.append(NotStarted(module.NODE_NAME, str(err)))
+    return nodes
 
 
 def main(args=None):
-    """Build the four nodes, spin them on one executor until Ctrl-C or shutdown."""
+    """Build the four nodes, spin them until Ctrl-C or shutdown; exit 1 when none started."""
     sys.modules.setdefault('torch', None)
-    from avar_ros.nodes.audio_node import AudioNode
-    from avar_ros.nodes.fusion_node import FusionNode
-    from avar_ros.nodes.pose_refiner_node import PoseRefinerNode
-    from avar_ros.nodes.vision_node import VisionNode
-
     rclpy.init(args=args)
-    try:
-        nodes = [PoseRefinerNode(), VisionNode(), AudioNode(), FusionNode()]
-    except (ValueError, FileNotFoundError, ImportError) as err:
-        rclpy.logging.get_logger('avar_all_node').fatal(f'cannot start: {err}')
+    nodes = build_nodes()
+    if all(isinstance(node, NotStarted) for node in nodes):
+        rclpy.logging.get_logger('avar_all_node').fatal('no node could start')
         rclpy.try_shutdown()
         sys.exit(1)
-    executor = SingleThreadedExecutor()
+    executor = MultiThreadedExecutor(num_threads=THREADS)
     for node in nodes:
         executor.add_node(node)
     try:

@@ -2,7 +2,6 @@
 import os
 import sys
 
-from rclpy.node import Node
 from std_msgs.msg import String
 
 from avar_msgs.msg import ActivityProbabilities, Transcript
@@ -11,7 +10,8 @@ from avar_ros.core.audio.classifier import AudioClassifier
 from avar_ros.core.audio.vectors import FastTextVectors
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import probabilities_message, stamp_to_sec
-from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
+from avar_ros.ros.diagnostics import NodeDiagnostics, OK, WARN
+from avar_ros.ros.guard import GuardedNode
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than, in_range
 from avar_ros.ros.spin import run_node
 
@@ -33,7 +33,7 @@ PARAMETERS = (
 )
 
 
-class AudioNode(Node):
+class AudioNode(GuardedNode):
     """Classifies each utterance by its content verb and publishes the probabilities."""
 
     def __init__(self, **kwargs):
@@ -80,13 +80,8 @@ class AudioNode(Node):
         """Classify `text`, count what happened, publish when there is evidence."""
         counters = self.diagnostics.counters
         counters['utterances'] += 1
-        try:
-            with self.diagnostics.timer:
-                result = self.classifier.classify(text)
-        except Exception as err:  # a parser or model failure must not end the node
-            counters['errors'] += 1
-            self.get_logger().error(f'classification failed: {err!r}', throttle_duration_sec=5.0)
-            return
+        with self.diagnostics.timer:  # a parser or model failure is caught by the guard
+            result = self.classifier.classify(text)
         for note in result.notes:
             counters[note] += 1
             self.get_logger().warning(f'transcript {note} ({len(text)} characters)',

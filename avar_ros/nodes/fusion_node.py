@@ -1,20 +1,22 @@
 """fusion: fuses each vision result with the speech heard around its window into /avar/activity."""
 
 import numpy as np
-from rclpy.node import Node
 
 from avar_msgs.msg import Activity, ActivityProbabilities
 from avar_ros.core.activities import load_activities, UNKNOWN
 from avar_ros.core.fusion.matching import AudioBuffer
 from avar_ros.core.fusion.model import FusionModel, probability_problem
 from avar_ros.core.share import share_path
+from avar_ros.core.time_jumps import classify_step, JUMPED_BACK, OUT_OF_ORDER
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import stamp_to_sec
 from avar_ros.ros.diagnostics import ERROR, NodeDiagnostics, OK, ReasonLogger, WARN
-from avar_ros.ros.params import at_least, in_range, NodeParameters, Param
+from avar_ros.ros.guard import GuardedNode
+from avar_ros.ros.params import at_least, greater_than, in_range, NodeParameters, Param
 from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'fusion'
+MAX_REPORTED_MISMATCHES = 16  # distinct wrong class lists logged; later ones are only counted
 PARAMETERS = (
     Param('model_path', '', 'fusion model file (.npz); empty = the installed '
           'share/avar_ros/models/fusion_default.npz', read_only=True),
@@ -25,10 +27,13 @@ PARAMETERS = (
           '(0 = never reject)', in_range(0.0, 1.0)),
     Param('audio_buffer_size', 32, 'audio results kept for matching; the oldest go first',
           at_least(1), read_only=True),
+    Param('max_gap', 1.0, 'a vision or audio stamp more than this many seconds before the newest '
+          'one empties the audio buffer (the streams started over, e.g. a looped replay)',
+          greater_than(0.0)),
 )
 
 
-class FusionNode(Node):
+class FusionNode(GuardedNode):
     """Subscribes the vision and audio probabilities, publishes the fused Activity."""
 
     def __init__(self, **kwargs):
@@ -40,6 +45,7 @@ class FusionNode(Node):
         self.reported_mismatches = set()
         self.model, self.model_problem = self.load_model()
         self.audio = AudioBuffer(self.params['audio_buffer_size'])
+        self.newest = None  # newest stamp seen on either input, seconds
         self.publisher = self.create_publisher(Activity, topics.ACTIVITY, qos.RESULTS)
         self.create_subscription(ActivityProbabilities, topics.VISION_PROBABILITIES,
                                  self.vision_callback, qos.RESULTS)
@@ -68,8 +74,10 @@ class FusionNode(Node):
             return False
         if tuple(msg.labels) != self.model.labels:
             self.diagnostics.counters[f'{source}_class_mismatch'] += 1
-            if (source, tuple(msg.labels)) not in self.reported_mismatches:
-                self.reported_mismatches.add((source, tuple(msg.labels)))
+            key = (source, tuple(msg.labels))
+            if (key not in self.reported_mismatches
+                    and len(self.reported_mismatches) < MAX_REPORTED_MISMATCHES):
+                self.reported_mismatches.add(key)
                 self.get_logger().error(
                     f'{source} classes {list(msg.labels)} differ from the fusion model\'s '
                     f'{list(self.model.labels)}: such {source} results are dropped'
@@ -77,9 +85,19 @@ class FusionNode(Node):
             return False
         return True
 
+    def check_time(self, stamp: float) -> None:
+        """Empty the audio buffer when `stamp` jumps back by more than max_gap (a restart)."""
+        step = classify_step(stamp, self.newest, self.params['max_gap'])
+        if step == JUMPED_BACK:
+            self.diagnostics.counters[step] += 1
+            self.audio = AudioBuffer(self.params['audio_buffer_size'])
+        if step != OUT_OF_ORDER:
+            self.newest = stamp
+
     def audio_callback(self, msg: ActivityProbabilities) -> None:
         """Buffer a speech result; rejected ones ('unknown') name no activity: p_a stays 0."""
         self.diagnostics.counters['audio_in'] += 1
+        self.check_time(stamp_to_sec(msg.header.stamp))
         if msg.label == UNKNOWN:
             self.diagnostics.counters['audio_rejected'] += 1
         elif self.accepted(msg, 'audio'):
@@ -88,6 +106,7 @@ class FusionNode(Node):
     def vision_callback(self, msg: ActivityProbabilities) -> None:
         """Fuse a vision result with the latest matching utterance; publish with its stamp."""
         self.diagnostics.counters['vision_in'] += 1
+        self.check_time(stamp_to_sec(msg.header.stamp))
         with self.diagnostics.timer:
             if not self.accepted(msg, 'vision'):
                 return
@@ -110,7 +129,7 @@ class FusionNode(Node):
         counters = self.diagnostics.counters
         if counters['vision_class_mismatch']:
             level = ERROR
-        elif self.model_problem or self.params.invalid_count or any(
+        elif self.model_problem or any(
                 counters[k] for k in ('audio_class_mismatch', 'vision_invalid', 'audio_invalid')):
             level = WARN
         else:
@@ -118,8 +137,7 @@ class FusionNode(Node):
         message = (f'{counters["activity_out"]} activities, {counters["fused_with_audio"]} '
                    f'with speech; model: {self.model_problem or "trained"}')
         return level, message, {'model': self.model_problem or 'trained',
-                                'audio_buffered': str(len(self.audio)),
-                                'invalid_parameters': str(self.params.invalid_count)}
+                                'audio_buffered': str(len(self.audio))}
 
 
 def main(args=None):

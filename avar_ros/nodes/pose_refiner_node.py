@@ -1,12 +1,12 @@
 """pose_refiner: picks the real person among a frame's detections and smooths their skeleton."""
-from rclpy.node import Node
 
 from avar_msgs.msg import SkeletonArray, SkeletonStamped
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.pose.selection import SELECTIONS
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, skeleton_to_array, stamp_to_sec
-from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics, ReasonLogger
+from avar_ros.ros.diagnostics import NodeDiagnostics, OK, ReasonLogger
+from avar_ros.ros.guard import GuardedNode
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than, in_range, one_of
 from avar_ros.ros.spin import run_node
 
@@ -24,12 +24,16 @@ PARAMETERS = (
           in_range(0.0, 1.0)),
     Param('max_skeletons', 64, 'frames with more detections are rejected as malformed',
           at_least(1)),
-    Param('max_gap', 1.0, 'seconds without a frame after which tracking and smoothing restart',
-          greater_than(0.0)),
+    Param('max_gap', 1.0, 'seconds without a frame after which tracking and smoothing restart; '
+          'a stamp more than this before the last one restarts them too (the stream started '
+          'over), a smaller step back is dropped', greater_than(0.0)),
+    Param('nominal_rate', 30.0, 'frames/s the pose estimator sends: longer stamp gaps (up to '
+          'max_gap) count frames lost on the way as frames_missing; 0 = do not count',
+          at_least(0.0)),
 )
 
 
-class PoseRefinerNode(Node):
+class PoseRefinerNode(GuardedNode):
     """Subscribes every detection of a frame, publishes the one refined skeleton."""
 
     def __init__(self, **kwargs):
@@ -70,11 +74,10 @@ class PoseRefinerNode(Node):
 
     def health(self):
         """Level, message and counters for /diagnostics."""
-        counters = dict(self.refiner.counters, invalid_parameters=self.params.invalid_count)
-        rejected = counters.get('frames_in', 0) - counters.get('frames_out', 0)
-        level = WARN if self.params.invalid_count else OK
-        message = f'{counters.get("frames_out", 0)} frames refined, {rejected} without output'
-        return level, message, {k: str(v) for k, v in counters.items()}
+        counters = self.refiner.counters
+        rejected = counters['frames_in'] - counters['frames_out']
+        message = f'{counters["frames_out"]} frames refined, {rejected} without output'
+        return OK, message, {k: str(v) for k, v in counters.items()}
 
 
 def main(args=None):

@@ -1,13 +1,18 @@
 """sensor_sim: replays a recording onto the input topics, with its ground truth for scoring.
 
 It stands in for the Kinect + OpenPose (skeleton frames) and the microphone + speech recogniser
-(transcripts).
+(transcripts). It schedules by the clock it stamps with: the node clock (system time, or sim time
+under use_sim_time), or, with `publish_clock`, its own steady replay clock that it publishes on
+/clock for nodes running with use_sim_time:=true (as `ros2 bag play --clock` does); then every
+pass of a looped replay carries the same stamps and /clock jumps back at each loop.
 """
 import time
 from pathlib import Path
 
-from rclpy.node import Node
+from rclpy.clock import Clock, ClockType, JumpThreshold
+from rclpy.duration import Duration
 from rclpy.task import Future
+from rosgraph_msgs.msg import Clock as ClockMsg
 
 from avar_msgs.msg import GroundTruth, SkeletonArray, Transcript
 from avar_ros.core.data.readers import load_recording
@@ -15,8 +20,9 @@ from avar_ros.core.data.replay import FRAME, ReplaySchedule
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp, stamp_to_sec
-from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
+from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp
+from avar_ros.ros.diagnostics import NodeDiagnostics, OK
+from avar_ros.ros.guard import GuardedNode
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than
 from avar_ros.ros.spin import run_node
 
@@ -36,6 +42,9 @@ PARAMETERS = (
           True),
     Param('duration', 60.0, 'seconds of the generated synthetic session (recording empty)',
           greater_than(0.0), True),
+    Param('publish_clock', False, 'publish /clock from a steady replay clock (run the other nodes '
+          'with use_sim_time:=true); a looped replay then repeats its stamps and /clock jumps '
+          'back at every loop, as `ros2 bag play --clock --loop` does', None, True),
 )
 
 
@@ -45,7 +54,7 @@ def find_recording(path: str) -> Path:
     return Path(path) if Path(path).exists() or not bundled.exists() else bundled
 
 
-class SensorSimNode(Node):
+class SensorSimNode(GuardedNode):
     """Publishes skeleton frames, transcripts and ground truth at their recorded times."""
 
     def __init__(self, **kwargs):
@@ -64,8 +73,10 @@ class SensorSimNode(Node):
         self.transcripts = self.create_publisher(Transcript, topics.SPEECH_TRANSCRIPT,
                                                  qos.RESULTS)
         self.truth = self.create_publisher(GroundTruth, topics.GROUND_TRUTH, qos.RESULTS)
-        self.start_mono = time.monotonic() + p['start_delay']
-        self.start_stamp = stamp_to_sec(self.get_clock().now().to_msg()) + p['start_delay']
+        self.clock = (self.create_publisher(ClockMsg, topics.CLOCK, 10)
+                      if p['publish_clock'] else None)
+        self.start = None  # replay-clock seconds of the first event, set on the first tick
+        self.start_stamp = None  # its stamp
         self.next_report = 0.0
         self.finished_at = None
         self.get_logger().info(
@@ -73,17 +84,49 @@ class SensorSimNode(Node):
             f'{len(self.sequence.utterances)} utterances, {self.sequence.duration:.1f} s '
             f'at rate {p["rate"]:g}')
         period = self.schedule.pass_length / max(len(self.sequence), 1) / 4
-        self.create_timer(min(max(period, 0.001), 0.01), self.timer_callback)
+        self.create_timer(min(max(period, 0.001), 0.01), self.timer_callback,
+                          clock=Clock(clock_type=ClockType.STEADY_TIME) if self.clock else None)
+        # A jump of the node clock (sim time restarted or skipped) moves the replay start with
+        # it, so the schedule neither stalls nor floods.
+        self.jump_handle = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=Duration(seconds=1.0),
+                          min_backward=Duration(seconds=-0.001)),
+            post_callback=self.guard.wrap(self.clock_jumped))
+
+    def now(self) -> float:
+        """Seconds on the replay clock: steady with publish_clock, else the node clock."""
+        if self.clock:
+            return time.monotonic()
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def clock_jumped(self, jump) -> None:
+        """Shift the replay start by the jump of the node clock."""
+        self.diagnostics.counters['clock_jumps'] += 1
+        if self.start is not None and not self.clock:
+            self.start += jump.delta.nanoseconds * 1e-9
+            self.start_stamp = self.start
 
     def timer_callback(self) -> None:
         """Publish every event due by now (due times count from the start, no drift)."""
-        elapsed = time.monotonic() - self.start_mono
+        if self.start is None:
+            if not self.clock and self.get_clock().now().nanoseconds == 0:
+                return  # use_sim_time and no /clock yet
+            delay = self.params['start_delay']
+            self.start = self.now() + delay
+            self.start_stamp = time.time() + delay if self.clock else self.start
+        elapsed = self.now() - self.start
+        # with publish_clock every pass repeats the stamps of the first
+        length = self.schedule.pass_length if self.clock else 0.0
+        if self.clock:
+            passes = int(max(elapsed, 0.0) // length) if self.params['loop'] else 0
+            self.clock.publish(ClockMsg(clock=sec_to_stamp(
+                self.start_stamp + max(elapsed, 0.0) - passes * length)))
         for event in self.schedule.due(elapsed):
+            origin = self.start_stamp - event.loop * length
             if event.kind == FRAME:
-                self.publish_frame(event.index, self.start_stamp + event.time)
+                self.publish_frame(event.index, origin + event.time)
             else:
-                self.publish_utterance(event.index, self.start_stamp + event.start,
-                                       self.start_stamp + event.time)
+                self.publish_utterance(event.index, origin + event.start, origin + event.time)
         if elapsed >= self.next_report:
             self.next_report += 10.0
             self.get_logger().info(
@@ -120,10 +163,8 @@ class SensorSimNode(Node):
     def health(self):
         """Level, message and extra values for /diagnostics."""
         c = self.diagnostics.counters
-        return (WARN if self.params.invalid_count else OK,
-                f'{c["frames_published"]}/{self.schedule.frames} frames, '
-                f'loop {self.schedule.loops_done}',
-                {'invalid_parameters': str(self.params.invalid_count)})
+        return (OK, f'{c["frames_published"]}/{self.schedule.frames} frames, '
+                f'loop {self.schedule.loops_done}', {})
 
 
 def main(args=None):

@@ -3,16 +3,17 @@ from pathlib import Path
 
 import numpy as np
 from ament_index_python.packages import get_package_share_directory
-from rclpy.node import Node
 
 from avar_msgs.msg import ActivityProbabilities, SkeletonStamped
 from avar_ros.core.skeleton.body25 import NUM_JOINTS
+from avar_ros.core.time_jumps import classify_step, JUMPED_BACK
 from avar_ros.core.vision.classifier import BACKENDS, VisionClassifier
 from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import probabilities_message, skeleton_to_array, stamp_to_sec
 from avar_ros.ros.diagnostics import NodeDiagnostics, OK, ReasonLogger, WARN
-from avar_ros.ros.params import at_least, in_range, NodeParameters, one_of, Param
+from avar_ros.ros.guard import GuardedNode
+from avar_ros.ros.params import at_least, greater_than, in_range, NodeParameters, one_of, Param
 from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'vision_classifier'
@@ -31,10 +32,15 @@ PARAMETERS = (
           '(legs behind a table alone are 0.4); more: skipped and counted', in_range(0.0, 1.0)),
     Param('reject_threshold', 0.0, "answer 'unknown' when the best probability is below this",
           in_range(0.0, 1.0)),
+    Param('max_gap', 1.0, 'a stamp more than this many seconds before the newest one restarts '
+          'the windows (the stream started over, e.g. a looped replay); a smaller step back is '
+          'dropped as out of order', greater_than(0.0)),
+    Param('max_buffered_frames', 1000, 'most frames the ring buffer holds whatever their stamps '
+          '(bounded memory under very dense stamps); the oldest go first', at_least(2)),
 )
 
 
-class VisionNode(Node):
+class VisionNode(GuardedNode):
     """Ring buffer of /avar/skeleton; every hop publishes the last window's probabilities."""
 
     def __init__(self, **kwargs):
@@ -61,7 +67,7 @@ class VisionNode(Node):
         p = self.params
         return SlidingWindows(p['window_duration'] or self.model.window_duration,
                               p['hop'] or self.model.hop, p['min_frames'],
-                              p['max_missing_fraction'])
+                              p['max_missing_fraction'], p['max_buffered_frames'])
 
     def skeleton_callback(self, msg: SkeletonStamped) -> None:
         """Buffer one skeleton; classify and publish when it completes a window."""
@@ -74,8 +80,9 @@ class VisionNode(Node):
             return self._bad('non_finite', 'NaN or infinite keypoint')
         if msg.is_3d != self.model.is_3d:
             return self._bad('wrong_dimension', f'is_3d={msg.is_3d}, model: {self.model.is_3d}')
-        if len(self.windows) and stamp < self.windows.newest - self.windows.window_duration:
-            counters['time_jumped_back'] += 1  # a replay restarted: start over
+        newest = self.windows.newest if len(self.windows) else None
+        if classify_step(stamp, newest, self.params['max_gap']) == JUMPED_BACK:
+            counters['time_jumped_back'] += 1  # the stream started over: so do the windows
             self.windows.reset()
         try:
             window = self.windows.push(stamp, joints)
@@ -98,18 +105,24 @@ class VisionNode(Node):
         self.warnings.warning(reason, f'skeleton dropped ({reason}): {detail}')
 
     def parameters_changed(self, changed) -> None:
-        """Restart the windows with the new durations or skip rules."""
-        self.windows = self._windows()
+        """Restart the windows for new durations only; other rules apply to the next window."""
+        if changed.keys() & {'window_duration', 'hop'}:
+            self.windows = self._windows()
+            return
+        self.windows.min_frames = self.params['min_frames']
+        self.windows.max_missing_fraction = self.params['max_missing_fraction']
+        self.windows.max_frames = self.params['max_buffered_frames']
 
     def health(self):
         """Level, message and key-values for /diagnostics."""
         counters = self.diagnostics.counters
         bad = sum(v for k, v in counters.items() if k.startswith('bad_'))
-        level = WARN if bad or self.params.invalid_count else OK
+        level = WARN if bad else OK
         return level, f'{counters["windows_classified"]} windows classified, {bad} bad inputs', {
             'model': self.model.config['name'], 'backend': self.params['backend'],
             'window_duration_s': str(self.windows.window_duration),
-            'hop_s': str(self.windows.hop), 'invalid_parameters': str(self.params.invalid_count)}
+            'hop_s': str(self.windows.hop), 'buffered_frames': str(len(self.windows)),
+            'frames_over_buffer_cap': str(self.windows.evicted)}
 
 
 def main(args=None):

@@ -42,6 +42,9 @@ class NodeDiagnostics:
     """Publishes the node's health: `status_fn` returns (level, message, extra key-values).
 
     `counters` holds named event counts (frames in, rejected, ...) that are published with it.
+    The level is raised by the node's callback guard (ERROR for a while after a callback error,
+    see `guard.GuardedNode`) and its parameters (WARN, see `params.NodeParameters`) when the
+    node has them (`node.guard`, `node.params`).
     """
 
     def __init__(self, node, status_fn: Callable[[], Tuple[int, str, Dict[str, str]]],
@@ -54,16 +57,29 @@ class NodeDiagnostics:
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS, 10)
         self._handle = node.create_timer(period, self.publish)
 
-    def publish(self) -> None:
-        """Publish one DiagnosticArray with this node's status."""
+    def status(self) -> DiagnosticStatus:
+        """Return this node's DiagnosticStatus now."""
         level, message, extra = self._status_fn()
         values = {**{k: str(v) for k, v in sorted(self.counters.items())},
                   **self.timer.summary(), **extra}
-        status = DiagnosticStatus(
-            level=level, name=f'{self._node.get_name()}', message=message,
-            hardware_id='avar_ros',
+        guard, params = getattr(self._node, 'guard', None), getattr(self._node, 'params', None)
+        if guard is not None:
+            values['callback_errors'] = str(guard.errors)
+        if params is not None:
+            values.update(params.diagnostics())
+        for source in (guard, params):
+            raised = source.status() if source is not None else None
+            if raised and raised[0] > level:
+                level, message = raised[0], f'{raised[1]}; {message}'
+        # /diagnostics is global: a namespaced node says which one it is ('left/fusion')
+        name = self._node.get_fully_qualified_name().lstrip('/')
+        return DiagnosticStatus(
+            level=level, name=name, message=message, hardware_id='avar_ros',
             values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
-        array = DiagnosticArray(status=[status])
+
+    def publish(self) -> None:
+        """Publish one DiagnosticArray with this node's status."""
+        array = DiagnosticArray(status=[self.status()])
         array.header.stamp = self._node.get_clock().now().to_msg()
         self._publisher.publish(array)
 

@@ -1,8 +1,13 @@
 """Declared, described and validated ROS parameters for the nodes."""
+import time
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, Optional, Sequence
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple
 
+from diagnostic_msgs.msg import DiagnosticStatus
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+
+WARN = DiagnosticStatus.WARN
+REFUSED_HOLD = 10.0  # s that /diagnostics stays at WARN after a refused parameter set
 
 
 @dataclass(frozen=True)
@@ -40,17 +45,22 @@ class NodeParameters:
     """Declares `specs` on `node`; invalid values are logged, counted and replaced or refused.
 
     At start-up an invalid value is logged with its reason and the default is used instead, so the
-    node keeps running; at run time an invalid `ros2 param set` is refused with the reason.
-    `values` always holds the values in force.
+    node keeps running (and /diagnostics stays at WARN: the configuration is wrong). At run time
+    the set callback only validates: an invalid `ros2 param set` is refused with the reason,
+    counted, and raises /diagnostics to WARN for `REFUSED_HOLD` s. Accepted values take effect in
+    rclpy's post-set callback, after rclpy has committed them: `values` is updated, then
+    `on_change(changed)` runs. `values` always holds the values in force.
     """
 
     def __init__(self, node, specs: Sequence[Param],
                  on_change: Optional[Callable[[Dict[str, Any]], None]] = None):
-        """Declare every parameter and validate the values given at start-up."""
+        """Declare every parameter, validate the start-up values, register the callbacks."""
         self._node = node
         self._specs = {p.name: p for p in specs}
         self._on_change = on_change
-        self.invalid_count = 0
+        self.invalid_at_start = 0
+        self.refused = 0
+        self._last_refused = -float('inf')
         self.values: Dict[str, Any] = {}
         for spec in specs:
             param = node.declare_parameter(spec.name, spec.default, ParameterDescriptor(
@@ -58,22 +68,49 @@ class NodeParameters:
             value = param.value
             reason = self._reason(spec, value)
             if reason:
-                self.invalid_count += 1
+                self.invalid_at_start += 1
                 node.get_logger().error(
                     f'invalid parameter {spec.name}={value!r}: {reason}; '
                     f'using the default {spec.default!r}')
                 value = spec.default
             self.values[spec.name] = self._coerce(spec, value)
-        node.add_on_set_parameters_callback(self._set_callback)
+        guard = getattr(node, 'guard', None)
+        validate, apply = self._set_callback, self._post_set_callback
+        if guard is not None:
+            validate = guard.wrap(validate, fallback=lambda _: SetParametersResult(
+                successful=False, reason='internal error while validating (see the log)'))
+            apply = guard.wrap(apply)
+        node.add_on_set_parameters_callback(validate)
+        node.add_post_set_parameters_callback(apply)
 
     def __getitem__(self, name: str):
         """Return the value in force of parameter `name`."""
         return self.values[name]
 
+    @property
+    def invalid_count(self) -> int:
+        """Invalid values so far: replaced at start-up plus refused at run time."""
+        return self.invalid_at_start + self.refused
+
+    def status(self) -> Optional[Tuple[int, str]]:
+        """(WARN, why) while a start-up value is invalid or within REFUSED_HOLD s of a refusal."""
+        if self.invalid_at_start:
+            return WARN, f'{self.invalid_at_start} invalid start-up parameter(s), defaults used'
+        if time.monotonic() - self._last_refused < REFUSED_HOLD:
+            return WARN, 'a parameter set was refused'
+        return None
+
+    def diagnostics(self) -> Dict[str, str]:
+        """Key-values for /diagnostics."""
+        return {'invalid_parameters': str(self.invalid_at_start),
+                'refused_parameter_sets': str(self.refused)}
+
     @staticmethod
     def _reason(spec: Param, value) -> Optional[str]:
+        # bool is an int in Python: `reject_threshold:=true` must not become 1.0
+        number = isinstance(value, int) and not isinstance(value, bool)
         if type(value) is not type(spec.default) and not (
-                isinstance(spec.default, float) and isinstance(value, int)):
+                isinstance(spec.default, float) and number):
             return f'must be of type {type(spec.default).__name__}'
         return spec.check(value) if spec.check else None
 
@@ -82,19 +119,21 @@ class NodeParameters:
         return float(value) if isinstance(spec.default, float) else value
 
     def _set_callback(self, parameters) -> SetParametersResult:
-        changed = {}
         for p in parameters:
             spec = self._specs.get(p.name)
-            if spec is None:
-                continue
-            reason = self._reason(spec, p.value)
+            reason = spec and self._reason(spec, p.value)
             if reason:
-                self.invalid_count += 1
+                self.refused += 1
+                self._last_refused = time.monotonic()
                 message = f'invalid parameter {p.name}={p.value!r}: {reason}'
                 self._node.get_logger().error(message)
                 return SetParametersResult(successful=False, reason=message)
-            changed[p.name] = self._coerce(spec, p.value)
+        return SetParametersResult(successful=True)
+
+    def _post_set_callback(self, parameters) -> None:
+        changed = {p.name: self._coerce(self._specs[p.name], p.value)
+                   for p in parameters if p.name in self._specs
+                   and self._coerce(self._specs[p.name], p.value) != self.values[p.name]}
         self.values.update(changed)
         if changed and self._on_change:
             self._on_change(changed)
-        return SetParametersResult(successful=True)

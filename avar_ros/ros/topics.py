@@ -1,11 +1,16 @@
-"""Default topic names of the pipeline (remap them with --ros-args -r old:=new)."""
+"""Default topic names of the pipeline (remap them with --ros-args -r old:=new).
 
-OPENPOSE_SKELETONS = '/openpose/skeletons'
-SPEECH_TRANSCRIPT = '/speech/transcript'
-SPEECH_TEXT = '/speech/text'
-REFINED_SKELETON = '/avar/skeleton'
-VISION_PROBABILITIES = '/avar/vision/probabilities'
-AUDIO_PROBABILITIES = '/avar/audio/probabilities'
-ACTIVITY = '/avar/activity'
-GROUND_TRUTH = '/avar/ground_truth'
+Relative, so that `--ros-args -r __ns:=/left` moves a whole pipeline into /left;
+/diagnostics stays absolute, as ROS tools expect it.
+"""
+
+OPENPOSE_SKELETONS = 'openpose/skeletons'
+SPEECH_TRANSCRIPT = 'speech/transcript'
+SPEECH_TEXT = 'speech/text'
+REFINED_SKELETON = 'avar/skeleton'
+VISION_PROBABILITIES = 'avar/vision/probabilities'
+AUDIO_PROBABILITIES = 'avar/audio/probabilities'
+ACTIVITY = 'avar/activity'
+GROUND_TRUTH = 'avar/ground_truth'
 DIAGNOSTICS = '/diagnostics'
+CLOCK = '/clock'

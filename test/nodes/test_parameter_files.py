@@ -1,4 +1,7 @@
-"""Every node's config/<node>.yaml holds exactly its declared parameters and defaults."""
+"""Every node's config/<node>.yaml holds exactly its declared parameters and defaults.
+
+The files are keyed `/**/<node>:`, so that they also reach the node in any namespace.
+"""
 import importlib
 import pkgutil
 
@@ -17,8 +20,8 @@ def test_yaml_keys_and_defaults_equal_declared_parameters(module_name):
     module = importlib.import_module(f'avar_ros.nodes.{module_name}')
     path = CONFIG / f'{module.NODE_NAME}.yaml'
     document = yaml.safe_load(path.read_text())
-    assert list(document) == [f'/{module.NODE_NAME}'], path
-    in_yaml = document[f'/{module.NODE_NAME}']['ros__parameters']
+    assert list(document) == [f'/**/{module.NODE_NAME}'], path
+    in_yaml = document[f'/**/{module.NODE_NAME}']['ros__parameters']
     declared = {p.name: p.default for p in module.PARAMETERS}
     assert in_yaml == declared, path
 

@@ -10,6 +10,7 @@ from avar_ros.core.pose.selection import (detected_quality, SELECTIONS, select_r
 from avar_ros.core.pose.smoothing import SkeletonSmoother
 from avar_ros.core.pose.validation import sanitise_detections
 from avar_ros.core.skeleton.body25 import LAYOUTS, NUM_JOINTS
+from avar_ros.core.time_jumps import classify_step, frames_missing, JUMPED_BACK, OUT_OF_ORDER
 
 
 class PoseRefiner:
@@ -22,7 +23,7 @@ class PoseRefiner:
 
     def __init__(self, selection: str = 'robust', smoothing_window: int = 5, min_joints: int = 8,
                  continuity_radius: float = 1.0, continuity_margin: float = 0.5,
-                 max_skeletons: int = 64, max_gap: float = 1.0):
+                 max_skeletons: int = 64, max_gap: float = 1.0, nominal_rate: float = 30.0):
         """Configure the refiner.
 
         Args:
@@ -34,7 +35,11 @@ class PoseRefiner:
             continuity_margin: the tracked person is kept while scoring >= margin x the best.
             max_skeletons: frames with more detections are rejected as malformed.
             max_gap: seconds without the followed person after which smoothing and tracking
-                restart.
+                restart; a stamp more than this before the last one restarts them too (the
+                stream started over, `time_jumped_back`), a smaller step back is dropped
+                (`stamp_not_increasing`).
+            nominal_rate: frames/s the pose estimator sends; stamp gaps longer than a frame
+                (up to max_gap) count the frames lost on the way as `frames_missing`; 0 = off.
         """
         if selection not in SELECTIONS:
             raise ValueError(f'selection must be one of {list(SELECTIONS)}, got {selection!r}')
@@ -44,11 +49,13 @@ class PoseRefiner:
         self.continuity_margin = continuity_margin
         self.max_skeletons = max_skeletons
         self.max_gap = max_gap
+        self.period = 1.0 / nominal_rate if nominal_rate > 0 else 0.0
         self.smoother = SkeletonSmoother(smoothing_window)
         self.counters = Counter()
         self.last_rejection: Optional[str] = None
         self.last_repairs = Counter()
         self._last_stamp: Optional[float] = None
+        self._last_input: Optional[float] = None
         self._previous: Optional[np.ndarray] = None
         self._previous_id = -1
         self._previous_score = 0.0
@@ -61,7 +68,8 @@ class PoseRefiner:
         """Refine one frame.
 
         Args:
-            stamp: frame capture time in seconds; must increase from frame to frame.
+            stamp: frame capture time in seconds; increases from frame to frame, or jumps back
+                by more than `max_gap` when the stream restarts.
             detections: S arrays (K, 4) of x, y, z, confidence, or one (S, 25, 4) array.
             person_ids: S ids from the pose estimator (-1 = unknown), or None.
             model: keypoint layout name of the frame.
@@ -114,8 +122,16 @@ class PoseRefiner:
             return 'unknown_model'
         if not np.isfinite(stamp):
             return 'non_finite_stamp'
-        if self._last_stamp is not None and stamp <= self._last_stamp:
-            return 'stamp_not_increasing'
+        step = classify_step(stamp, self._last_stamp, self.max_gap)
+        if step == OUT_OF_ORDER:
+            return step
+        if step == JUMPED_BACK:
+            self.counters[step] += 1
+            self.restart()
+        elif self._last_input is not None:
+            self.counters['frames_missing'] += frames_missing(
+                stamp - self._last_input, self.period, self.max_gap)
+        self._last_input = stamp
         if len(detections) > self.max_skeletons:
             return 'too_many_skeletons'
         return None
@@ -144,6 +160,13 @@ class PoseRefiner:
             self._forget_person()
         self._previous_score = score
         return index
+
+    def restart(self) -> None:
+        """Forget the stream: tracking, smoothing and the last stamp (the counters stay)."""
+        self._last_stamp = self._last_input = None
+        self._followed_stamp = -np.inf
+        self._previous_score = 0.0
+        self._forget_person()
 
     def _forget_person(self) -> None:
         self._previous, self._previous_id = None, -1

@@ -93,12 +93,14 @@ class SlidingWindows:
 
     The first window ends at the first frame with stamp >= first stamp + window_duration; each next
     one at the first frame >= previous end + hop (re-synchronised after gaps). A window holds the
-    frames with stamp in (end - window_duration - STAMP_TOLERANCE, end].
+    frames with stamp in (end - window_duration - STAMP_TOLERANCE, end], at most the newest
+    `max_frames` of them (stamps only bound the buffer when they advance; `evicted` counts the
+    frames the cap pushed out).
     """
 
     def __init__(self, window_duration: float, hop: float, min_frames: int = 8,
-                 max_missing_fraction: float = 0.7):
-        """Configure durations in seconds and the skip rules (see `skip_reason`)."""
+                 max_missing_fraction: float = 0.7, max_frames: int = 1000):
+        """Configure durations in seconds, the skip rules (see `skip_reason`) and the cap."""
         if window_duration <= 0 or hop <= 0:
             raise ValueError(
                 f'window_duration and hop must be > 0 s, got {window_duration}, {hop}')
@@ -106,6 +108,8 @@ class SlidingWindows:
         self.hop = float(hop)
         self.min_frames = int(min_frames)
         self.max_missing_fraction = float(max_missing_fraction)
+        self.max_frames = int(max_frames)
+        self.evicted = 0
         self._stamps: deque = deque()
         self._joints: deque = deque()
         self._due: Optional[float] = None
@@ -153,6 +157,10 @@ class SlidingWindows:
         while self._stamps[0] <= stamp - self.window_duration - STAMP_TOLERANCE:
             self._stamps.popleft()
             self._joints.popleft()
+        while len(self._stamps) > self.max_frames:
+            self._stamps.popleft()
+            self._joints.popleft()
+            self.evicted += 1
         if stamp < self._due:
             return None
         self._due += self.hop
