@@ -45,7 +45,8 @@ class FusionNode(GuardedNode):
         self.reported_mismatches = set()
         self.model, self.model_problem = self.load_model()
         self.audio = AudioBuffer(self.params['audio_buffer_size'])
-        self.newest = None  # newest stamp seen on either input, seconds
+        self.newest = {'vision': None, 'audio': None}  # newest stamp per input, seconds
+        self.audio_restarted = False  # an audio jump since the last vision result
         self.publisher = self.create_publisher(Activity, topics.ACTIVITY, qos.RESULTS)
         self.create_subscription(ActivityProbabilities, topics.VISION_PROBABILITIES,
                                  self.vision_callback, qos.RESULTS)
@@ -85,19 +86,28 @@ class FusionNode(GuardedNode):
             return False
         return True
 
-    def check_time(self, stamp: float) -> None:
-        """Empty the audio buffer when `stamp` jumps back by more than max_gap (a restart)."""
-        step = classify_step(stamp, self.newest, self.params['max_gap'])
+    def check_time(self, source: str, stamp: float) -> None:
+        """Drop the previous pass's audio when a stream jumps back by more than max_gap.
+
+        An audio jump: every buffered result is older than the restart. A vision jump: the
+        buffer holds the new pass's audio only if audio jumped since the last vision result.
+        """
+        step = classify_step(stamp, self.newest[source], self.params['max_gap'])
         if step == JUMPED_BACK:
             self.diagnostics.counters[step] += 1
-            self.audio = AudioBuffer(self.params['audio_buffer_size'])
+            if source == 'audio' or not self.audio_restarted:
+                self.audio = AudioBuffer(self.params['audio_buffer_size'])
         if step != OUT_OF_ORDER:
-            self.newest = stamp
+            self.newest[source] = stamp
+        if source == 'audio':
+            self.audio_restarted |= step == JUMPED_BACK
+        else:
+            self.audio_restarted = False
 
     def audio_callback(self, msg: ActivityProbabilities) -> None:
         """Buffer a speech result; rejected ones ('unknown') name no activity: p_a stays 0."""
         self.diagnostics.counters['audio_in'] += 1
-        self.check_time(stamp_to_sec(msg.header.stamp))
+        self.check_time('audio', stamp_to_sec(msg.header.stamp))
         if msg.label == UNKNOWN:
             self.diagnostics.counters['audio_rejected'] += 1
         elif self.accepted(msg, 'audio'):
@@ -106,7 +116,7 @@ class FusionNode(GuardedNode):
     def vision_callback(self, msg: ActivityProbabilities) -> None:
         """Fuse a vision result with the latest matching utterance; publish with its stamp."""
         self.diagnostics.counters['vision_in'] += 1
-        self.check_time(stamp_to_sec(msg.header.stamp))
+        self.check_time('vision', stamp_to_sec(msg.header.stamp))
         with self.diagnostics.timer:
             if not self.accepted(msg, 'vision'):
                 return

@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 
+from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.pose.selection import select_robust, select_thesis
 from avar_ros.core.pose.smoothing import SkeletonSmoother
@@ -115,7 +116,10 @@ def test_refiner_rejects_bad_frames_without_losing_good_ones():
     rng = np.random.default_rng(6)
     real = person(rng)
     refiner = PoseRefiner(smoothing_window=1)
-    assert refiner.process(1.0, [real, ghost(rng)]) is not None
+    detected = real[:, 3] > 0
+    np.testing.assert_allclose(refiner.process(1.0, [real, ghost(rng)], [4, 5])[detected],
+                               real[detected])
+    assert refiner.last_person_id == 4
     assert refiner.process(0.5, [real]) is None
     assert refiner.last_rejection == 'stamp_not_increasing'
     assert refiner.process(1.1, [real], model='COCO') is None
@@ -125,7 +129,6 @@ def test_refiner_rejects_bad_frames_without_losing_good_ones():
     assert refiner.process(1.3, []) is None
     assert refiner.last_rejection == 'no_skeleton'
     out = refiner.process(1.4, [real])
-    detected = real[:, 3] > 0
     np.testing.assert_allclose(out[detected], real[detected])
     assert refiner.counters['frames_in'] == 6 and refiner.counters['frames_out'] == 2
 
@@ -167,13 +170,20 @@ def test_weak_ghost_does_not_take_over_when_the_person_is_missed_for_a_frame():
     weak = ghost(rng, unsure_joint=12)
     weak[:10] = 0.0  # a ghost of 15 joints, one of them very unsure
     real = person(rng)
-    assert refiner.process(0.0, [real, weak]) is not None
-    assert refiner.process(1 / 30, [weak]) is None
+    detected, weak_detected = real[:, 3] > 0, weak[:, 3] > 0
+    np.testing.assert_allclose(refiner.process(0.0, [real, weak], [1, 2])[detected],
+                               real[detected])
+    assert refiner.last_person_id == 1
+    assert refiner.process(1 / 30, [weak], [2]) is None
     assert refiner.last_rejection == 'followed_person_lost'
-    assert refiner.process(2 / 30, [weak, real]) is not None
+    np.testing.assert_allclose(refiner.process(2 / 30, [weak, real], [2, 1])[detected],
+                               real[detected])
+    assert refiner.last_person_id == 1
     assert refiner.counters['person_switches'] == 0
     # gone for longer than max_gap: whoever is there is followed
-    assert refiner.process(2.0, [weak]) is not None
+    np.testing.assert_allclose(refiner.process(2.0, [weak], [2])[weak_detected, :3],
+                               weak[weak_detected, :3])  # (confidences above 1 are clipped)
+    assert refiner.last_person_id == 2
 
 
 def test_hidden_hand_does_not_count_as_a_change_of_person():
@@ -188,3 +198,43 @@ def test_hidden_hand_does_not_count_as_a_change_of_person():
         refiner.process(i / 30, [frame])
     assert refiner.counters['person_switches'] == 0
     assert refiner.counters['frames_out'] == 30
+
+
+def test_a_looped_recording_is_refined_again_with_its_own_stamps():
+    session = generate_session(3, duration=8.0)
+    refiner = PoseRefiner()
+    first, _ = refiner.refine_sequence(session)
+    second, joints = refiner.refine_sequence(session)  # the same stamps again
+    assert len(first) > 0.8 * len(session)
+    np.testing.assert_array_equal(second, first)
+    assert refiner.counters['time_jumped_back'] == 1
+    assert refiner.counters['stamp_not_increasing'] == 0
+    np.testing.assert_allclose(joints, PoseRefiner().refine_sequence(session)[1])
+
+
+def test_small_step_back_is_dropped_but_a_jump_of_more_than_max_gap_restarts():
+    rng = np.random.default_rng(11)
+    a, b = person(rng), person(rng, centre=(0.3, 0, 2))
+    refiner = PoseRefiner(smoothing_window=3, max_gap=1.0)
+    for t in (10.0, 10.1, 10.2):
+        refiner.process(t, [a])
+    assert refiner.process(9.5, [b]) is None  # 0.7 s back: late delivery
+    assert refiner.last_rejection == 'stamp_not_increasing'
+    out = refiner.process(8.0, [b])  # 2.2 s back: the stream started over, smoothing too
+    detected = b[:, 3] > 0
+    np.testing.assert_allclose(out[detected], b[detected], rtol=1e-6)
+    assert refiner.counters['time_jumped_back'] == 1
+    assert refiner.counters['stamp_not_increasing'] == 1
+
+
+def test_frames_missing_counts_stamp_gaps_at_epoch_scale():
+    rng = np.random.default_rng(12)
+    real = person(rng)
+    refiner = PoseRefiner(nominal_rate=30.0, max_gap=1.0)
+    t0 = 1_765_800_000.0  # December 2026 in seconds since 1970
+    kept = [i for i in range(60) if i not in (10, 11, 12, 40)]
+    outputs = [refiner.process(t0 + i / 30, [real]) for i in kept]
+    assert all(out is not None for out in outputs)
+    assert refiner.counters['frames_missing'] == 4
+    refiner.process(t0 + 5.0, [real])  # a pause longer than max_gap is no loss
+    assert refiner.counters['frames_missing'] == 4
