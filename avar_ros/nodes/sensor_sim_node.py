@@ -122,11 +122,14 @@ class SensorSimNode(GuardedNode):
             self.clock.publish(ClockMsg(clock=sec_to_stamp(
                 self.start_stamp + max(elapsed, 0.0) - passes * length)))
         for event in self.schedule.due(elapsed):
-            origin = self.start_stamp - event.loop * length
+            # (t + k L) - k L is not t in floats: round to the ns, so passes repeat bit for bit
+            shift = event.loop * length
+            end, start = round(event.time - shift, 9), round(event.start - shift, 9)
             if event.kind == FRAME:
-                self.publish_frame(event.index, origin + event.time)
+                self.publish_frame(event.index, self.start_stamp + end)
             else:
-                self.publish_utterance(event.index, origin + event.start, origin + event.time)
+                self.publish_utterance(event.index, self.start_stamp + start,
+                                       self.start_stamp + end)
         if elapsed >= self.next_report:
             self.next_report += 10.0
             self.get_logger().info(
