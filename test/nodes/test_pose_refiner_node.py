@@ -1,21 +1,25 @@
 """pose_refiner_node as an installed process over Fast DDS, judged by what crosses the wire."""
 import math
+import signal
 
 import numpy as np
 import pytest
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from ros_harness import CONFIG, NodeProcess, RosProbe
 
 from avar_msgs.msg import SkeletonArray, SkeletonStamped
+from avar_ros.nodes import PIPELINE
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp, skeleton_to_array
+from avar_ros.ros.conversions import array_to_skeleton, skeleton_to_array
 
 pytestmark = pytest.mark.ros
 PACE = 0.02  # seconds between published frames
 PARAMS = ['--params-file', str(CONFIG / 'pose_refiner.yaml')]
 FEET = list(range(19, 25)) + [11, 14]
+EPOCH = 1_765_800_000  # s, December 2026: float seconds are not exact at this scale
 
 
 def person(t):
@@ -39,12 +43,18 @@ def ghost():
 
 
 def frame(t, skeletons, model='BODY_25'):
-    """A SkeletonArray stamped t seconds."""
+    """A SkeletonArray stamped t seconds after EPOCH."""
     msg = SkeletonArray(model=model, is_3d=True)
-    msg.header.stamp = sec_to_stamp(t)
+    msg.header.stamp = stamp(t)
     msg.header.frame_id = 'head_camera'
     msg.skeletons = [array_to_skeleton(s, i) for i, s in enumerate(skeletons)]
     return msg
+
+
+def stamp(t):
+    """builtin_interfaces/Time of t seconds after EPOCH, exact to the nanosecond."""
+    nanos = int(round(t * 1e9))
+    return Time(sec=EPOCH + nanos // 1_000_000_000, nanosec=nanos % 1_000_000_000)
 
 
 def expected(ts, window=5):
@@ -65,12 +75,11 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
         assert probe.wait_for_subscribers(pub) and probe.wait_for_publishers(
             topics.REFINED_SKELETON), node.output()
         probe.spin_for(0.5)
-        ts = [1000.0 + i / 30 for i in range(8)]
+        ts = [i / 30 for i in range(8)]
         probe.publish_paced(pub, [frame(t, [ghost(), person(t)]) for t in ts], PACE)
         assert probe.spin_until(lambda: len(out) == 8, 5.0), (len(out), node.output())
         for i, msg in enumerate(out):
-            assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (
-                sec_to_stamp(ts[i]).sec, sec_to_stamp(ts[i]).nanosec)
+            assert msg.header.stamp == stamp(ts[i])
             assert msg.header.frame_id == 'head_camera' and msg.is_3d
             assert msg.skeleton.person_id == 1
             np.testing.assert_allclose(skeleton_to_array(msg.skeleton), expected(ts[:i + 1]),
@@ -81,17 +90,19 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
         negative = ghost()
         negative[:, 3] = -1.0
         bad = [frame(ts[-1] - 1.0, [person(ts[-1])]),  # stamp going backwards
-               frame(1001.0, [person(1001.0)], model='COCO_18'),
-               frame(1001.1, [person(1001.1)[:17]]),  # wrong keypoint count
-               frame(1001.2, [nan_person, negative]),
-               frame(1001.3, [ghost()] * 300),
-               frame(1001.4, [])]
+               frame(1.0, [person(1.0)], model='COCO_18'),
+               frame(1.1, [person(1.1)[:17]]),  # wrong keypoint count
+               frame(1.2, [nan_person, negative]),
+               frame(1.3, [ghost()] * 300),
+               frame(1.4, [])]
         probe.publish_paced(pub, bad, PACE)
-        probe.spin_for(0.5)
+        # wait until the node has seen them all, then check that none gave output
+        assert probe.spin_until(lambda: any(_counter(d, 'frames_in') == 14
+                                            for d in diagnostics), 4.0), node.output()
         assert node.alive(), node.output()
         assert len(out) == 8, [m.header.stamp for m in out[8:]]
 
-        ts2 = [1002.0 + i / 30 for i in range(6)]
+        ts2 = [2.0 + i / 30 for i in range(6)]
         probe.publish_paced(pub, [frame(t, [person(t), ghost()]) for t in ts2], PACE)
         assert probe.spin_until(lambda: len(out) == 14, 5.0), node.output()
         # the gap of more than max_gap (1 s) restarted the smoothing window
@@ -101,9 +112,14 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
         assert probe.spin_until(lambda: any(_counter(d, 'frames_in') == 20 for d in diagnostics),
                                 4.0), node.output()
         last = diagnostics[-1]
-        for reason in ('stamp_not_increasing', 'unknown_model', 'wrong_joint_count',
-                       'too_many_skeletons', 'no_skeleton', 'non_finite_joint'):
-            assert _counter(last, reason) >= 1, reason
+        # the 17-keypoint frame counts as a repair (skeleton dropped) and as the frame's
+        # rejection; bad joints count one by one (25 NaN, 25 negative confidences)
+        counts = {'stamp_not_increasing': 1, 'unknown_model': 1, 'wrong_joint_count': 2,
+                  'too_many_skeletons': 1, 'no_skeleton': 1, 'non_finite_joint': 25,
+                  'negative_confidence': 25}
+        assert {k: _counter(last, k) for k in counts} == counts
+        assert _counter(last, 'time_jumped_back') == 0  # 1 s back is not more than max_gap
+        assert _counter(last, 'callback_errors') == 0
         assert 'processing_ms_median' in {kv.key for kv in last.status[0].values}
         assert 'unknown_model' in node.output()
         assert node.alive()
@@ -143,3 +159,39 @@ def test_invalid_parameter_is_refused_with_a_reason(domain_id):
 def _counter(array: DiagnosticArray, key: str) -> int:
     values = {kv.key: kv.value for s in array.status for kv in s.values}
     return int(values.get(key, 0))
+
+
+@pytest.mark.parametrize('exe', ['pose_refiner_node', 'vision_node', 'audio_node', 'fusion_node'])
+def test_sigterm_ends_the_node_cleanly(domain_id, exe):
+    yaml = dict(PIPELINE)[exe]
+    with NodeProcess(exe, domain_id, ['--params-file', str(CONFIG / yaml)]) as node, \
+            RosProbe(domain_id) as probe:
+        diagnostics = probe.collect(DiagnosticArray, topics.DIAGNOSTICS, 10)
+        assert probe.spin_until(lambda: diagnostics, 60.0), node.output()
+        node.process.send_signal(signal.SIGTERM)
+        assert node.process.wait(10.0) == 0, node.output()
+    assert 'Traceback' not in node.output(), node.output()
+
+
+def test_a_refiner_restarted_mid_stream_answers_the_rest_of_it(domain_id):
+    ts = [i / 30 for i in range(20)]
+    with RosProbe(domain_id) as probe:
+        out = probe.collect(SkeletonStamped, topics.REFINED_SKELETON, qos.SENSOR)
+        pub = probe.node.create_publisher(SkeletonArray, topics.OPENPOSE_SKELETONS, qos.SENSOR)
+        for part in (ts[:10], ts[10:]):
+            with NodeProcess('pose_refiner_node', domain_id, PARAMS) as node:
+                assert probe.spin_until(lambda: pub.get_subscription_count() == 1, 15.0)
+                probe.spin_for(0.3)
+                probe.publish_paced(pub, [frame(t, [person(t)]) for t in part], PACE)
+                assert probe.spin_until(lambda: len(out) == ts.index(part[-1]) + 1, 5.0), \
+                    node.output()
+                if part is ts[:10]:
+                    node.process.kill()  # no clean exit: a crash
+                    node.process.wait()
+            assert probe.spin_until(lambda: pub.get_subscription_count() == 0, 15.0)
+        assert [m.header.stamp for m in out] == [stamp(t) for t in ts]
+        # the new process starts its smoothing window afresh at the first frame it sees
+        np.testing.assert_allclose(skeleton_to_array(out[10].skeleton), expected([ts[10]]),
+                                   atol=1e-5)
+        np.testing.assert_allclose(skeleton_to_array(out[-1].skeleton), expected(ts[10:]),
+                                   atol=1e-5)
