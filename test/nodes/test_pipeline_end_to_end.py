@@ -1,13 +1,30 @@
 """The whole pipeline as installed executables over Fast DDS, on a short generated session."""
 import numpy as np
 import pytest
+from diagnostic_msgs.msg import DiagnosticStatus
 
 from avar_ros.cli.pipeline import run_pipeline, scored
 from avar_ros.core.data.synthetic import generate_session
+from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.scoring import accuracy
+from avar_ros.core.share import share_path
+from avar_ros.core.vision.model_file import load_model
+from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.ros.conversions import stamp_to_sec
 
 pytestmark = pytest.mark.ros
+# s, median last frame of a window -> /avar/activity: `avar bench pipeline` measures 6 ms at 1x
+# on an idle machine; 25 times that leaves room for a loaded one (with a soak running beside it
+# on 2 shared cores the all-in-one once took 0.7 s) and still fails a window published a hop late
+LATENCY_BOUND = 0.15
+
+
+def expected_window_count(session):
+    """Windows the core cuts from the refined session with the installed model's durations."""
+    model = load_model(share_path('models', 'vision_default.npz'))
+    stamps, joints = PoseRefiner().refine_sequence(session)
+    windows = SlidingWindows(model.window_duration, model.hop).windows(stamps, joints)
+    return sum(w.skip_reason is None for w in windows)
 
 
 def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_chance(
@@ -38,17 +55,40 @@ def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_ch
     fused = accuracy([m.label for _, m, _, _ in rows], truth)
     chance = 1 / len(activities[0].labels)
     assert fused > chance + 0.25, (fused, truth, [m.label for m in activities])
-    assert np.median([lat for *_, lat in rows]) < 0.5
+    assert np.median([lat for *_, lat in rows]) < LATENCY_BOUND
 
 
 def test_all_in_one_executable_serves_the_same_topics(domain_id, monkeypatch, tmp_path):
     monkeypatch.setenv('ROS_DOMAIN_ID', str(domain_id))
     recording = tmp_path / 'session.npz'
-    generate_session(12, duration=10.0).save(recording)
+    session = generate_session(12, duration=16.0)
+    session.save(recording)
     run = run_pipeline(str(recording), rate=1.0, all_in_one=True)
     activities = [m for _, m in run.activities]
-    assert len(activities) >= 2 and len(activities) == len(run.vision)
+    expected = expected_window_count(session)
+    # best effort: a frame lost at the start shifts the hop schedule and can cost the last window
+    assert expected - 1 <= len(activities) <= expected and len(activities) == len(run.vision)
     ends = [stamp_to_sec(m.header.stamp) for m in activities]
     assert ends == sorted(ends) and set(ends) == set(run.vision)
-    assert run.diagnostics.keys() >= {'pose_refiner', 'vision_classifier', 'audio_classifier',
-                                      'fusion'}
+    assert all(end in run.refined for end in ends)
+    assert run.audio >= 1 and any(m.used_audio for m in activities)
+    rows = scored(run)
+    fused = accuracy([m.label for _, m, _, _ in rows], [t for _, _, t, _ in rows])
+    assert fused > 1 / len(activities[0].labels) + 0.25, fused
+    assert np.median([lat for *_, lat in rows]) < LATENCY_BOUND
+    nodes = {'pose_refiner', 'vision_classifier', 'audio_classifier', 'fusion'}
+    assert run.diagnostics.keys() >= nodes
+    for node in nodes:
+        assert run.diagnostics[node]['callback_errors'] == '0', node
+        assert run.levels[node] == DiagnosticStatus.OK, (node, run.diagnostics[node])
+    # every frame sent was received or counted missing from the stamp gaps (those the
+    # generator dropped on purpose plus those lost on the way to a busy process)
+    refiner = run.diagnostics['pose_refiner']
+    lost = int(refiner['frames_missing']) - _gaps(session)
+    assert int(refiner['frames_in']) + lost == len(session), refiner
+
+
+def _gaps(session) -> int:
+    """Frames the generator dropped (stamp gaps against 30 fps), as the refiner counts them."""
+    steps = np.diff(session.stamps)
+    return int(sum(max(round(s * 30) - 1, 0) for s in steps if s <= 1.0))
