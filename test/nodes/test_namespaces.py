@@ -57,8 +57,8 @@ def test_two_namespaced_pipelines_on_one_domain_answer_only_their_own_stream(
             for side in sessions:
                 assert probe.spin_until(lambda: probe.node.count_publishers(
                     f'/{side}/{topics.ACTIVITY}') and probe.node.count_subscribers(
-                    f'/{side}/{topics.SPEECH_TRANSCRIPT}'), 90.0), [p.output() for p in
-                                                                   processes]
+                    f'/{side}/{topics.SPEECH_TRANSCRIPT}'), 90.0), [
+                        p.output() for p in processes]
             assert _parameter(probe, '/left/pose_refiner', 'smoothing_window') == 3
             assert _parameter(probe, '/right/pose_refiner', 'smoothing_window') == 5
             exe, yaml = SIMULATOR

@@ -19,8 +19,8 @@ from avar_ros.core.share import share_path
 from avar_ros.core.vision.model_file import load_model
 from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import (array_to_skeleton, probabilities_message, sec_to_stamp,
-                                     skeleton_to_array, stamp_to_sec)
+from avar_ros.ros.conversions import array_to_skeleton, probabilities_message, sec_to_stamp
+from avar_ros.ros.conversions import skeleton_to_array, stamp_to_sec
 from avar_ros.ros.params import REFUSED_HOLD
 
 pytestmark = pytest.mark.ros

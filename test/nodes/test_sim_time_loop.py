@@ -69,8 +69,7 @@ def test_looped_replay_on_sim_time_is_answered_in_both_passes(domain_id, tmp_pat
                 first, second = passes(stamps[name])[:2]
                 print(f'{name}: {len(first)} in the first pass, {len(second)} in the second')
                 assert len(first) >= (0.8 * len(session) if name == 'refined' else 3), name
-                assert abs(len(second) - len(first)) <= 0.1 * len(first), (name, len(first),
-                                                                            len(second))
+                assert abs(len(second) - len(first)) <= 0.1 * len(first), name
             ticks = [stamp_to_sec(c.clock) for c in clock]
             assert len(passes(ticks)) == 2  # /clock jumped back once, at the loop
             assert min(ticks) == pytest.approx(truth[0][0], abs=0.1)
@@ -81,7 +80,8 @@ def test_looped_replay_on_sim_time_is_answered_in_both_passes(domain_id, tmp_pat
                                        for t in node_stamps if t > 0)
             counters = {}
             for array in diagnostics:
-                counters[array.status[0].name] = {kv.key: kv.value for kv in array.status[0].values}
+                status = array.status[0]
+                counters[status.name] = {kv.key: kv.value for kv in status.values}
             for name in ('pose_refiner', 'vision_classifier'):
                 assert counters[name].get('time_jumped_back') == '1', (name, counters[name])
             assert int(counters['fusion'].get('time_jumped_back', 0)) >= 1
