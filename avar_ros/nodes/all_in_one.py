@@ -18,7 +18,10 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from avar_ros.ros.diagnostics import ERROR, NodeDiagnostics
 from avar_ros.ros.guard import GuardedNode
 
-THREADS = 4  # one per node: none waits for another's callback
+# Two threads: a long callback (a spaCy parse, an inference) holds one, the other serves the rest.
+# More only contend for the GIL: with 4 on a loaded 2-core machine the all-in-one lost 1-19 of
+# 767 frames per run and its median latency rose to 18-53 ms; with 2 it lost none (15 ms).
+THREADS = 2
 
 
 class NotStarted(GuardedNode):
