@@ -33,7 +33,8 @@ def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_ch
     session = generate_session(11, duration=24.0)
     recording = tmp_path / 'session.npz'
     session.save(recording)
-    run = run_pipeline(str(recording), rate=1.0)  # faster replay also speeds the motion up
+    # in a namespace, as on a robot with two cameras (`avar demo --namespace kitchen`)
+    run = run_pipeline(str(recording), rate=1.0, namespace='kitchen')
 
     activities = [m for _, m in run.activities]
     assert len(activities) >= 8, len(activities)
@@ -49,6 +50,9 @@ def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_ch
         assert abs(sum(msg.probabilities) - 1.0) < 1e-4
         assert msg.label in list(msg.labels) + ['unknown']
         assert msg.used_audio == bool(msg.audio.labels)
+
+    assert run.diagnostics.keys() >= {f'kitchen/{n}' for n in (
+        'pose_refiner', 'vision_classifier', 'audio_classifier', 'fusion')}
 
     rows = scored(run)
     truth = [t for _, _, t, _ in rows]
