@@ -29,6 +29,8 @@ def register(commands, bench) -> None:
                                                'lossless replay rate')
     parser.add_argument('--recording', default='', help='default: the bundled demo session')
     parser.add_argument('--rates', default='1,2,4,8', help='replay rates to try, increasing')
+    parser.add_argument('--all-in-one', action='store_true',
+                        help='the four nodes in one process (avar_all_node)')
     parser.set_defaults(handler=bench_pipeline)
 
 
@@ -237,7 +239,7 @@ def bench_pipeline(args) -> int:
           'processing in the nodes | DDS transport + scheduling |')
     print('|---|---|---|---|---|---|---|---|---|---|---|---|')
     for rate in [float(r) for r in args.rates.split(',')]:
-        run = run_pipeline(args.recording, rate)
+        run = run_pipeline(args.recording, rate, all_in_one=args.all_in_one)
         hops = {name: latency_summary([run_b[s] - run_a[s] for s in run_b if s in run_a])
                 for name, run_a, run_b in (
                     ('refiner', run.raw, run.refined), ('vision', run.refined, run.vision),
