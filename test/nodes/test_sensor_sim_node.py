@@ -3,7 +3,9 @@ import time
 
 import numpy as np
 import pytest
+from builtin_interfaces.msg import Time
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
 from ros_harness import CONFIG, NodeProcess, RosProbe
 
 from avar_msgs.msg import GroundTruth, SkeletonArray, Transcript
@@ -84,3 +86,38 @@ def test_replays_a_rosbag_and_refuses_a_missing_recording(domain_id, session, tm
     assert rc == 0 and len(truth) == len(session) and len(transcripts) == 1, log
     _, _, _, _, rc, log = _replay(domain_id, tmp_path / 'missing.npz')
     assert rc != 0 and 'missing.npz' in log
+
+
+def test_on_sim_time_it_waits_for_clock_then_stamps_and_schedules_by_it(
+        domain_id, session, tmp_path):
+    session.save(tmp_path / 'session.npz')
+    speed, origin = 2.0, 5000.0  # the probe's sim clock runs twice as fast as the wall, from 5000 s
+    with RosProbe(domain_id) as probe:
+        frames, arrivals = [], []
+        probe.node.create_subscription(
+            SkeletonArray, topics.OPENPOSE_SKELETONS,
+            lambda m: (frames.append(m), arrivals.append(time.monotonic())), BEST_EFFORT)
+        clock = probe.node.create_publisher(Clock, topics.CLOCK, 10)
+        node = NodeProcess('sensor_sim_node', domain_id, ros_args=PARAMS + [
+            '-p', f'recording:={tmp_path / "session.npz"}', '-p', 'use_sim_time:=true',
+            '-p', 'start_delay:=0.5'])
+        with node:
+            assert probe.wait_for_subscribers(clock, timeout=20.0), node.output()
+            probe.spin_for(1.0)
+            assert not frames  # no /clock yet: nothing is due
+            start, now = time.monotonic(), origin
+            while node.alive() and time.monotonic() - start < 20.0:
+                now = origin + speed * (time.monotonic() - start)
+                nanos = int(now * 1e9)
+                clock.publish(Clock(clock=Time(sec=nanos // 10**9, nanosec=nanos % 10**9)))
+                probe.executor.spin_once(timeout_sec=0.005)
+            rc = node.process.wait(5)
+    assert rc == 0, node.output()
+    assert len(frames) >= 0.9 * len(session)
+    stamps = np.array([stamp_to_sec(m.header.stamp) for m in frames])
+    assert origin < stamps[0] < origin + 2.0  # sim time, not the wall clock
+    index = np.searchsorted(session.stamps - session.stamps[0], stamps - stamps[0] - 1e-6)
+    np.testing.assert_allclose(stamps - stamps[0], session.stamps[index] - session.stamps[0],
+                               atol=1e-6)
+    wall = arrivals[-1] - arrivals[0]
+    assert wall == pytest.approx(session.duration / speed, rel=0.3), f'{wall:.2f} s'
