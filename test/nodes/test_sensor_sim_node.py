@@ -91,7 +91,7 @@ def test_replays_a_rosbag_and_refuses_a_missing_recording(domain_id, session, tm
 def test_on_sim_time_it_waits_for_clock_then_stamps_and_schedules_by_it(
         domain_id, session, tmp_path):
     session.save(tmp_path / 'session.npz')
-    speed, origin = 2.0, 5000.0  # the probe's sim clock runs twice as fast as the wall, from 5000 s
+    speed, origin = 2.0, 5000.0  # the probe's sim clock: twice the wall speed, from 5000 s
     with RosProbe(domain_id) as probe:
         frames, arrivals = [], []
         probe.node.create_subscription(
