@@ -1,4 +1,4 @@
-"""Soak: memory of audio_node and vision_node under a long stream of ever new input.
+"""Bounded memory: audio_node and vision_node under a long stream of ever new input, and fusion.
 
 CI size by default (seconds); the issue's size with `AVAR_SOAK=full` (minutes):
     AVAR_SOAK=full python -m pytest -q -s test/nodes/test_soak.py
@@ -16,6 +16,7 @@ from ros_harness import CONFIG, NodeProcess, RosProbe
 
 from avar_msgs.msg import ActivityProbabilities, SkeletonStamped, Transcript
 from avar_ros.cli.processes import resident_mb
+from avar_ros.nodes.fusion_node import MAX_REPORTED_MISMATCHES
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton
 
@@ -93,4 +94,22 @@ def test_audio_node_memory_stays_flat_under_a_hundred_thousand_new_words(domain_
         print(f'audio_node: {WORDS} distinct new words, resident {warm:.1f} MB after warm-up, '
               f'growth {growth:+.2f} MB')
         assert growth < GROWTH_MB
+        assert node.alive()
+
+
+def test_fusion_logs_at_most_16_distinct_wrong_class_lists_and_counts_them_all(domain_id):
+    args = ['--params-file', str(CONFIG / 'fusion.yaml')]
+    with NodeProcess('fusion_node', domain_id, args) as node, RosProbe(domain_id) as probe:
+        diagnostics = probe.collect(DiagnosticArray, topics.DIAGNOSTICS, 10)
+        pub = probe.node.create_publisher(ActivityProbabilities, topics.VISION_PROBABILITIES,
+                                          qos.RESULTS)
+        assert probe.wait_for_subscribers(pub), node.output()
+        for i in range(40):  # every message a class list of its own
+            msg = ActivityProbabilities(source='vision', labels=[f'class_{i}', 'other'],
+                                        probabilities=[0.5, 0.5], label=f'class_{i}')
+            msg.header.stamp.sec = EPOCH + i
+            pub.publish(msg)
+        assert probe.spin_until(lambda: counter(diagnostics, 'fusion',
+                                                'vision_class_mismatch') == 40, 10.0)
+        assert node.output().count('differ from the fusion model') == MAX_REPORTED_MISMATCHES
         assert node.alive()
