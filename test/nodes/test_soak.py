@@ -1,6 +1,7 @@
 """Bounded memory: audio_node and vision_node under a long stream of ever new input, and fusion.
 
-CI size by default (seconds); the issue's size with `AVAR_SOAK=full` (minutes):
+CI size by default (seconds); the issue's size with `AVAR_SOAK=full` (an hour or more on a
+loaded 2-core machine), or any size with AVAR_SOAK_SKELETONS / AVAR_SOAK_WORDS:
     AVAR_SOAK=full python -m pytest -q -s test/nodes/test_soak.py
 Resident memory (VmRSS) of the node process is read after a warm-up (a tenth of the feed) and at
 the end; growth must stay below 5 MB. The CI size cannot expose a slow leak; the full size can.
@@ -22,8 +23,8 @@ from avar_ros.ros.conversions import array_to_skeleton
 
 pytestmark = pytest.mark.ros
 FULL = os.environ.get('AVAR_SOAK') == 'full'
-SKELETONS = 1_000_000 if FULL else 30_000
-WORDS = 100_000 if FULL else 1_000
+SKELETONS = int(os.environ.get('AVAR_SOAK_SKELETONS', 1_000_000 if FULL else 30_000))
+WORDS = int(os.environ.get('AVAR_SOAK_WORDS', 100_000 if FULL else 1_000))
 GROWTH_MB = 5.0
 EPOCH = 1_765_800_000
 
