@@ -1,4 +1,4 @@
-/markers:
+/**/markers:
   ros__parameters:
     # Activities YAML whose order gives each activity its colour; empty = the installed
     # config/activities.yaml.

@@ -8,7 +8,6 @@ import math
 
 from builtin_interfaces.msg import Duration
 from geometry_msgs.msg import Point
-from rclpy.node import Node
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -21,6 +20,7 @@ from avar_ros.core.visualization.markers import (activity_colour, activity_text,
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import skeleton_to_array, stamp_to_ns
 from avar_ros.ros.diagnostics import NodeDiagnostics, OK, ReasonLogger, WARN
+from avar_ros.ros.guard import GuardedNode
 from avar_ros.ros.params import at_least, greater_than, NodeParameters, one_of, Param
 from avar_ros.ros.spin import run_node
 
@@ -55,7 +55,7 @@ def points(array) -> list:
     return [Point(x=float(x), y=float(y), z=float(z)) for x, y, z in array]
 
 
-class MarkersNode(Node):
+class MarkersNode(GuardedNode):
     """Subscribes the refined skeleton and the activity, publishes the RViz MarkerArray."""
 
     def __init__(self, **kwargs):
@@ -151,9 +151,8 @@ class MarkersNode(Node):
         """Level, message and key-values for /diagnostics."""
         counters = self.diagnostics.counters
         bad = sum(v for k, v in counters.items() if k.startswith('bad_'))
-        level = WARN if bad or self.params.invalid_count else OK
-        return level, f'{counters["marker_arrays_out"]} marker arrays, {bad} bad inputs', {
-            'invalid_parameters': str(self.params.invalid_count)}
+        level = WARN if bad else OK
+        return level, f'{counters["marker_arrays_out"]} marker arrays, {bad} bad inputs', {}
 
 
 def main(args=None):

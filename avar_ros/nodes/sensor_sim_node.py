@@ -1,23 +1,29 @@
 """sensor_sim: replays a recording onto the input topics, with its ground truth for scoring.
 
 It stands in for the Kinect + OpenPose (skeleton frames) and the microphone + speech recogniser
-(transcripts).
+(transcripts). It schedules by the clock it stamps with: the node clock (system time, or sim time
+under use_sim_time), or, with `publish_clock`, its own steady replay clock that it publishes on
+/clock for nodes running with use_sim_time:=true (as `ros2 bag play --clock` does); then every
+pass of a looped replay carries the same stamps and /clock jumps back at each loop.
 """
 import time
 from pathlib import Path
 
-from rclpy.node import Node
+from rclpy.clock import Clock, ClockType, JumpThreshold
+from rclpy.duration import Duration
 from rclpy.task import Future
+from rosgraph_msgs.msg import Clock as ClockMsg
 
 from avar_msgs.msg import GroundTruth, SkeletonArray, Transcript
 from avar_ros.core.data.readers import load_recording
 from avar_ros.core.data.replay import FRAME, ReplaySchedule
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.share import share_path
-from avar_ros.ros import qos, topics
 from avar_ros.core.stamps import seconds_to_ns
+from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp
-from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
+from avar_ros.ros.diagnostics import NodeDiagnostics, OK
+from avar_ros.ros.guard import GuardedNode
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than
 from avar_ros.ros.spin import run_node
 
@@ -33,10 +39,16 @@ PARAMETERS = (
     Param('frame_id', 'camera', 'frame_id of the published skeleton frames', None, True),
     Param('start_delay', 1.0, 'seconds to wait before the first message (subscribers match)',
           at_least(0.0), True),
+    Param('wait_for_subscribers', 0, 'the replay (and its start_delay) begins only once the '
+          'skeleton and transcript topics each have this many matched subscriptions, so a '
+          'slow discovery loses no frame; 0 = do not wait', at_least(0), True),
     Param('seed', 0, 'seed of the generated synthetic session (recording empty)', at_least(0),
           True),
     Param('duration', 60.0, 'seconds of the generated synthetic session (recording empty)',
           greater_than(0.0), True),
+    Param('publish_clock', False, 'publish /clock from a steady replay clock (run the other nodes '
+          'with use_sim_time:=true); a looped replay then repeats its stamps and /clock jumps '
+          'back at every loop, as `ros2 bag play --clock --loop` does', None, True),
 )
 
 
@@ -46,7 +58,7 @@ def find_recording(path: str) -> Path:
     return Path(path) if Path(path).exists() or not bundled.exists() else bundled
 
 
-class SensorSimNode(Node):
+class SensorSimNode(GuardedNode):
     """Publishes skeleton frames, transcripts and ground truth at their recorded times."""
 
     def __init__(self, **kwargs):
@@ -65,8 +77,10 @@ class SensorSimNode(Node):
         self.transcripts = self.create_publisher(Transcript, topics.SPEECH_TRANSCRIPT,
                                                  qos.RESULTS)
         self.truth = self.create_publisher(GroundTruth, topics.GROUND_TRUTH, qos.RESULTS)
-        self.start_mono = time.monotonic() + p['start_delay']
-        self.start_stamp = self.get_clock().now().nanoseconds + seconds_to_ns(p['start_delay'])
+        self.clock = (self.create_publisher(ClockMsg, topics.CLOCK, 10)
+                      if p['publish_clock'] else None)
+        self.start = None  # replay-clock int ns of the first event, set on the first tick
+        self.start_stamp = None  # its stamp (int ns)
         self.next_report = 0.0
         self.finished_at = None
         self.get_logger().info(
@@ -74,18 +88,63 @@ class SensorSimNode(Node):
             f'{len(self.sequence.utterances)} utterances, {self.sequence.duration:.1f} s '
             f'at rate {p["rate"]:g}')
         period = self.schedule.pass_length / max(len(self.sequence), 1) / 4
-        self.create_timer(min(max(period, 0.001), 0.01), self.timer_callback)
+        self.create_timer(min(max(period, 0.001), 0.01), self.timer_callback,
+                          clock=Clock(clock_type=ClockType.STEADY_TIME) if self.clock else None)
+        # A jump of the node clock (sim time restarted or skipped) moves the replay start with
+        # it, so the schedule neither stalls nor floods.
+        self.jump_handle = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=Duration(seconds=1.0),
+                          min_backward=Duration(seconds=-0.001)),
+            post_callback=self.guard.wrap(self.clock_jumped))
+
+    def now(self) -> int:
+        """Int ns on the replay clock: steady with publish_clock, else the node clock."""
+        if self.clock:
+            return time.monotonic_ns()
+        return self.get_clock().now().nanoseconds
+
+    def clock_jumped(self, jump) -> None:
+        """Shift the replay start by the jump of the node clock."""
+        self.diagnostics.counters['clock_jumps'] += 1
+        if self.start is not None and not self.clock:
+            self.start += jump.delta.nanoseconds
+            self.start_stamp = self.start
+
+    def subscribers_ready(self) -> bool:
+        """Whether the inputs have `wait_for_subscribers` matched subscriptions each."""
+        needed = self.params['wait_for_subscribers']
+        return all(publisher.get_subscription_count() >= needed
+                   for publisher in (self.skeletons, self.transcripts))
 
     def timer_callback(self) -> None:
         """Publish every event due by now (due times count from the start, no drift)."""
-        elapsed = time.monotonic() - self.start_mono
+        if self.start is None:
+            if not self.clock and self.get_clock().now().nanoseconds == 0:
+                return  # use_sim_time and no /clock yet
+            if not self.subscribers_ready():
+                return
+            delay = seconds_to_ns(self.params['start_delay'])
+            self.start = self.now() + delay
+            self.start_stamp = time.time_ns() + delay if self.clock else self.start
+        elapsed_ns = self.now() - self.start
+        elapsed = elapsed_ns * 1e-9  # relative: float seconds are exact enough to schedule
+        # with publish_clock every pass repeats the stamps of the first
+        length = self.schedule.pass_length if self.clock else 0.0
+        if self.clock:
+            length_ns = seconds_to_ns(length)
+            passes = max(elapsed_ns, 0) // length_ns if self.params['loop'] else 0
+            self.clock.publish(ClockMsg(clock=ns_to_stamp(
+                self.start_stamp + max(elapsed_ns, 0) - passes * length_ns)))
         for event in self.schedule.due(elapsed):
+            # (t + k L) - k L is t only to ~1e-16 k L s: rounded to the ns, passes repeat bit
+            # for bit
+            shift = event.loop * length
+            end = self.start_stamp + seconds_to_ns(event.time - shift)
             if event.kind == FRAME:
-                self.publish_frame(event.index, self.start_stamp + seconds_to_ns(event.time))
+                self.publish_frame(event.index, end)
             else:
                 self.publish_utterance(event.index,
-                                       self.start_stamp + seconds_to_ns(event.start),
-                                       self.start_stamp + seconds_to_ns(event.time))
+                                       self.start_stamp + seconds_to_ns(event.start - shift), end)
         if elapsed >= self.next_report:
             self.next_report += 10.0
             self.get_logger().info(
@@ -122,10 +181,8 @@ class SensorSimNode(Node):
     def health(self):
         """Level, message and extra values for /diagnostics."""
         c = self.diagnostics.counters
-        return (WARN if self.params.invalid_count else OK,
-                f'{c["frames_published"]}/{self.schedule.frames} frames, '
-                f'loop {self.schedule.loops_done}',
-                {'invalid_parameters': str(self.params.invalid_count)})
+        return (OK, f'{c["frames_published"]}/{self.schedule.frames} frames, '
+                f'loop {self.schedule.loops_done}', {})
 
 
 def main(args=None):

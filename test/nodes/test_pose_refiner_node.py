@@ -1,5 +1,6 @@
 """pose_refiner_node as an installed process over Fast DDS, judged by what crosses the wire."""
 import math
+import signal
 
 import numpy as np
 import pytest
@@ -9,8 +10,9 @@ from rcl_interfaces.srv import SetParameters
 from ros_harness import CONFIG, NodeProcess, RosProbe
 
 from avar_msgs.msg import SkeletonArray, SkeletonStamped
-from avar_ros.ros import qos, topics
 from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
+from avar_ros.nodes import PIPELINE
+from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp, skeleton_to_array
 
 pytestmark = pytest.mark.ros
@@ -72,12 +74,11 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
         assert probe.wait_for_subscribers(pub) and probe.wait_for_publishers(
             topics.REFINED_SKELETON), node.output()
         probe.spin_for(0.5)
-        ts = [1000.0 + i / 30 for i in range(8)]
+        ts = [i / 30 for i in range(8)]
         probe.publish_paced(pub, [frame(t, [ghost(), person(t)]) for t in ts], PACE)
         assert probe.spin_until(lambda: len(out) == 8, 5.0), (len(out), node.output())
         for i, msg in enumerate(out):
-            assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (
-                stamp(ts[i]).sec, stamp(ts[i]).nanosec)
+            assert msg.header.stamp == stamp(ts[i])
             assert msg.header.frame_id == 'head_camera' and msg.is_3d
             assert msg.skeleton.person_id == 1
             np.testing.assert_allclose(skeleton_to_array(msg.skeleton), expected(ts[:i + 1]),
@@ -88,17 +89,19 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
         negative = ghost()
         negative[:, 3] = -1.0
         bad = [frame(ts[-1] - 1.0, [person(ts[-1])]),  # stamp going backwards
-               frame(1001.0, [person(1001.0)], model='COCO_18'),
-               frame(1001.1, [person(1001.1)[:17]]),  # wrong keypoint count
-               frame(1001.2, [nan_person, negative]),
-               frame(1001.3, [ghost()] * 300),
-               frame(1001.4, [])]
+               frame(1.0, [person(1.0)], model='COCO_18'),
+               frame(1.1, [person(1.1)[:17]]),  # wrong keypoint count
+               frame(1.2, [nan_person, negative]),
+               frame(1.3, [ghost()] * 300),
+               frame(1.4, [])]
         probe.publish_paced(pub, bad, PACE)
-        probe.spin_for(0.5)
+        # wait until the node has seen them all, then check that none gave output
+        assert probe.spin_until(lambda: any(_counter(d, 'frames_in') == 14
+                                            for d in diagnostics), 4.0), node.output()
         assert node.alive(), node.output()
         assert len(out) == 8, [m.header.stamp for m in out[8:]]
 
-        ts2 = [1002.0 + i / 30 for i in range(6)]
+        ts2 = [2.0 + i / 30 for i in range(6)]
         probe.publish_paced(pub, [frame(t, [person(t), ghost()]) for t in ts2], PACE)
         assert probe.spin_until(lambda: len(out) == 14, 5.0), node.output()
         # the gap of more than max_gap (1 s) restarted the smoothing window
@@ -108,9 +111,14 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
         assert probe.spin_until(lambda: any(_counter(d, 'frames_in') == 20 for d in diagnostics),
                                 4.0), node.output()
         last = diagnostics[-1]
-        for reason in ('stamp_not_increasing', 'unknown_model', 'wrong_joint_count',
-                       'too_many_skeletons', 'no_skeleton', 'non_finite_joint'):
-            assert _counter(last, reason) >= 1, reason
+        # the 17-keypoint frame counts as a repair (skeleton dropped) and as the frame's
+        # rejection; bad joints count one by one (25 NaN, 25 negative confidences)
+        counts = {'stamp_not_increasing': 1, 'unknown_model': 1, 'wrong_joint_count': 2,
+                  'too_many_skeletons': 1, 'no_skeleton': 1, 'non_finite_joint': 25,
+                  'negative_confidence': 25}
+        assert {k: _counter(last, k) for k in counts} == counts
+        assert _counter(last, 'time_jumped_back') == 0  # 1 s back is not more than max_gap
+        assert _counter(last, 'callback_errors') == 0
         assert 'processing_ms_median' in {kv.key for kv in last.status[0].values}
         assert 'unknown_model' in node.output()
         assert node.alive()
@@ -150,3 +158,39 @@ def test_invalid_parameter_is_refused_with_a_reason(domain_id):
 def _counter(array: DiagnosticArray, key: str) -> int:
     values = {kv.key: kv.value for s in array.status for kv in s.values}
     return int(values.get(key, 0))
+
+
+@pytest.mark.parametrize('exe', ['pose_refiner_node', 'vision_node', 'audio_node', 'fusion_node'])
+def test_sigterm_ends_the_node_cleanly(domain_id, exe):
+    yaml = dict(PIPELINE)[exe]
+    with NodeProcess(exe, domain_id, ['--params-file', str(CONFIG / yaml)]) as node, \
+            RosProbe(domain_id) as probe:
+        diagnostics = probe.collect(DiagnosticArray, topics.DIAGNOSTICS, 10)
+        assert probe.spin_until(lambda: diagnostics, 60.0), node.output()
+        node.process.send_signal(signal.SIGTERM)
+        assert node.process.wait(10.0) == 0, node.output()
+    assert 'Traceback' not in node.output(), node.output()
+
+
+def test_a_refiner_restarted_mid_stream_answers_the_rest_of_it(domain_id):
+    ts = [i / 30 for i in range(20)]
+    with RosProbe(domain_id) as probe:
+        out = probe.collect(SkeletonStamped, topics.REFINED_SKELETON, qos.SENSOR)
+        pub = probe.node.create_publisher(SkeletonArray, topics.OPENPOSE_SKELETONS, qos.SENSOR)
+        for part in (ts[:10], ts[10:]):
+            with NodeProcess('pose_refiner_node', domain_id, PARAMS) as node:
+                assert probe.spin_until(lambda: pub.get_subscription_count() == 1, 15.0)
+                probe.spin_for(0.3)
+                probe.publish_paced(pub, [frame(t, [person(t)]) for t in part], PACE)
+                assert probe.spin_until(lambda: len(out) == ts.index(part[-1]) + 1, 5.0), \
+                    node.output()
+                if part is ts[:10]:
+                    node.process.kill()  # no clean exit: a crash
+                    node.process.wait()
+            assert probe.spin_until(lambda: pub.get_subscription_count() == 0, 15.0)
+        assert [m.header.stamp for m in out] == [stamp(t) for t in ts]
+        # the new process starts its smoothing window afresh at the first frame it sees
+        np.testing.assert_allclose(skeleton_to_array(out[10].skeleton), expected([ts[10]]),
+                                   atol=1e-5)
+        np.testing.assert_allclose(skeleton_to_array(out[-1].skeleton), expected(ts[10:]),
+                                   atol=1e-5)

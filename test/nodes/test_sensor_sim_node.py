@@ -3,14 +3,16 @@ import time
 
 import numpy as np
 import pytest
+from builtin_interfaces.msg import Time
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
 from ros_harness import CONFIG, NodeProcess, RosProbe
 
 from avar_msgs.msg import GroundTruth, SkeletonArray, Transcript
 from avar_ros.core.data.rosbag import write_bag
 from avar_ros.core.data.synthetic import generate_session
+from avar_ros.core.stamps import NS_PER_S, relative_seconds, seconds_to_ns
 from avar_ros.ros import topics
-from avar_ros.core.stamps import seconds_to_ns
 from avar_ros.ros.conversions import skeleton_to_array, stamp_to_ns
 
 pytestmark = pytest.mark.ros
@@ -40,8 +42,8 @@ def _replay(domain_id, recording, extra=()):
         transcripts = probe.collect(Transcript, topics.SPEECH_TRANSCRIPT, RELIABLE)
         truth = probe.collect(GroundTruth, topics.GROUND_TRUTH, RELIABLE)
         node = NodeProcess('sensor_sim_node', domain_id, ros_args=PARAMS + [
-            '-p', f'recording:={recording}', '-p', f'rate:={RATE}', '-p', 'start_delay:=2.5',
-            *extra])
+            '-p', f'recording:={recording}', '-p', f'rate:={RATE}', '-p', 'start_delay:=1.0',
+            '-p', 'wait_for_subscribers:=1', *extra])
         with node:
             probe.spin_until(lambda: not node.alive(), timeout=20.0)
             probe.spin_for(0.3)
@@ -87,3 +89,39 @@ def test_replays_a_rosbag_and_refuses_a_missing_recording(domain_id, session, tm
     assert rc == 0 and len(truth) == len(session) and len(transcripts) == 1, log
     _, _, _, _, rc, log = _replay(domain_id, tmp_path / 'missing.npz')
     assert rc != 0 and 'missing.npz' in log
+
+
+def test_on_sim_time_it_waits_for_clock_then_stamps_and_schedules_by_it(
+        domain_id, session, tmp_path):
+    session.save(tmp_path / 'session.npz')
+    speed, origin = 2.0, 5000.0  # the probe's sim clock: twice the wall speed, from 5000 s
+    with RosProbe(domain_id) as probe:
+        frames, arrivals = [], []
+        probe.node.create_subscription(
+            SkeletonArray, topics.OPENPOSE_SKELETONS,
+            lambda m: (frames.append(m), arrivals.append(time.monotonic())), BEST_EFFORT)
+        clock = probe.node.create_publisher(Clock, topics.CLOCK, 10)
+        node = NodeProcess('sensor_sim_node', domain_id, ros_args=PARAMS + [
+            '-p', f'recording:={tmp_path / "session.npz"}', '-p', 'use_sim_time:=true',
+            '-p', 'start_delay:=0.5'])
+        with node:
+            assert probe.wait_for_subscribers(clock, timeout=20.0), node.output()
+            probe.spin_for(1.0)
+            assert not frames  # no /clock yet: nothing is due
+            start, now = time.monotonic(), origin
+            while node.alive() and time.monotonic() - start < 20.0:
+                now = origin + speed * (time.monotonic() - start)
+                nanos = int(now * 1e9)
+                clock.publish(Clock(clock=Time(sec=nanos // 10**9, nanosec=nanos % 10**9)))
+                probe.executor.spin_once(timeout_sec=0.005)
+            rc = node.process.wait(5)
+    assert rc == 0, node.output()
+    assert len(frames) >= 0.9 * len(session)
+    stamps = np.array([stamp_to_ns(m.header.stamp) for m in frames], np.int64)
+    # sim time, not the wall clock
+    assert origin * NS_PER_S < stamps[0] < (origin + 2.0) * NS_PER_S
+    offsets = relative_seconds(stamps)
+    index = np.searchsorted(session.stamps - session.stamps[0], offsets - 1e-6)
+    np.testing.assert_allclose(offsets, session.stamps[index] - session.stamps[0], atol=1e-6)
+    wall = arrivals[-1] - arrivals[0]
+    assert wall == pytest.approx(session.duration / speed, rel=0.3), f'{wall:.2f} s'
