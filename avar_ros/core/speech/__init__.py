@@ -1,0 +1,1 @@
+"""Speech to text: audio chunks -> utterances (endpointing) -> Whisper transcripts."""

@@ -1,0 +1,104 @@
+"""Plain audio helpers: chunk checks, down-mixing, resampling, WAV files, noise, integer stamps.
+
+Samples are int16 as on the wire (avar_msgs/AudioChunk) or float32 in [-1, 1] for the recogniser.
+Times are integer nanoseconds, never float seconds (SPEC section 7).
+"""
+import wave
+from math import gcd
+from pathlib import Path
+from typing import Optional, Tuple
+
+import numpy as np
+
+NS = 1_000_000_000
+MIN_RATE, MAX_RATE = 8000, 48000  # Hz accepted on /audio
+RECOGNISER_RATE = 16000  # Hz, what Whisper takes
+
+
+def chunk_problem(sample_rate: int, channels: int, n_samples: int,
+                  max_seconds: float) -> Optional[str]:
+    """Return why a chunk cannot be used ('rate', 'channels', 'interleave', 'empty', 'huge'), or None.
+
+    Args:
+        sample_rate: Hz; 8000-48000 accepted.
+        channels: interleaved channels, >= 1.
+        n_samples: length of the interleaved sample array.
+        max_seconds: longer chunks are refused (a stuck driver, a corrupt message).
+    """
+    if not MIN_RATE <= sample_rate <= MAX_RATE:
+        return 'rate'
+    if channels < 1:
+        return 'channels'
+    if n_samples == 0:
+        return 'empty'
+    if n_samples % channels:
+        return 'interleave'
+    if n_samples / channels > max_seconds * sample_rate:
+        return 'huge'
+    return None
+
+
+def to_mono(samples, channels: int) -> np.ndarray:
+    """Return the mean over the interleaved channels as float32 in [-1, 1]."""
+    x = np.asarray(samples, dtype=np.int16).astype(np.float32) / 32768.0
+    return x.reshape(-1, channels).mean(axis=1) if channels > 1 else x
+
+
+def resample(x: np.ndarray, rate: int, target: int = RECOGNISER_RATE) -> np.ndarray:
+    """Return float32 `x` resampled from `rate` to `target` Hz (polyphase, anti-aliased)."""
+    if rate == target:
+        return np.asarray(x, dtype=np.float32)
+    from scipy.signal import resample_poly
+    g = gcd(int(rate), int(target))
+    return resample_poly(x, target // g, rate // g).astype(np.float32)
+
+
+def sample_time_ns(anchor_ns: int, offset: int, rate: int) -> int:
+    """Return the capture time of the sample `offset` samples after the one stamped `anchor_ns`."""
+    return anchor_ns + offset * NS // rate
+
+
+def read_wav(path) -> Tuple[np.ndarray, int, int]:
+    """Return (interleaved int16 samples, sample rate, channels) of a 16-bit PCM WAV file.
+
+    Raises:
+        ValueError: not a 16-bit PCM WAV file.
+    """
+    try:
+        with wave.open(str(path), 'rb') as f:
+            if f.getsampwidth() != 2:
+                raise ValueError(f'{path}: {8 * f.getsampwidth()}-bit samples, need 16-bit PCM')
+            data = np.frombuffer(f.readframes(f.getnframes()), dtype='<i2').astype(np.int16)
+            return data, f.getframerate(), f.getnchannels()
+    except (wave.Error, EOFError) as err:
+        raise ValueError(f'{path}: not a PCM WAV file ({err})') from None
+
+
+def write_wav(path, samples: np.ndarray, rate: int, channels: int = 1) -> Path:
+    """Write interleaved int16 `samples` as a PCM WAV file and return its path."""
+    with wave.open(str(path), 'wb') as f:
+        f.setnchannels(channels)
+        f.setsampwidth(2)
+        f.setframerate(rate)
+        f.writeframes(np.asarray(samples, dtype='<i2').tobytes())
+    return Path(path)
+
+
+def to_int16(x: np.ndarray) -> np.ndarray:
+    """Return float samples in [-1, 1] as int16 (clipped)."""
+    return np.clip(np.round(np.asarray(x) * 32767.0), -32768, 32767).astype(np.int16)
+
+
+def speech_power(x: np.ndarray) -> float:
+    """Mean power of the non-silent samples (espeak-ng writes exact zeros between words)."""
+    voiced = np.asarray(x, dtype=np.float64)[np.abs(x) > 1e-4]
+    return float(np.mean(voiced ** 2)) if len(voiced) else 0.0
+
+
+def add_noise(x: np.ndarray, snr_db: float, rng: np.random.Generator,
+              reference_power: Optional[float] = None) -> np.ndarray:
+    """Return float `x` plus white noise `snr_db` below the speech power (or `reference_power`)."""
+    power = speech_power(x) if reference_power is None else reference_power
+    sigma = np.sqrt(power / 10.0 ** (snr_db / 10.0)) if power > 0 else 1e-4
+    return (np.asarray(x, dtype=np.float32)
+            + rng.normal(0.0, sigma, len(x)).astype(np.float32))
