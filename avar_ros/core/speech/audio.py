@@ -17,7 +17,9 @@ RECOGNISER_RATE = 16000  # Hz, what Whisper takes
 
 def chunk_problem(sample_rate: int, channels: int, n_samples: int,
                   max_seconds: float) -> Optional[str]:
-    """Return why a chunk cannot be used ('rate', 'channels', 'interleave', 'empty', 'huge'), or None.
+    """Return why a chunk cannot be used, or None.
+
+    Reasons: 'rate', 'channels', 'empty', 'interleave', 'huge'.
 
     Args:
         sample_rate: Hz; 8000-48000 accepted.
@@ -102,3 +104,28 @@ def add_noise(x: np.ndarray, snr_db: float, rng: np.random.Generator,
     sigma = np.sqrt(power / 10.0 ** (snr_db / 10.0)) if power > 0 else 1e-4
     return (np.asarray(x, dtype=np.float32)
             + rng.normal(0.0, sigma, len(x)).astype(np.float32))
+
+
+class SampleClock:
+    """Stamps sound-card blocks by counting samples, so that consecutive stamps never jitter.
+
+    The first block is stamped with the wall clock minus its duration; later ones with that anchor
+    plus the samples counted since. When the count drifts from the wall clock by more than
+    `max_drift` seconds (sound-card and system clocks differ), the clock re-anchors.
+    """
+
+    def __init__(self, rate: int, max_drift: float = 0.1):
+        """Count at `rate` Hz."""
+        self.rate, self.max_drift_ns = int(rate), int(max_drift * NS)
+        self._anchor: Optional[int] = None
+        self._count = 0
+
+    def stamp(self, now_ns: int, frames: int) -> int:
+        """Return the capture time of the first sample of `frames` samples received at now_ns."""
+        wall = now_ns - frames * NS // self.rate
+        if self._anchor is None or abs(sample_time_ns(self._anchor, self._count, self.rate)
+                                       - wall) > self.max_drift_ns:
+            self._anchor, self._count = wall, 0
+        stamp = sample_time_ns(self._anchor, self._count, self.rate)
+        self._count += frames
+        return stamp

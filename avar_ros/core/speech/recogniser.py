@@ -33,7 +33,8 @@ def bundled_model_dir() -> Path:
     """
     spec = importlib.util.find_spec(MODEL_PACKAGE)
     if spec is None or spec.origin is None:
-        raise FileNotFoundError(f'{MODEL_PACKAGE} is not installed (pip install -r requirements.txt)')
+        raise FileNotFoundError(f'{MODEL_PACKAGE} is not installed '
+                                '(pip install -r requirements.txt)')
     return Path(spec.origin).parent / 'model'
 
 

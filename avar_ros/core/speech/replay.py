@@ -77,7 +77,7 @@ class AudioChunker:
         return self._next >= self.count
 
     def due(self, elapsed: float) -> List[Tuple[int, np.ndarray]]:
-        """Return (offset ns from the start, interleaved samples) of every chunk due by `elapsed` s."""
+        """Return (stamp offset in ns, interleaved samples) of the chunks due by `elapsed` s."""
         out = []
         while not self.finished:
             end = min((self._next + 1) * self.chunk, self.frames)

@@ -1,10 +1,10 @@
 """Streaming transcription: chunks in, one transcript per utterance out, decoded on a worker.
 
-The endpointer runs in the caller's thread (cheap); decoding runs on one worker thread. At a pause
-the utterance so far is decoded speculatively; when the endpoint confirms that pause, that result is
-published as soon as it is ready, so the wait for the endpoint and the decoding overlap. When
-speech resumes instead, the speculative job is discarded and the whole utterance is decoded at its
-end.
+The endpointer runs in the caller's thread (cheap); decoding runs on one worker thread. At a
+pause the utterance so far is decoded speculatively; when the endpoint confirms that pause, that
+result is published as soon as it is ready, so the wait for the endpoint and the decoding
+overlap. When speech resumes instead, the speculative job is discarded and the whole utterance is
+decoded at its end.
 """
 import queue
 import threading
@@ -12,8 +12,6 @@ import time
 from collections import Counter
 from dataclasses import dataclass
 from typing import Callable, Dict, Optional, Tuple
-
-import numpy as np
 
 from avar_ros.core.speech.audio import chunk_problem, NS, resample, to_mono
 from avar_ros.core.speech.endpoint import EndpointConfig, Endpointer, Segment

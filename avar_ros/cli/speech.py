@@ -1,0 +1,234 @@
+"""`avar transcribe FILE.wav` and `avar evaluate speech` (espeak-ng lines in noise)."""
+import json
+import time
+from pathlib import Path
+
+from avar_ros.cli.main import command_group
+
+CHUNK = 0.05  # s of audio per AudioChunk, as the simulator sends them
+
+
+def register(commands, bench) -> None:
+    """Add the speech commands."""
+    parser = commands.add_parser('transcribe', help='print the utterances of a WAV file')
+    parser.add_argument('wav', help='16-bit PCM WAV file (any rate 8-48 kHz, any channels)')
+    _recogniser_arguments(parser)
+    parser.set_defaults(handler=transcribe)
+
+    evaluate = command_group(commands, 'evaluate', 'evaluations whose figures go into the README')
+    parser = evaluate.add_parser('speech', help='speech_node chain on espeak-ng lines in noise '
+                                                '(synthetic voices)')
+    parser.add_argument('--per-class', type=int, default=5, help='lines per activity')
+    parser.add_argument('--neutral-fraction', type=float, default=0.2)
+    parser.add_argument('--snr', default='20,15,10', help='noise levels, dB SNR')
+    parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--split', choices=('train', 'test'), default='test',
+                        help="'test' = the reported lines; 'train' = the lines to tune on")
+    parser.add_argument('--variants', action='store_true',
+                        help='also greedy and no-prompt decoding at 15 dB (the choice)')
+    parser.add_argument('--latency-lines', type=int, default=12,
+                        help='lines spoken in real time to the installed speech_node (0 = skip)')
+    parser.add_argument('--json', default=None, help='also write all figures to this file')
+    _recogniser_arguments(parser)
+    parser.set_defaults(handler=evaluate_speech)
+
+
+def _recogniser_arguments(parser) -> None:
+    parser.add_argument('--beam', type=int, default=5, help='beam width (1 = greedy)')
+    parser.add_argument('--prompt', default=None,
+                        help="decoder prompt (default: built from the activities; '' = none)")
+    parser.add_argument('--activities', default=None, help='activities YAML (default: config/)')
+    parser.add_argument('--threads', type=int, default=2, help='decoder CPU threads')
+
+
+def _recogniser(args, beam=None, prompt=None):
+    from avar_ros.core.activities import load_activities
+    from avar_ros.core.speech.recogniser import build_prompt, WhisperRecogniser
+    if prompt is None:
+        prompt = args.prompt if args.prompt is not None else build_prompt(
+            (a.verb, a.synonyms) for a in load_activities(args.activities))
+    return WhisperRecogniser(beam_size=beam or args.beam, threads=args.threads, prompt=prompt)
+
+
+def decode_samples(recogniser, samples, rate: int, channels: int = 1):
+    """Run the streaming transcriber over a whole recording; return its transcriptions."""
+    from avar_ros.core.speech.transcriber import StreamingTranscriber
+    out = []
+    transcriber = StreamingTranscriber(recogniser, out.append, threaded=False)
+    step = int(CHUNK * rate) * channels
+    for begin in range(0, len(samples), step):
+        offset = begin // channels * 1_000_000_000 // rate
+        transcriber.push(samples[begin:begin + step], channels, rate, offset)
+    transcriber.flush()
+    return out
+
+
+def transcribe(args) -> int:
+    """Print each utterance of the WAV file: start and end (s), confidence, text."""
+    from avar_ros.core.speech.audio import read_wav
+    samples, rate, channels = read_wav(args.wav)
+    recogniser = _recogniser(args)
+    results = decode_samples(recogniser, samples, rate, channels)
+    print(f'{Path(args.wav).name}: {len(samples) / channels / rate:.2f} s at {rate} Hz, '
+          f'{channels} channel(s), {len(results)} utterance(s)')
+    for r in results:
+        print(f'{r.start_ns / 1e9:8.2f} {r.end_ns / 1e9:8.2f}  {r.confidence:.2f}  {r.text}')
+    return 0
+
+
+def _lines(args):
+    from avar_ros.core.activities import load_activities
+    from avar_ros.core.data.spoken_lines import utterance_set
+    activities = load_activities(args.activities)
+    seed = args.seed + (0 if args.split == 'test' else 1000)
+    return utterance_set(activities, seed, args.per_class, args.neutral_fraction, args.split)
+
+
+def _score(recogniser, classifier, lines, snr, seed):
+    """Decode every line in noise; return WER, activity accuracy, neutral rejection, details."""
+    import numpy as np
+
+    from avar_ros.core.audio import evaluation
+    from avar_ros.core.speech.evaluation import spoken_clip, word_error_rate
+    from avar_ros.core.speech.synthesis import VOICES
+    rng = np.random.default_rng(seed)
+    heard, decode = [], []
+    for i, (text, _) in enumerate(lines):
+        clip = spoken_clip(text, VOICES[i % len(VOICES)], snr, rng)
+        t0 = time.perf_counter()
+        results = decode_samples(recogniser, clip.samples, clip.rate)
+        decode.append(time.perf_counter() - t0)
+        heard.append(' '.join(r.text for r in results))
+    scored = evaluation.score(classifier, [(h, label) for h, (_, label) in zip(heard, lines)])
+    m = evaluation.metrics(scored, classifier.labels, classifier.min_similarity)
+    activity = [i for i, (_, label) in enumerate(lines) if label is not None]
+    return {'snr_db': snr, 'lines': len(lines), 'activity_lines': len(activity),
+            'neutral_lines': len(lines) - len(activity),
+            'wer': word_error_rate([t for t, _ in lines], heard),
+            'accuracy': m['accuracy'], 'neutral_rejection': m['neutral_rejection'],
+            'decode_s_median': float(np.median(decode)),
+            'heard': [{'said': t, 'heard': h, 'label': label}
+                      for (t, label), h in zip(lines, heard)]}
+
+
+def evaluate_speech(args) -> int:
+    """WER and speech->activity accuracy per SNR, the decoder variants, node latency + memory."""
+    from avar_ros.cli.audio import _make_classifier
+    lines = _lines(args)
+    args.model, args.no_light_verbs = '', False
+    import os
+    classifier = _make_classifier(args, model=os.environ.get('AVAR_FASTTEXT_MODEL'))
+    text_only = _text_accuracy(classifier, lines)
+    print(f'Speech chain on espeak-ng lines (SYNTHETIC voices, 4 voices/speeds, white noise), '
+          f"{len(lines)} lines of the '{args.split}' template half (the prompt lists only the "
+          f'class verbs and synonyms; no line was used to build it). Classifier on the true text: '
+          f"accuracy {text_only['accuracy']:.1%}, neutral rejected "
+          f"{text_only['neutral_rejection']:.1%}.")
+    print('| decoder | SNR | lines | WER | speech->activity | neutral rejected | '
+          'decode per line (median) |\n|---|---|---|---|---|---|---|')
+    report = {'split': args.split, 'text_only': text_only, 'rows': []}
+    recogniser = _recogniser(args)
+    variants = [('beam %d + prompt' % args.beam, recogniser, s) for s in _snrs(args)]
+    if args.variants:
+        variants += [('greedy + prompt', _recogniser(args, beam=1), 15.0),
+                     ('beam %d, no prompt' % args.beam, _recogniser(args, prompt=''), 15.0)]
+    for name, rec, snr in variants:
+        row = _score(rec, classifier, lines, snr, args.seed + int(snr))
+        row['decoder'] = name
+        report['rows'].append(row)
+        print(f"| {name} | {snr:g} dB | {row['lines']} | {row['wer']:.1%} | "
+              f"{row['accuracy']:.1%} | {row['neutral_rejection']:.1%} | "
+              f"{row['decode_s_median'] * 1e3:.0f} ms |", flush=True)
+    if args.latency_lines:
+        report['node'] = node_latency(lines[:args.latency_lines], 15.0, args.seed)
+        n = report['node']
+        print(f"\nspeech_node over Fast DDS, {n['lines']} lines at 15 dB in real time "
+              f"({CHUNK * 1e3:.0f} ms chunks, 16 kHz): {n['transcripts']} transcripts; end of "
+              f"speech -> transcript median {n['latency_ms_median']:.0f} ms, max "
+              f"{n['latency_ms_max']:.0f} ms; |start error| median {n['start_error_ms']:.0f} ms, "
+              f"|end error| median {n['end_error_ms']:.0f} ms; resident memory "
+              f"{n['rss_mb']:.0f} MB")
+    if args.json:
+        Path(args.json).write_text(json.dumps(report, indent=2) + '\n')
+    return 0
+
+
+def _snrs(args):
+    return [float(s) for s in args.snr.split(',') if s]
+
+
+def _text_accuracy(classifier, lines):
+    from avar_ros.core.audio import evaluation
+    m = evaluation.metrics(evaluation.score(classifier, lines), classifier.labels,
+                           classifier.min_similarity)
+    return {'accuracy': m['accuracy'], 'neutral_rejection': m['neutral_rejection']}
+
+
+def node_latency(lines, snr: float, seed: int) -> dict:
+    """Speak `lines` in real time to the installed speech_node; latency, stamp errors, memory."""
+    import numpy as np
+    import rclpy
+
+    from avar_msgs.msg import AudioChunk, Transcript
+    from avar_ros.cli.processes import resident_mb, start_node, stop_node
+    from avar_ros.core.share import share_path
+    from avar_ros.core.speech.evaluation import spoken_clip
+    from avar_ros.core.speech.synthesis import VOICES
+    from avar_ros.ros import qos, topics
+
+    rng = np.random.default_rng(seed)
+    clips = [spoken_clip(t, VOICES[i % len(VOICES)], snr, rng) for i, (t, _) in enumerate(lines)]
+    process = start_node('speech_node', ['--params-file',
+                                         str(share_path('config', 'speech_recognizer.yaml'))])
+    rclpy.init()
+    node = rclpy.create_node('evaluate_speech')
+    received = []
+    node.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT,
+                             lambda m: received.append((time.monotonic(), m)), qos.RESULTS)
+    publisher = node.create_publisher(AudioChunk, topics.AUDIO, qos.RESULTS)
+    spans, stamp0 = [], 1_000 * 1_000_000_000
+    try:
+        deadline = time.monotonic() + 60
+        while publisher.get_subscription_count() == 0:
+            if time.monotonic() > deadline or process.poll() is not None:
+                raise RuntimeError('speech_node did not come up within 60 s')
+            rclpy.spin_once(node, timeout_sec=0.1)
+        samples = np.concatenate([c.samples for c in clips])
+        offset = 0
+        for c in clips:
+            spans.append((offset / c.rate + c.speech_start, offset / c.rate + c.speech_end))
+            offset += len(c.samples)
+        step, rate = int(CHUNK * 16000), 16000
+        t0 = time.monotonic()
+        for k, begin in enumerate(range(0, len(samples), step)):
+            msg = AudioChunk(sample_rate=rate, channels=1,
+                             samples=samples[begin:begin + step].tolist())
+            ns = stamp0 + begin * 1_000_000_000 // rate
+            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(ns, 1_000_000_000)
+            due = t0 + (begin + step) / rate  # a chunk leaves once its last sample is captured
+            while time.monotonic() < due:
+                rclpy.spin_once(node, timeout_sec=max(due - time.monotonic(), 0.0))
+            publisher.publish(msg)
+        end = time.monotonic() + 5
+        while time.monotonic() < end and len(received) < len(lines):
+            rclpy.spin_once(node, timeout_sec=0.05)
+        rss = resident_mb(process.pid)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        stop_node(process)
+    latency, start_err, end_err = [], [], []
+    for arrival, m in received:
+        start = (m.start.sec * 1_000_000_000 + m.start.nanosec - stamp0) / 1e9
+        stop = (m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec - stamp0) / 1e9
+        line = int(np.argmin([abs(s - start) for s, _ in spans]))
+        latency.append(arrival - (t0 + spans[line][1]))
+        start_err.append(abs(start - spans[line][0]))
+        end_err.append(abs(stop - spans[line][1]))
+    ms = np.asarray(latency) * 1e3
+    return {'lines': len(lines), 'transcripts': len(received),
+            'latency_ms_median': float(np.median(ms)) if len(ms) else float('nan'),
+            'latency_ms_max': float(ms.max()) if len(ms) else float('nan'),
+            'start_error_ms': float(np.median(start_err) * 1e3) if start_err else float('nan'),
+            'end_error_ms': float(np.median(end_err) * 1e3) if end_err else float('nan'),
+            'rss_mb': rss}
