@@ -1,0 +1,56 @@
+"""The pinned Whisper model loads offline; the prompt comes from the class set; it hears a verb."""
+import numpy as np
+import pytest
+
+from avar_ros.core.activities import load_activities
+from avar_ros.core.speech.audio import resample
+from avar_ros.core.speech.recogniser import (
+    build_prompt, bundled_model_dir, file_sha256, MODEL_SHA256, WhisperRecogniser)
+from avar_ros.core.speech.synthesis import speak
+
+
+def test_bundled_model_matches_the_pinned_hash():
+    assert file_sha256(bundled_model_dir() / 'model.bin') == MODEL_SHA256
+
+
+def test_model_loads_offline_by_its_local_path(monkeypatch, recogniser):
+    # no proxy, no hub: a download attempt would fail instead of silently succeeding
+    monkeypatch.setenv('HTTPS_PROXY', 'http://127.0.0.1:9')
+    monkeypatch.setenv('HTTP_PROXY', 'http://127.0.0.1:9')
+    loaded = WhisperRecogniser(beam_size=1)
+    assert loaded.model_dir == bundled_model_dir()
+
+
+def test_a_changed_model_is_refused(tmp_path):
+    (tmp_path / 'model.bin').write_bytes(b'not whisper')
+    with pytest.raises(ValueError, match='sha256 differs'):
+        WhisperRecogniser(str(tmp_path))
+
+
+def test_missing_model_is_named(tmp_path):
+    with pytest.raises(FileNotFoundError, match='no Whisper model'):
+        WhisperRecogniser(str(tmp_path))
+
+
+def test_prompt_lists_every_verb_and_synonym_once():
+    activities = load_activities()
+    prompt = build_prompt((a.verb, a.synonyms) for a in activities)
+    assert prompt == ('Kitchen work: sweep, brush, wipe, clean, scrub, polish, cut, chop, slice, '
+                      'dice, stir, roll, flatten, mix, whisk, blend, beat, peel, skin.')
+
+
+def test_prompt_follows_an_enrolled_activity():
+    prompt = build_prompt([('sweep', ()), ('knead', ('work the dough',)), ('sweep', ('brush',))])
+    assert prompt == 'Kitchen work: sweep, knead, work the dough, brush.'
+    assert build_prompt([]) == ''
+
+
+def test_recogniser_hears_the_verb_of_an_espeak_line(recogniser):
+    samples, rate = speak('let me chop the onions')
+    result = recogniser.transcribe(resample(samples.astype(np.float32) / 32768, rate))
+    assert 'chop' in result.text.lower() and 0.3 < result.confidence <= 1.0
+
+
+def test_noise_alone_gives_no_text(recogniser):
+    noise = np.random.default_rng(0).normal(0, 3e-4, 16000).astype(np.float32)
+    assert recogniser.transcribe(noise).text == ''
