@@ -18,3 +18,14 @@
     seed: 0
     # Seconds of the generated synthetic session (recording empty).
     duration: 60.0
+    # '' = publish the recording's transcripts; 'espeak' = speak its lines with espeak-ng onto
+    # /audio (for speech_node; no transcripts then); a WAV path = replay that file onto /audio.
+    audio: ''
+    # Sample rate of the spoken lines (audio: espeak), Hz.
+    audio_rate: 16000
+    # Seconds of audio per AudioChunk.
+    audio_chunk: 0.05
+    # espeak-ng voice of the spoken lines.
+    audio_voice: en-us
+    # White noise this many dB below the speech; 0 = faint room noise only.
+    audio_snr_db: 0.0

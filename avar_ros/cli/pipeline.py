@@ -8,7 +8,7 @@ from typing import Dict, List
 import numpy as np
 
 from avar_ros.core.share import share_path
-from avar_ros.nodes import PIPELINE, SIMULATOR
+from avar_ros.nodes import PIPELINE, SIMULATOR, SPEECH
 
 
 def register(commands, bench) -> None:
@@ -20,6 +20,9 @@ def register(commands, bench) -> None:
     demo.add_argument('--rate', type=float, default=1.0, help='replay speed factor')
     demo.add_argument('--all-in-one', action='store_true',
                       help='run the four nodes in one process (avar_all_node)')
+    demo.add_argument('--speech', choices=('text', 'audio'), default='text',
+                      help="'audio': the spoken lines as espeak-ng audio on /audio, heard by "
+                           "speech_node; 'text': the recording's transcripts")
     demo.set_defaults(handler=run_demo)
     parser = bench.add_parser('pipeline', help='end-to-end latency per hop and the fastest '
                                                'lossless replay rate')
@@ -40,15 +43,17 @@ class Run:
     truth_stamps: List[float] = field(default_factory=list)
     truth_labels: List[str] = field(default_factory=list)
     diagnostics: Dict[str, Dict[str, str]] = field(default_factory=dict)
+    transcripts: List[str] = field(default_factory=list)  # what speech_node heard (--speech audio)
 
 
-def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False) -> Run:
+def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False,
+                 speech='text') -> Run:
     """Start the nodes and sensor_sim as processes, replay `recording`, return what was seen."""
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
     from avar_msgs.msg import Activity, ActivityProbabilities, GroundTruth, SkeletonArray
-    from avar_msgs.msg import SkeletonStamped
+    from avar_msgs.msg import SkeletonStamped, Transcript
     from avar_ros.cli.processes import start_node, stop_node
     from avar_ros.ros import qos, topics
     from avar_ros.ros.conversions import stamp_to_sec
@@ -59,6 +64,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     nodes = [('avar_all_node', [a for _, yaml in PIPELINE
                                 for a in ('--params-file', str(config / yaml))])] if all_in_one \
         else [(exe, ['--params-file', str(config / yaml)]) for exe, yaml in PIPELINE]
+    nodes += [(SPEECH[0], ['--params-file', str(config / SPEECH[1])])] if speech == 'audio' else []
     processes = {exe: start_node(exe, args, logs / f'{exe}.log') for exe, args in nodes}
     run = Run()
     rclpy.init()
@@ -94,15 +100,18 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     probe.create_subscription(GroundTruth, topics.GROUND_TRUTH, truth,
                               QoSProfile(depth=10000))
     probe.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, diagnostics, 50)
+    probe.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT,
+                              lambda m: run.transcripts.append(m.text), qos.RESULTS)
     try:
-        _wait_until_ready(probe, processes, logs)
+        _wait_until_ready(probe, processes, logs, audio=speech == 'audio')
         sim_exe, sim_yaml = SIMULATOR
         sim = start_node(sim_exe, [
             '--params-file', str(config / sim_yaml),
             '-p', f'recording:={recording or share_path("data", "demo_session.npz")}',
             '-p', f'rate:={float(rate)}',
             # time for the new participant to be discovered before its first frame
-            '-p', 'start_delay:=2.0'], logs / f'{sim_exe}.log')
+            '-p', 'start_delay:=2.0',
+            '-p', f"audio:={'espeak' if speech == 'audio' else ''}"], logs / f'{sim_exe}.log')
         processes[sim_exe] = sim
         while sim.poll() is None:
             rclpy.spin_once(probe, timeout_sec=0.05)
@@ -120,7 +129,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     return run
 
 
-def _wait_until_ready(probe, processes, logs, timeout=90.0) -> None:
+def _wait_until_ready(probe, processes, logs, timeout=90.0, audio=False) -> None:
     """Spin until every pipeline topic has its publisher and subscriber (models loaded)."""
     import rclpy
 
@@ -128,7 +137,8 @@ def _wait_until_ready(probe, processes, logs, timeout=90.0) -> None:
     needed = (topics.REFINED_SKELETON, topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES,
               topics.ACTIVITY)
     listened = (topics.OPENPOSE_SKELETONS, topics.SPEECH_TRANSCRIPT, topics.REFINED_SKELETON,
-                topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES)
+                topics.VISION_PROBABILITIES, topics.AUDIO_PROBABILITIES) + (
+                    (topics.AUDIO,) if audio else ())
     deadline = time.monotonic() + timeout
     while not (all(probe.count_publishers(t) for t in needed)
                and all(probe.count_subscribers(t) >= 2 if t in needed else
@@ -186,7 +196,7 @@ def run_demo(args) -> int:
               f"{'yes' if msg.used_audio else 'no':<7} {msg.vision.label:<9} "
               f"{truth or '-':<9} {mark}", flush=True)
 
-    run = run_pipeline(args.recording, args.rate, show, args.all_in_one)
+    run = run_pipeline(args.recording, args.rate, show, args.all_in_one, args.speech)
     rows = scored(run)
     truth = [t for _, _, t, _ in rows]
     latency = latency_summary([lat for *_, lat in rows])
@@ -199,6 +209,11 @@ def run_demo(args) -> int:
     print(f'  accuracy fused:        {accuracy([m.label for _, m, _, _ in rows], truth):.1%}')
     print(f"  latency last frame of a window -> /avar/activity: median {latency['median_ms']:.1f} "
           f"ms, p99 {latency['p99_ms']:.1f} ms")
+    if args.speech == 'audio':
+        print(f'  speech_node heard {len(run.transcripts)} utterances in the espeak-ng audio '
+              '(synthetic voice):')
+        for text in run.transcripts:
+            print(f'    {text!r}')
     print('  (synthetic data: these figures are not results on real people)')
     return 0 if rows else 1
 

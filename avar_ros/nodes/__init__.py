@@ -9,3 +9,5 @@ PIPELINE = (
     ('fusion_node', 'fusion.yaml'),
 )
 SIMULATOR = ('sensor_sim_node', 'sensor_sim.yaml')
+# microphone audio -> transcripts, before audio_node: started by `avar demo --speech audio`
+SPEECH = ('speech_node', 'speech_recognizer.yaml')

@@ -1,7 +1,8 @@
 """sensor_sim: replays a recording onto the input topics, with its ground truth for scoring.
 
 It stands in for the Kinect + OpenPose (skeleton frames) and the microphone + speech recogniser
-(transcripts).
+(transcripts), or, with `audio` set, for the microphone alone (AudioChunks on /audio, for
+speech_node).
 """
 import time
 from pathlib import Path
@@ -9,11 +10,15 @@ from pathlib import Path
 from rclpy.node import Node
 from rclpy.task import Future
 
-from avar_msgs.msg import GroundTruth, SkeletonArray, Transcript
+from avar_msgs.msg import AudioChunk, GroundTruth, SkeletonArray, Transcript
 from avar_ros.core.data.readers import load_recording
 from avar_ros.core.data.replay import FRAME, ReplaySchedule
+from avar_ros.core.data.sequence import Utterance
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.share import share_path
+from avar_ros.core.speech.audio import read_wav
+from avar_ros.core.speech.replay import AudioChunker, synthesise_track
+from avar_ros.core.speech.synthesis import Voice
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp, stamp_to_sec
 from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
@@ -36,6 +41,15 @@ PARAMETERS = (
           True),
     Param('duration', 60.0, 'seconds of the generated synthetic session (recording empty)',
           greater_than(0.0), True),
+    Param('audio', '', "'' = publish the transcripts; 'espeak' = speak the recording's lines "
+          'with espeak-ng onto /audio; a WAV path = replay that file onto /audio from the start',
+          read_only=True),
+    Param('audio_rate', 16000, 'sample rate of the spoken lines (audio: espeak), Hz',
+          at_least(8000), True),
+    Param('audio_chunk', 0.05, 'seconds of audio per AudioChunk', greater_than(0.0), True),
+    Param('audio_voice', 'en-us', 'espeak-ng voice of the spoken lines', None, True),
+    Param('audio_snr_db', 0.0, 'white noise this many dB below the speech; 0 = faint room '
+          'noise only', at_least(0.0), True),
 )
 
 
@@ -57,6 +71,7 @@ class SensorSimNode(Node):
                          if p['recording']
                          else generate_session(p['seed'], duration=p['duration']))
         self.schedule = ReplaySchedule(self.sequence, p['rate'], p['loop'])
+        self.audio = self.load_audio() if p['audio'] else None
         self.done = Future()
         self.diagnostics = NodeDiagnostics(self, self.health)
         self.skeletons = self.create_publisher(SkeletonArray, topics.OPENPOSE_SKELETONS,
@@ -64,6 +79,7 @@ class SensorSimNode(Node):
         self.transcripts = self.create_publisher(Transcript, topics.SPEECH_TRANSCRIPT,
                                                  qos.RESULTS)
         self.truth = self.create_publisher(GroundTruth, topics.GROUND_TRUTH, qos.RESULTS)
+        self.microphone = self.create_publisher(AudioChunk, topics.AUDIO, qos.RESULTS)
         self.start_mono = time.monotonic() + p['start_delay']
         self.start_stamp = stamp_to_sec(self.get_clock().now().to_msg()) + p['start_delay']
         self.next_report = 0.0
@@ -81,15 +97,18 @@ class SensorSimNode(Node):
         for event in self.schedule.due(elapsed):
             if event.kind == FRAME:
                 self.publish_frame(event.index, self.start_stamp + event.time)
-            else:
+            elif self.audio is None:
                 self.publish_utterance(event.index, self.start_stamp + event.start,
                                        self.start_stamp + event.time)
+        if self.audio is not None:
+            self.publish_audio(elapsed)
         if elapsed >= self.next_report:
             self.next_report += 10.0
             self.get_logger().info(
                 f'{self.diagnostics.counters["frames_published"]} frames, '
                 f'{self.diagnostics.counters["transcripts_published"]} transcripts published')
-        if self.schedule.finished and self.finished_at is None:
+        if self.schedule.finished and (self.audio is None or self.audio.finished) \
+                and self.finished_at is None:
             self.finished_at = elapsed
             self.get_logger().info(f'end of recording after '
                                    f'{self.diagnostics.counters["frames_published"]} frames')
@@ -116,6 +135,33 @@ class SensorSimNode(Node):
         msg.header.stamp = sec_to_stamp(end)
         self.transcripts.publish(msg)
         self.diagnostics.counters['transcripts_published'] += 1
+
+    def load_audio(self) -> AudioChunker:
+        """Build the audio track: the lines spoken at their times, or a WAV file."""
+        p = self.params.values
+        if p['rate'] != 1.0 or p['loop']:
+            raise ValueError('audio replay needs rate 1.0 and loop false')
+        if p['audio'] != 'espeak':
+            samples, rate, channels = read_wav(p['audio'])
+            return AudioChunker(samples, rate, channels, p['audio_chunk'])
+        t0 = float(self.sequence.stamps[0])
+        lines = [Utterance(u.start - t0, u.end - t0, u.text) for u in self.sequence.utterances]
+        track, _ = synthesise_track(lines, self.sequence.duration, p['audio_rate'],
+                                    Voice(p['audio_voice']), p['seed'],
+                                    p['audio_snr_db'] or float('inf'))
+        return AudioChunker(track, p['audio_rate'], 1, p['audio_chunk'])
+
+    def publish_audio(self, elapsed: float) -> None:
+        """Publish the audio chunks captured by now, stamped with their first sample."""
+        start_ns = int(round(self.start_stamp * 1e9))
+        for offset, samples in self.audio.due(elapsed):
+            msg = AudioChunk(sample_rate=self.audio.rate, channels=self.audio.channels,
+                             samples=samples.tolist())
+            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(start_ns + offset,
+                                                                    1_000_000_000)
+            msg.header.frame_id = 'microphone'
+            self.microphone.publish(msg)
+            self.diagnostics.counters['audio_chunks_published'] += 1
 
     def health(self):
         """Level, message and extra values for /diagnostics."""

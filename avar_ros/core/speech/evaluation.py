@@ -1,4 +1,4 @@
-"""Evaluation helpers for the speech chain: spoken test clips, word error rate, offline decoding."""
+"""Evaluation helpers for the speech chain: spoken test clips in noise, word error rate."""
 import re
 from dataclasses import dataclass
 from typing import List, Sequence

@@ -1,4 +1,4 @@
-"""Streaming transcription: speculative decoding at pauses, refusals, cancel, the real recogniser."""
+"""Streaming transcription: speculation at pauses, refusals, cancel, the real recogniser."""
 import threading
 
 import numpy as np
