@@ -5,12 +5,14 @@ import pytest
 from avar_ros.core.activities import load_activities
 from avar_ros.core.speech.audio import resample
 from avar_ros.core.speech.recogniser import (
-    build_prompt, bundled_model_dir, file_sha256, MODEL_SHA256, WhisperRecogniser)
+    build_prompt, bundled_model_dir, check_bundled_model, file_sha256, MODEL_SHA256,
+    WhisperRecogniser)
 from avar_ros.core.speech.synthesis import speak
 
 
 def test_bundled_model_matches_the_pinned_hash():
     assert file_sha256(bundled_model_dir() / 'model.bin') == MODEL_SHA256
+    assert check_bundled_model() == bundled_model_dir()
 
 
 def test_model_loads_offline_by_its_local_path(monkeypatch, recogniser):
