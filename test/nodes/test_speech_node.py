@@ -131,3 +131,29 @@ def test_nothing_is_heard_while_the_robot_speaks(domain_id):
         assert probe.spin_until(lambda: len(out) >= 1, 60.0), node.output()
         probe.spin_for(1.5)
     assert len(out) == 1 and 'wipe' in out[0].text.lower()
+
+
+def test_sensor_sim_speaks_the_session_to_speech_node(domain_id, tmp_path):
+    from avar_ros.core.data.synthetic import generate_session
+    session = generate_session(2, segments=1, segment_duration=(3.0, 3.0), transition=(0.5, 0.5),
+                               speech_rate=1.0, neutral_rate=0.0, contradiction_rate=0.0)
+    session.save(tmp_path / 'session.npz')
+    (line,) = session.utterances
+    sim_params = ['--params-file', str(CONFIG / 'sensor_sim.yaml'), '-p',
+                  f'recording:={tmp_path / "session.npz"}', '-p', 'audio:=espeak', '-p',
+                  'start_delay:=3.0']
+    with NodeProcess('speech_node', domain_id, PARAMS) as speech, RosProbe(domain_id) as probe:
+        out = probe.collect(Transcript, topics.SPEECH_TRANSCRIPT, qos.RESULTS)
+        audio = probe.collect(AudioChunk, topics.AUDIO, qos.RESULTS)
+        probe.wait_for_publishers(topics.SPEECH_TRANSCRIPT, timeout=60.0)
+        with NodeProcess('sensor_sim_node', domain_id, sim_params) as sim:
+            assert probe.spin_until(lambda: not sim.alive(), 30.0), sim.output()
+            assert sim.process.returncode == 0, sim.output()
+        assert probe.spin_until(lambda: len(out) >= 1, 30.0), speech.output()
+        probe.spin_for(1.0)
+    stamps = [ns(m.header.stamp) for m in audio]
+    assert [s - stamps[0] for s in stamps] == [k * 800 * NS // 16000 for k in range(len(audio))]
+    assert all(m.sample_rate == 16000 and len(m.samples) <= 800 for m in audio)
+    assert len(out) == 1 and 'wipe' in out[0].text.lower(), [m.text for m in out]
+    spoken_from = stamps[0] + int((line.start - session.stamps[0]) * NS)
+    assert 0 <= ns(out[0].start) - spoken_from < 0.3 * NS
