@@ -15,6 +15,9 @@
     # Decoder prompt; '' = built from the class set (verbs and synonyms of /avar/activities or the
     # activities file), so that enrolled activities are heard too.
     prompt: ''
+    # Seconds of silence the encoder sees after an utterance instead of Whisper's 30 s window
+    # (about 4 times less compute, the same words on espeak-ng lines); 0 = the full window.
+    context_pad: 1.0
     # Activities YAML for the prompt until /avar/activities arrives; '' = the installed one.
     activities_file: ''
     # Endpointing: onset and continuation levels above the adaptive noise floor (dB), the level

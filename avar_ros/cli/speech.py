@@ -39,15 +39,18 @@ def _recogniser_arguments(parser) -> None:
                         help="decoder prompt (default: built from the activities; '' = none)")
     parser.add_argument('--activities', default=None, help='activities YAML (default: config/)')
     parser.add_argument('--threads', type=int, default=2, help='decoder CPU threads')
+    parser.add_argument('--context-pad', type=float, default=1.0,
+                        help="s the encoder sees after an utterance (0 = Whisper's 30 s window)")
 
 
-def _recogniser(args, beam=None, prompt=None):
+def _recogniser(args, beam=None, prompt=None, context_pad=None):
     from avar_ros.core.activities import load_activities
     from avar_ros.core.speech.recogniser import build_prompt, WhisperRecogniser
     if prompt is None:
         prompt = args.prompt if args.prompt is not None else build_prompt(
             (a.verb, a.synonyms) for a in load_activities(args.activities))
-    return WhisperRecogniser(beam_size=beam or args.beam, threads=args.threads, prompt=prompt)
+    return WhisperRecogniser(beam_size=beam or args.beam, threads=args.threads, prompt=prompt,
+                             context_pad=args.context_pad if context_pad is None else context_pad)
 
 
 def decode_samples(recogniser, samples, rate: int, channels: int = 1):
@@ -128,10 +131,14 @@ def evaluate_speech(args) -> int:
           'decode per line (median) |\n|---|---|---|---|---|---|---|')
     report = {'split': args.split, 'text_only': text_only, 'rows': []}
     recogniser = _recogniser(args)
-    variants = [('beam %d + prompt' % args.beam, recogniser, s) for s in _snrs(args)]
+    window = f'{args.context_pad:g} s pad' if args.context_pad else '30 s window'
+    variants = [(f'beam {args.beam} + prompt, {window}', recogniser, s) for s in _snrs(args)]
     if args.variants:
-        variants += [('greedy + prompt', _recogniser(args, beam=1), 15.0),
-                     ('beam %d, no prompt' % args.beam, _recogniser(args, prompt=''), 15.0)]
+        variants += [(f'greedy + prompt, {window}', _recogniser(args, beam=1), 15.0),
+                     (f'beam {args.beam}, no prompt, {window}', _recogniser(args, prompt=''),
+                      15.0),
+                     (f'beam {args.beam} + prompt, 30 s window',
+                      _recogniser(args, context_pad=0.0), 15.0)]
     for name, rec, snr in variants:
         row = _score(rec, classifier, lines, snr, args.seed + int(snr))
         row['decoder'] = name

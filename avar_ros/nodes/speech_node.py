@@ -33,6 +33,8 @@ PARAMETERS = (
     Param('beam_size', 5, 'decoder beam width (1 = greedy)', at_least(1)),
     Param('threads', 2, 'CPU threads of the decoder', at_least(1), True),
     Param('prompt', '', "decoder prompt; '' = built from the class set", read_only=True),
+    Param('context_pad', 1.0, 's of silence the encoder sees after an utterance; 0 = '
+          "Whisper's full 30 s window (about 4 times the compute)", at_least(0.0)),
     Param('activities_file', '', "activities YAML for the prompt; '' = the installed one",
           read_only=True),
     Param('start_db', 9.0, 'onset level above the noise floor, dB', greater_than(0.0), True),
@@ -71,7 +73,8 @@ class SpeechNode(Node):
         recogniser = WhisperRecogniser(
             p['model_path'] or None, p['model_sha256'] or pinned,
             p['beam_size'], p['threads'],
-            p['prompt'] or build_prompt((a.verb, a.synonyms) for a in activities))
+            p['prompt'] or build_prompt((a.verb, a.synonyms) for a in activities),
+            p['context_pad'])
         self.transcriber = StreamingTranscriber(
             recogniser, self.transcript_ready,
             EndpointConfig(**{k: p[k] for k in ENDPOINT}), p['max_chunk_seconds'])

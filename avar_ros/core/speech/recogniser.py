@@ -9,6 +9,7 @@ decoder towards them; it is built from whatever class set the node is given.
 import hashlib
 import importlib.util
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Optional, Sequence, Tuple
@@ -23,6 +24,8 @@ PAD = 0.3  # s of faint noise around each utterance (espeak-ng writes exact digi
 PAD_NOISE = 3e-4  # standard deviation of that noise (about -70 dB full scale)
 # Whisper's own silence rule: no speech when no_speech_prob is high and the text unlikely.
 NO_SPEECH_PROB, NO_SPEECH_LOGPROB = 0.6, -1.0
+FRAMES_PER_SECOND = 100  # Whisper log-mel frames (hop 160 samples at 16 kHz)
+TOKENS_PER_SECOND, EXTRA_TOKENS = 6, 8  # cap on the tokens of an utterance of a given length
 
 
 def bundled_model_dir() -> Path:
@@ -83,7 +86,8 @@ class WhisperRecogniser:
     """Transcribes one utterance at a time (float32 mono at 16 kHz) with beam search."""
 
     def __init__(self, model_dir: Optional[str] = None, sha256: Optional[str] = MODEL_SHA256,
-                 beam_size: int = 5, threads: int = 2, prompt: str = ''):
+                 beam_size: int = 5, threads: int = 2, prompt: str = '',
+                 context_pad: float = 1.0):
         """Check and load the model.
 
         Args:
@@ -92,6 +96,9 @@ class WhisperRecogniser:
             beam_size: beam width (1 = greedy).
             threads: CPU threads of the decoder.
             prompt: Whisper initial_prompt (see build_prompt).
+            context_pad: s of silence after the utterance; the encoder sees only the utterance
+                and this pad instead of Whisper's 30 s window (about 4 times less compute per
+                utterance on espeak-ng lines, the same words heard); 0 = the full 30 s window.
 
         Raises:
             FileNotFoundError: no model.bin in `model_dir`.
@@ -109,6 +116,11 @@ class WhisperRecogniser:
                                    cpu_threads=threads, local_files_only=True)
         self.beam_size = beam_size
         self.prompt = prompt
+        self.context_pad = context_pad
+        from faster_whisper.tokenizer import Tokenizer
+        self._tokenizer = Tokenizer(self._model.hf_tokenizer, self._model.model.is_multilingual,
+                                    task='transcribe', language='en')
+        self._prompt_ids = ('', [])
 
     def transcribe(self, audio: np.ndarray) -> Recognition:
         """Return the text of `audio` (float32, mono, 16 kHz) and its confidence.
@@ -119,6 +131,8 @@ class WhisperRecogniser:
         pad = np.random.default_rng(0).normal(0.0, PAD_NOISE, int(PAD * RECOGNISER_RATE))
         x = np.concatenate([pad, np.asarray(audio, np.float64)
                             + np.random.default_rng(1).normal(0.0, PAD_NOISE, len(audio)), pad])
+        if self.context_pad > 0:
+            return self._transcribe_short(x.astype(np.float32))
         segments, _ = self._model.transcribe(
             x.astype(np.float32), language='en', beam_size=self.beam_size,
             initial_prompt=self.prompt or None, condition_on_previous_text=False,
@@ -131,3 +145,42 @@ class WhisperRecogniser:
             logprob < NO_SPEECH_LOGPROB
         text = ' '.join(s.text.strip() for s in segments).strip()
         return Recognition('' if silent else text, float(np.exp(logprob)), silent)
+
+    def _prompt_tokens(self):
+        if self._prompt_ids[0] != self.prompt:
+            previous = self._tokenizer.encode(' ' + self.prompt.strip()) if self.prompt else []
+            self._prompt_ids = (self.prompt, self._model.get_prompt(
+                self._tokenizer, previous, without_timestamps=True))
+        return self._prompt_ids[1]
+
+    def _transcribe_short(self, x: np.ndarray) -> Recognition:
+        """Encode only the utterance + `context_pad` s and decode it with beam search."""
+        import ctranslate2
+        pad = np.zeros(int(self.context_pad * RECOGNISER_RATE), np.float32)
+        features = self._model.feature_extractor(np.concatenate([x, pad]))
+        frames = features.shape[1] - features.shape[1] % 2  # the encoder halves the frames
+        features = np.ascontiguousarray(features[None, :, :frames], dtype=np.float32)
+        prompt = self._prompt_tokens()
+        limit = len(prompt) + int(TOKENS_PER_SECOND * len(x) / RECOGNISER_RATE) + EXTRA_TOKENS
+        result = self._model.model.generate(
+            ctranslate2.StorageView.from_array(features), [prompt], beam_size=self.beam_size,
+            max_length=min(limit, self._model.max_length), return_scores=True,
+            return_no_speech_prob=True, suppress_blank=True, suppress_tokens=[-1])[0]
+        tokens = result.sequences_ids[0]
+        logprob = result.scores[0] * len(tokens) / (len(tokens) + 1)
+        silent = result.no_speech_prob > NO_SPEECH_PROB and logprob < NO_SPEECH_LOGPROB
+        text = drop_repeats(self._tokenizer.decode(tokens).strip())
+        return Recognition('' if silent else text, float(np.exp(logprob)), silent)
+
+
+def drop_repeats(text: str) -> str:
+    """Drop sentences that repeat the one before ("Stir it. Stir it." -> "Stir it.").
+
+    With a short context Whisper sometimes says an utterance twice.
+    """
+    out = []
+    for sentence in re.findall(r'[^.?!]+[.?!]*', text):
+        key = re.sub(r'[^a-z0-9 ]', '', sentence.lower()).strip()
+        if key and (not out or key != out[-1][0]):
+            out.append((key, sentence.strip()))
+    return ' '.join(sentence for _, sentence in out)

@@ -5,8 +5,8 @@ import pytest
 from avar_ros.core.activities import load_activities
 from avar_ros.core.speech.audio import resample
 from avar_ros.core.speech.recogniser import (
-    build_prompt, bundled_model_dir, check_bundled_model, file_sha256, MODEL_SHA256,
-    WhisperRecogniser)
+    build_prompt, bundled_model_dir, check_bundled_model, drop_repeats, file_sha256,
+    MODEL_SHA256, WhisperRecogniser)
 from avar_ros.core.speech.synthesis import speak
 
 
@@ -47,10 +47,23 @@ def test_prompt_follows_an_enrolled_activity():
     assert build_prompt([]) == ''
 
 
-def test_recogniser_hears_the_verb_of_an_espeak_line(recogniser):
+@pytest.mark.parametrize('context_pad', [1.0, 0.0], ids=['short-context', 'full-30s-window'])
+def test_recogniser_hears_the_verb_of_an_espeak_line(recogniser, context_pad):
     samples, rate = speak('let me chop the onions')
-    result = recogniser.transcribe(resample(samples.astype(np.float32) / 32768, rate))
+    recogniser.context_pad = context_pad
+    try:
+        result = recogniser.transcribe(resample(samples.astype(np.float32) / 32768, rate))
+    finally:
+        recogniser.context_pad = 1.0
     assert 'chop' in result.text.lower() and 0.3 < result.confidence <= 1.0
+
+
+@pytest.mark.parametrize('text, kept', [
+    ('Stir it. Stir it.', 'Stir it.'), ('Stir it. Stir it! Now.', 'Stir it. Now.'),
+    ('Cut it. Peel it.', 'Cut it. Peel it.'), ('no punctuation', 'no punctuation'), ('', ''),
+])
+def test_drop_repeats_keeps_one_of_each_repeated_sentence(text, kept):
+    assert drop_repeats(text) == kept
 
 
 def test_noise_alone_gives_no_text(recogniser):
