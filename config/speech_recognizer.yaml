@@ -18,6 +18,8 @@
     # Seconds of silence the encoder sees after an utterance instead of Whisper's 30 s window
     # (about 4 times less compute, the same words on espeak-ng lines); 0 = the full window.
     context_pad: 1.0
+    # Spectral subtraction of stationary noise before decoding: over-subtraction factor, 0 = off.
+    denoise: 1.0
     # Activities YAML for the prompt until /avar/activities arrives; '' = the installed one.
     activities_file: ''
     # Endpointing: onset and continuation levels above the adaptive noise floor (dB), the level

@@ -41,16 +41,19 @@ def _recogniser_arguments(parser) -> None:
     parser.add_argument('--threads', type=int, default=2, help='decoder CPU threads')
     parser.add_argument('--context-pad', type=float, default=1.0,
                         help="s the encoder sees after an utterance (0 = Whisper's 30 s window)")
+    parser.add_argument('--denoise', type=float, default=1.0,
+                        help='spectral noise subtraction factor (0 = off)')
 
 
-def _recogniser(args, beam=None, prompt=None, context_pad=None):
+def _recogniser(args, beam=None, prompt=None, context_pad=None, denoise=None):
     from avar_ros.core.activities import load_activities
     from avar_ros.core.speech.recogniser import build_prompt, WhisperRecogniser
     if prompt is None:
         prompt = args.prompt if args.prompt is not None else build_prompt(
             (a.verb, a.synonyms) for a in load_activities(args.activities))
     return WhisperRecogniser(beam_size=beam or args.beam, threads=args.threads, prompt=prompt,
-                             context_pad=args.context_pad if context_pad is None else context_pad)
+                             context_pad=args.context_pad if context_pad is None else context_pad,
+                             denoise=args.denoise if denoise is None else denoise)
 
 
 def decode_samples(recogniser, samples, rate: int, channels: int = 1):
@@ -138,7 +141,9 @@ def evaluate_speech(args) -> int:
                      (f'beam {args.beam}, no prompt, {window}', _recogniser(args, prompt=''),
                       15.0),
                      (f'beam {args.beam} + prompt, 30 s window',
-                      _recogniser(args, context_pad=0.0), 15.0)]
+                      _recogniser(args, context_pad=0.0), 15.0),
+                     (f'beam {args.beam} + prompt, {window}, no denoising',
+                      _recogniser(args, denoise=0.0), 15.0)]
     for name, rec, snr in variants:
         row = _score(rec, classifier, lines, snr, args.seed + int(snr))
         row['decoder'] = name

@@ -35,6 +35,8 @@ PARAMETERS = (
     Param('prompt', '', "decoder prompt; '' = built from the class set", read_only=True),
     Param('context_pad', 1.0, 's of silence the encoder sees after an utterance; 0 = '
           "Whisper's full 30 s window (about 4 times the compute)", at_least(0.0)),
+    Param('denoise', 1.0, 'over-subtraction factor of the spectral noise subtraction before '
+          'decoding; 0 = off', at_least(0.0)),
     Param('activities_file', '', "activities YAML for the prompt; '' = the installed one",
           read_only=True),
     Param('start_db', 9.0, 'onset level above the noise floor, dB', greater_than(0.0), True),
@@ -64,7 +66,7 @@ class SpeechNode(Node):
     def __init__(self, **kwargs):
         """Load the recogniser, start the transcriber, subscribe to audio (or open the card)."""
         super().__init__(NODE_NAME, **kwargs)
-        self.params = NodeParameters(self, PARAMETERS)
+        self.params = NodeParameters(self, PARAMETERS, self.parameters_changed)
         p = self.params.values
         self.diagnostics = NodeDiagnostics(self, self.status)
         self.reasons = ReasonLogger(self.get_logger())
@@ -74,7 +76,7 @@ class SpeechNode(Node):
             p['model_path'] or None, p['model_sha256'] or pinned,
             p['beam_size'], p['threads'],
             p['prompt'] or build_prompt((a.verb, a.synonyms) for a in activities),
-            p['context_pad'])
+            p['context_pad'], p['denoise'])
         self.transcriber = StreamingTranscriber(
             recogniser, self.transcript_ready,
             EndpointConfig(**{k: p[k] for k in ENDPOINT}), p['max_chunk_seconds'])
@@ -89,6 +91,12 @@ class SpeechNode(Node):
         self.stream = self.open_device() if p['device'] else self.create_subscription(
             AudioChunk, topics.AUDIO, self.audio_callback, qos.RESULTS)
         self.get_logger().info(f'recogniser {recogniser.model_dir}, prompt {recogniser.prompt!r}')
+
+    def parameters_changed(self, changed) -> None:
+        """Apply run-time changes of the decoder settings."""
+        recogniser = self.transcriber.recogniser
+        for name in ('beam_size', 'context_pad', 'denoise'):
+            setattr(recogniser, name, changed.get(name, getattr(recogniser, name)))
 
     def open_device(self):
         """Capture from the sound card named by `device` (sounddevice is imported only here)."""
