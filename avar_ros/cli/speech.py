@@ -90,12 +90,12 @@ def _lines(args):
     return utterance_set(activities, seed, args.per_class, args.neutral_fraction, args.split)
 
 
-def _score(recogniser, classifier, lines, snr, seed):
+def _score(recogniser, classifier, lines, snr, seed, activities):
     """Decode every line in noise; return WER, activity accuracy, neutral rejection, details."""
     import numpy as np
 
     from avar_ros.core.audio import evaluation
-    from avar_ros.core.speech.evaluation import spoken_clip, word_error_rate
+    from avar_ros.core.speech.evaluation import names_activity, spoken_clip, word_error_rate
     from avar_ros.core.speech.synthesis import VOICES
     rng = np.random.default_rng(seed)
     heard, decode = [], []
@@ -108,10 +108,13 @@ def _score(recogniser, classifier, lines, snr, seed):
     scored = evaluation.score(classifier, [(h, label) for h, (_, label) in zip(heard, lines)])
     m = evaluation.metrics(scored, classifier.labels, classifier.min_similarity)
     activity = [i for i, (_, label) in enumerate(lines) if label is not None]
+    by_label = {a.label: a for a in activities}
+    word_heard = sum(names_activity(heard[i], by_label[lines[i][1]]) for i in activity)
     return {'snr_db': snr, 'lines': len(lines), 'activity_lines': len(activity),
             'neutral_lines': len(lines) - len(activity),
             'wer': word_error_rate([t for t, _ in lines], heard),
             'accuracy': m['accuracy'], 'neutral_rejection': m['neutral_rejection'],
+            'word_heard': word_heard / max(len(activity), 1),
             'decode_s_median': float(np.median(decode)),
             'heard': [{'said': t, 'heard': h, 'label': label}
                       for (t, label), h in zip(lines, heard)]}
@@ -120,6 +123,8 @@ def _score(recogniser, classifier, lines, snr, seed):
 def evaluate_speech(args) -> int:
     """WER and speech->activity accuracy per SNR, the decoder variants, node latency + memory."""
     from avar_ros.cli.audio import _make_classifier
+    from avar_ros.core.activities import load_activities
+    activities = load_activities(args.activities)
     lines = _lines(args)
     args.model, args.no_light_verbs = '', False
     import os
@@ -130,8 +135,8 @@ def evaluate_speech(args) -> int:
           f'class verbs and synonyms; no line was used to build it). Classifier on the true text: '
           f"accuracy {text_only['accuracy']:.1%}, neutral rejected "
           f"{text_only['neutral_rejection']:.1%}.")
-    print('| decoder | SNR | lines | WER | speech->activity | neutral rejected | '
-          'decode per line (median) |\n|---|---|---|---|---|---|---|')
+    print('| decoder | SNR | lines | WER | activity word heard | speech->activity | '
+          'neutral rejected | decode per line (median) |\n|---|---|---|---|---|---|---|---|')
     report = {'split': args.split, 'text_only': text_only, 'rows': []}
     recogniser = _recogniser(args)
     window = f'{args.context_pad:g} s pad' if args.context_pad else '30 s window'
@@ -145,11 +150,12 @@ def evaluate_speech(args) -> int:
                      (f'beam {args.beam} + prompt, {window}, no denoising',
                       _recogniser(args, denoise=0.0), 15.0)]
     for name, rec, snr in variants:
-        row = _score(rec, classifier, lines, snr, args.seed + int(snr))
+        row = _score(rec, classifier, lines, snr, args.seed + int(snr), activities)
         row['decoder'] = name
         report['rows'].append(row)
         print(f"| {name} | {snr:g} dB | {row['lines']} | {row['wer']:.1%} | "
-              f"{row['accuracy']:.1%} | {row['neutral_rejection']:.1%} | "
+              f"{row['word_heard']:.1%} | {row['accuracy']:.1%} | "
+              f"{row['neutral_rejection']:.1%} | "
               f"{row['decode_s_median'] * 1e3:.0f} ms |", flush=True)
     if args.latency_lines:
         report['node'] = node_latency(lines[:args.latency_lines], 15.0, args.seed)

@@ -51,6 +51,14 @@ def word_errors(reference: str, hypothesis: str) -> int:
     return row[-1]
 
 
+def names_activity(text: str, activity) -> bool:
+    """Whether `text` holds a form of the activity's verb or a synonym (the word was heard)."""
+    from avar_ros.core.data.spoken_lines import verb_forms
+    heard = ' ' + ' '.join(words(text)) + ' '
+    return any(f' {form} ' in heard for word in (activity.verb, *activity.synonyms)
+               for form in verb_forms(word).values())
+
+
 def word_error_rate(references: Sequence[str], hypotheses: Sequence[str]) -> float:
     """Return the corpus WER: total word errors over total reference words."""
     errors = sum(word_errors(r, h) for r, h in zip(references, hypotheses))

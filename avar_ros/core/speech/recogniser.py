@@ -123,7 +123,7 @@ class WhisperRecogniser:
         from faster_whisper.tokenizer import Tokenizer
         self._tokenizer = Tokenizer(self._model.hf_tokenizer, self._model.model.is_multilingual,
                                     task='transcribe', language='en')
-        self._prompt_ids = ('', [])
+        self._prompt_ids = (None, [])
 
     def transcribe(self, audio: np.ndarray) -> Recognition:
         """Return the text of `audio` (float32, mono, 16 kHz) and its confidence.

@@ -66,3 +66,14 @@ def test_add_noise_hits_the_snr():
     noisy = add_noise(x, 10.0, rng)
     noise = noisy - x
     assert 10 * np.log10(speech_power(x) / np.mean(noise ** 2)) == pytest.approx(10.0, abs=0.1)
+
+
+def test_word_errors_and_activity_words():
+    from avar_ros.core.activities import ActivityClass
+    from avar_ros.core.speech.evaluation import names_activity, word_error_rate, word_errors
+    assert word_errors('let me chop the onions', 'Let me chop the onion.') == 1
+    assert word_errors('stir it', 'I stir it now') == 2
+    assert word_error_rate(['a b c d', 'e f'], ['a b c d', 'e']) == pytest.approx(1 / 6)
+    cut = ActivityClass('cut', 'cut', ('chop', 'slice'))
+    assert names_activity("I'm slicing the bread.", cut)
+    assert names_activity('He chopped it', cut) and not names_activity('a shortcut', cut)
