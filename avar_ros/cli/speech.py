@@ -154,8 +154,9 @@ def evaluate_speech(args) -> int:
         row['decoder'] = name
         report['rows'].append(row)
         print(f"| {name} | {snr:g} dB | {row['lines']} | {row['wer']:.1%} | "
-              f"{row['word_heard']:.1%} | {row['accuracy']:.1%} | "
-              f"{row['neutral_rejection']:.1%} | "
+              f"{_share(row['word_heard'], row['activity_lines'])} | "
+              f"{_share(row['accuracy'], row['activity_lines'])} | "
+              f"{_share(row['neutral_rejection'], row['neutral_lines'])} | "
               f"{row['decode_s_median'] * 1e3:.0f} ms |", flush=True)
     if args.latency_lines:
         report['node'] = node_latency(lines[:args.latency_lines], 15.0, args.seed)
@@ -169,6 +170,14 @@ def evaluate_speech(args) -> int:
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=2) + '\n')
     return 0
+
+
+def _share(p: float, n: int) -> str:
+    """A share with its 95 % Wilson interval over `n` lines: '71.4 % [54.9, 83.7]'."""
+    z = 1.96
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * ((p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5) / (1 + z * z / n)
+    return f'{p:.1%} [{100 * (centre - half):.1f}, {100 * (centre + half):.1f}]'
 
 
 def _snrs(args):
