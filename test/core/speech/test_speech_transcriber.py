@@ -102,7 +102,7 @@ def test_cancel_drops_pending_work():
 
 def test_real_recogniser_transcribes_a_stereo_44k_session(recogniser):
     lines = [type('U', (), {'start': 0.5, 'text': 'I am going to sweep the floor'}),
-             type('U', (), {'start': 4.0, 'text': 'where is the salt'})]
+             type('U', (), {'start': 4.0, 'text': 'please wipe the table'})]
     track, spans = synthesise_track(lines, 6.0, 44100, snr_db=20)
     stereo = np.repeat(track, 2)
     out = []
@@ -112,7 +112,7 @@ def test_real_recogniser_transcribes_a_stereo_44k_session(recogniser):
                          sample_time_ns(T0, begin, 44100))
     transcriber.flush()
     assert len(out) == 2
-    assert 'sweep' in out[0].text.lower() and 'salt' in out[1].text.lower()
+    assert 'sweep' in out[0].text.lower() and 'wipe' in out[1].text.lower()
     for result, (start, end) in zip(out, spans):
         assert abs((result.start_ns - T0) / NS - start) < 0.08
         assert abs((result.end_ns - T0) / NS - end) < 0.1
