@@ -122,16 +122,18 @@ def _score(recogniser, classifier, lines, snr, seed, activities):
 
 def evaluate_speech(args) -> int:
     """WER and speech->activity accuracy per SNR, the decoder variants, node latency + memory."""
+    import os
+
     from avar_ros.cli.audio import _make_classifier
     from avar_ros.core.activities import load_activities
     activities = load_activities(args.activities)
     lines = _lines(args)
     args.model, args.no_light_verbs = '', False
-    import os
     classifier = _make_classifier(args, model=os.environ.get('AVAR_FASTTEXT_MODEL'))
     text_only = _text_accuracy(classifier, lines)
     print(f'Speech chain on espeak-ng lines (SYNTHETIC voices, 4 voices/speeds, white noise), '
-          f"{len(lines)} lines of the '{args.split}' template half (the prompt lists only the "
+          f"{len(lines)} lines of the '{args.split}' template half "
+          f"({'reported' if args.split == 'test' else 'tuning'} lines; the prompt lists only the "
           f'class verbs and synonyms; no line was used to build it). Classifier on the true text: '
           f"accuracy {text_only['accuracy']:.1%}, neutral rejected "
           f"{text_only['neutral_rejection']:.1%}.")
