@@ -3,8 +3,8 @@
 The noise spectrum is the mean power of the quietest eighth of the utterance's STFT frames (the
 endpointer keeps pre-roll and trailing pause around the speech, which is where they lie). Each
 bin keeps sqrt(max(1 - alpha * noise / power, floor^2)) of its amplitude; the floor avoids the
-"musical noise" of bins cut to zero. On the tuning lines (espeak-ng, white noise) this lifted
-speech->activity from 71 % to 77 % at 15 dB SNR and from 49 % to 60 % at 10 dB (docs/speech.md).
+"musical noise" of bins cut to zero. Measured on espeak-ng lines in white noise in docs/speech.md
+(a gain on the test lines and on one tuning run, one line lost on another).
 """
 import numpy as np
 
