@@ -177,14 +177,23 @@ class WhisperRecogniser:
         return Recognition('' if silent else text, float(np.exp(logprob)), silent)
 
 
-def drop_repeats(text: str) -> str:
-    """Drop sentences that repeat the one before ("Stir it. Stir it." -> "Stir it.").
+def drop_repeats(text: str, ngram: int = 4) -> str:
+    """Drop what repeats: a sentence said again, and everything from a repeated `ngram`-word run.
 
-    With a short context Whisper sometimes says an utterance twice.
+    With a short context Whisper sometimes says an utterance twice ("Stir it. Stir it.") or loops
+    ("a quick slap, and give everything here a quick slap, and give everything here ...").
     """
     out = []
     for sentence in re.findall(r'[^.?!]+[.?!]*', text):
         key = re.sub(r'[^a-z0-9 ]', '', sentence.lower()).strip()
         if key and (not out or key != out[-1][0]):
             out.append((key, sentence.strip()))
-    return ' '.join(sentence for _, sentence in out)
+    tokens = ' '.join(sentence for _, sentence in out).split()
+    keys = [re.sub(r'[^a-z0-9]', '', t.lower()) for t in tokens]
+    seen = set()
+    for k in range(len(keys) - ngram + 1):
+        run = tuple(keys[k:k + ngram])
+        if run in seen:
+            return ' '.join(tokens[:k]).rstrip(',;: ')
+        seen.add(run)
+    return ' '.join(tokens)

@@ -61,6 +61,9 @@ def test_recogniser_hears_the_verb_of_an_espeak_line(recogniser, context_pad):
 @pytest.mark.parametrize('text, kept', [
     ('Stir it. Stir it.', 'Stir it.'), ('Stir it. Stir it! Now.', 'Stir it. Now.'),
     ('Cut it. Peel it.', 'Cut it. Peel it.'), ('no punctuation', 'no punctuation'), ('', ''),
+    ('Give everything here a quick slap, and give everything here a quick slap, and give',
+     'Give everything here a quick slap, and'),
+    ('I cut the bread and I cut the cheese', 'I cut the bread and I cut the cheese'),
 ])
 def test_drop_repeats_keeps_one_of_each_repeated_sentence(text, kept):
     assert drop_repeats(text) == kept
