@@ -2,17 +2,17 @@
 from collections import deque
 
 import numpy as np
-from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from std_msgs.msg import Bool
 
 from avar_msgs.msg import ActivitySet, AudioChunk, Transcript
 from avar_ros.core.activities import load_activities
-from avar_ros.core.speech.audio import NS, SampleClock
+from avar_ros.core.speech.audio import SampleClock
 from avar_ros.core.speech.endpoint import EndpointConfig
 from avar_ros.core.speech.recogniser import build_prompt, MODEL_SHA256, WhisperRecogniser
 from avar_ros.core.speech.transcriber import StreamingTranscriber
 from avar_ros.ros import qos, topics
+from avar_ros.ros.conversions import ns_to_stamp, stamp_to_ns
 from avar_ros.ros.diagnostics import OK, ReasonLogger, WARN, NodeDiagnostics
 from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than, in_range
 from avar_ros.ros.spin import run_node
@@ -53,11 +53,6 @@ PARAMETERS = (
     Param('max_chunk_seconds', 10.0, 'longer chunks are refused, s', greater_than(0.0), True),
     Param('mute_while_robot_speaks', True, 'ignore audio while /robot/speaking is true'),
 )
-
-
-def ns_to_time(ns: int) -> Time:
-    """Return integer nanoseconds as builtin_interfaces/Time."""
-    return Time(sec=ns // NS, nanosec=ns % NS)
 
 
 class SpeechNode(Node):
@@ -120,8 +115,8 @@ class SpeechNode(Node):
     def audio_callback(self, msg: AudioChunk) -> None:
         """Feed one chunk; a bad one is counted and logged, the stream goes on."""
         self.frame_id = msg.header.frame_id
-        stamp = msg.header.stamp.sec * NS + msg.header.stamp.nanosec
-        self.take(np.asarray(msg.samples, dtype=np.int16), msg.channels, msg.sample_rate, stamp)
+        self.take(np.asarray(msg.samples, dtype=np.int16), msg.channels, msg.sample_rate,
+                  stamp_to_ns(msg.header.stamp))
 
     def take(self, samples, channels: int, rate: int, stamp_ns: int) -> None:
         """Feed samples to the transcriber unless muted."""
@@ -148,9 +143,9 @@ class SpeechNode(Node):
 
     def transcript_ready(self, result) -> None:
         """Publish one utterance (called from the decoding thread)."""
-        msg = Transcript(start=ns_to_time(result.start_ns), text=result.text,
+        msg = Transcript(start=ns_to_stamp(result.start_ns), text=result.text,
                          confidence=float(result.confidence))
-        msg.header.stamp = ns_to_time(result.end_ns)
+        msg.header.stamp = ns_to_stamp(result.end_ns)
         msg.header.frame_id = self.frame_id
         self.publisher.publish(msg)
         self.decode_times.append(result.decode_s)

@@ -10,7 +10,8 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-NS = 1_000_000_000
+from avar_ros.core.stamps import NS_PER_S as NS
+
 MIN_RATE, MAX_RATE = 8000, 48000  # Hz accepted on /audio
 RECOGNISER_RATE = 16000  # Hz, what Whisper takes
 

@@ -8,7 +8,7 @@ from typing import List, Sequence, Tuple
 
 import numpy as np
 
-from avar_ros.core.speech.audio import NS, add_noise, resample, sample_time_ns, to_int16
+from avar_ros.core.speech.audio import add_noise, resample, sample_time_ns, to_int16
 from avar_ros.core.speech.synthesis import speak, Voice
 
 BACKGROUND = 3e-4  # standard deviation of the room noise under synthetic lines (about -70 dBFS)
@@ -88,8 +88,3 @@ class AudioChunker:
                         self.samples[begin * self.channels:end * self.channels]))
             self._next += 1
         return out
-
-
-def offset_ns(seconds: float) -> int:
-    """Return float seconds as integer nanoseconds (for a replay start)."""
-    return int(round(seconds * NS))
