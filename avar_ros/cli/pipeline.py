@@ -130,7 +130,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
             '-p', f'rate:={float(rate)}',
             # time for the new participant to be discovered before its first frame
             '-p', 'start_delay:=2.0',
-            '-p', f"audio:={'espeak' if speech == 'audio' else ''}"], logs / f'{sim_exe}.log')
+            *(['-p', 'audio:=espeak'] if speech == 'audio' else [])], logs / f'{sim_exe}.log')
         processes[sim_exe] = sim
         while sim.poll() is None:
             rclpy.spin_once(probe, timeout_sec=0.05)
