@@ -157,3 +157,18 @@ def test_sensor_sim_speaks_the_session_to_speech_node(domain_id, tmp_path):
     assert len(out) == 1 and 'wipe' in out[0].text.lower(), [m.text for m in out]
     spoken_from = stamps[0] + int((line.start - session.stamps[0]) * NS)
     assert 0 <= ns(out[0].start) - spoken_from < 0.3 * NS
+
+
+def test_pipeline_with_speech_audio_hears_and_classifies_the_lines(domain_id, monkeypatch,
+                                                                    tmp_path):
+    """`avar demo --speech audio`: sensor_sim audio -> speech_node -> audio_node -> fusion."""
+    from avar_ros.cli.pipeline import run_pipeline
+    from avar_ros.core.data.synthetic import generate_session
+    monkeypatch.setenv('ROS_DOMAIN_ID', str(domain_id))
+    session = generate_session(11, duration=24.0)
+    session.save(tmp_path / 'session.npz')
+    run = run_pipeline(str(tmp_path / 'session.npz'), rate=1.0, speech='audio')
+    assert len(run.heard) == len(session.utterances) == 2, run.heard
+    assert 'roll' in run.heard[1].lower()
+    assert run.audio >= 1 and len(run.activities) >= 8
+    assert any(m.used_audio and m.audio.label == 'roll' for _, m in run.activities)
