@@ -159,8 +159,8 @@ def test_sensor_sim_speaks_the_session_to_speech_node(domain_id, tmp_path):
     assert 0 <= ns(out[0].start) - spoken_from < 0.3 * NS
 
 
-def test_pipeline_with_speech_audio_hears_and_classifies_the_lines(domain_id, monkeypatch,
-                                                                    tmp_path):
+def test_pipeline_with_speech_audio_hears_and_classifies_the_lines(
+        domain_id, monkeypatch, tmp_path):
     """`avar demo --speech audio`: sensor_sim audio -> speech_node -> audio_node -> fusion."""
     from avar_ros.cli.pipeline import run_pipeline
     from avar_ros.core.data.synthetic import generate_session
