@@ -80,7 +80,8 @@ class SensorSimNode(Node):
         self.transcripts = self.create_publisher(Transcript, topics.SPEECH_TRANSCRIPT,
                                                  qos.RESULTS)
         self.truth = self.create_publisher(GroundTruth, topics.GROUND_TRUTH, qos.RESULTS)
-        self.microphone = self.create_publisher(AudioChunk, topics.AUDIO, qos.RESULTS)
+        self.microphone = self.create_publisher(AudioChunk, topics.AUDIO, qos.RESULTS) \
+            if self.audio else None
         self.start_mono = time.monotonic() + p['start_delay']
         self.start_stamp = self.get_clock().now().nanoseconds + seconds_to_ns(p['start_delay'])
         self.next_report = 0.0
