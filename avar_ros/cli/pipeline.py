@@ -8,7 +8,7 @@ from typing import Dict, List
 import numpy as np
 
 from avar_ros.core.share import share_path
-from avar_ros.nodes import PIPELINE, SIMULATOR
+from avar_ros.nodes import PIPELINE, SIMULATOR, SPEECH
 
 
 def register(commands, bench) -> None:
@@ -27,6 +27,9 @@ def register(commands, bench) -> None:
                       help='run the pipeline in this namespace (e.g. left: /left/avar/activity)')
     demo.add_argument('--sim-time', action='store_true',
                       help='run the nodes on /clock, published by sensor_sim (use_sim_time)')
+    demo.add_argument('--speech', choices=('text', 'audio'), default='text',
+                      help="'audio': the spoken lines as espeak-ng audio on /audio, heard by "
+                           "speech_node; 'text': the recording's transcripts")
     demo.set_defaults(handler=run_demo)
     parser = bench.add_parser('pipeline', help='end-to-end latency per hop and the fastest '
                                                'lossless replay rate')
@@ -56,6 +59,7 @@ class Run:
     truth_labels: List[str] = field(default_factory=list)
     diagnostics: Dict[str, Dict[str, str]] = field(default_factory=dict)
     levels: Dict[str, bytes] = field(default_factory=dict)  # last diagnostic level per node
+    heard: List[str] = field(default_factory=list)  # transcript texts (--speech audio)
 
 
 def node_ros_args(namespace: str = '', sim_time: bool = False) -> List[str]:
@@ -66,12 +70,13 @@ def node_ros_args(namespace: str = '', sim_time: bool = False) -> List[str]:
 
 def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False,
                  namespace: str = '', sim_time: bool = False, sim_args=(),
-                 stop_when=None) -> Run:
+                 stop_when=None, speech='text') -> Run:
     """Start the nodes and sensor_sim as processes, replay `recording`, return what was seen.
 
     `namespace` moves every node (and the probe) there; `sim_time` runs the nodes on the /clock
     that sensor_sim then publishes; `sim_args` are more --ros-args for sensor_sim;
-    `stop_when(run)` true ends the replay early (a looped one, say).
+    `stop_when(run)` true ends the replay early (a looped one, say); `speech` 'audio' speaks the
+    lines onto /audio for speech_node instead of publishing the recording's transcripts.
     """
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -91,6 +96,8 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
                                 for a in ('--params-file', str(config / yaml))] + extra)] \
         if all_in_one else [(exe, ['--params-file', str(config / yaml)] + extra)
                             for exe, yaml in PIPELINE]
+    nodes += [(SPEECH[0], ['--params-file', str(config / SPEECH[1])] + extra)] \
+        if speech == 'audio' else []
     processes = {exe: start_node(exe, args, logs / f'{exe}.log') for exe, args in nodes}
     run = Run()
     rclpy.init()
@@ -125,8 +132,12 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
                               seen(run.vision), deep)
     probe.create_subscription(ActivityProbabilities, topics.AUDIO_PROBABILITIES, audio,
                               qos.RESULTS)
-    probe.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT, seen(run.transcripts),
-                              qos.RESULTS)
+
+    def transcript(msg):
+        seen(run.transcripts)(msg)
+        run.heard.append(msg.text)
+
+    probe.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT, transcript, qos.RESULTS)
     probe.create_subscription(MarkerArray, topics.MARKERS,
                               lambda m: run.markers.setdefault(
                                   stamp_to_ns(m.markers[0].header.stamp), time.time()), deep)
@@ -135,7 +146,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
                               QoSProfile(depth=10000))
     probe.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, diagnostics, 50)
     try:
-        _wait_until_ready(probe, processes, logs)
+        _wait_until_ready(probe, processes, logs, audio=speech == 'audio')
         sim_exe, sim_yaml = SIMULATOR
         sim = start_node(sim_exe, [
             '--params-file', str(config / sim_yaml),
@@ -144,7 +155,8 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
             # the replay waits until the pipeline node and the probe match each input, then
             # leaves the subscribers time to match it back before the first frame
             '-p', 'wait_for_subscribers:=2', '-p', 'start_delay:=1.0', *node_ros_args(namespace),
-            *(['-p', 'publish_clock:=true'] if sim_time else []), *sim_args],
+            *(['-p', 'publish_clock:=true'] if sim_time else []), *sim_args,
+            *(['-p', 'audio:=espeak'] if speech == 'audio' else [])],
             logs / f'{sim_exe}.log')
         processes[sim_exe] = sim
         while sim.poll() is None and not (stop_when and stop_when(run)):
@@ -164,7 +176,7 @@ def run_pipeline(recording: str, rate: float, on_activity=None, all_in_one=False
     return run
 
 
-def _wait_until_ready(probe, processes, logs, timeout=90.0) -> None:
+def _wait_until_ready(probe, processes, logs, timeout=90.0, audio=False) -> None:
     """Spin until every pipeline topic has its publisher and subscriber (models loaded)."""
     import rclpy
 
@@ -176,7 +188,8 @@ def _wait_until_ready(probe, processes, logs, timeout=90.0) -> None:
     deadline = time.monotonic() + timeout
     # the probe subscribes to every listened topic too: a node's subscription makes it 2
     while not (all(probe.count_publishers(t) for t in needed)
-               and all(probe.count_subscribers(t) >= 2 for t in listened)):
+               and all(probe.count_subscribers(t) >= 2 for t in listened)
+               and (not audio or probe.count_subscribers(topics.AUDIO) >= 1)):
         rclpy.spin_once(probe, timeout_sec=0.1)
         _check_alive(processes, logs)
         if time.monotonic() > deadline:
@@ -235,7 +248,7 @@ def run_demo(args) -> int:
               f"{truth or '-':<9} {mark}", flush=True)
 
     run = run_pipeline(args.recording, args.rate, show, args.all_in_one, args.namespace,
-                       args.sim_time)
+                       args.sim_time, speech=args.speech)
     rows = scored(run)
     truth = [t for _, _, t, _ in rows]
     latency = latency_summary([lat for *_, lat in rows])
@@ -248,6 +261,11 @@ def run_demo(args) -> int:
     print(f'  accuracy fused:        {accuracy([m.label for _, m, _, _ in rows], truth):.1%}')
     print(f"  latency last frame of a window -> /avar/activity: median {latency['median_ms']:.1f} "
           f"ms, p99 {latency['p99_ms']:.1f} ms")
+    if args.speech == 'audio':
+        print(f'  speech_node heard {len(run.heard)} utterances in the espeak-ng audio '
+              '(synthetic voice):')
+        for text in run.heard:
+            print(f'    {text!r}')
     print('  (synthetic data: these figures are not results on real people)')
     recording = args.recording or share_path('data', 'demo_session.npz')
     if args.activities or args.figure:

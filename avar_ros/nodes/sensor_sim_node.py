@@ -5,6 +5,7 @@ It stands in for the Kinect + OpenPose (skeleton frames) and the microphone + sp
 under use_sim_time), or, with `publish_clock`, its own steady replay clock that it publishes on
 /clock for nodes running with use_sim_time:=true (as `ros2 bag play --clock` does); then every
 pass of a looped replay carries the same stamps and /clock jumps back at each loop.
+With `audio` set it stands in for the microphone alone (AudioChunks on /audio, for speech_node).
 """
 import time
 from pathlib import Path
@@ -14,11 +15,15 @@ from rclpy.duration import Duration
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 
-from avar_msgs.msg import GroundTruth, SkeletonArray, Transcript
+from avar_msgs.msg import AudioChunk, GroundTruth, SkeletonArray, Transcript
 from avar_ros.core.data.readers import load_recording
 from avar_ros.core.data.replay import FRAME, ReplaySchedule
+from avar_ros.core.data.sequence import Utterance
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.share import share_path
+from avar_ros.core.speech.audio import read_wav
+from avar_ros.core.speech.replay import AudioChunker, synthesise_track
+from avar_ros.core.speech.synthesis import Voice
 from avar_ros.core.stamps import seconds_to_ns
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp
@@ -49,6 +54,15 @@ PARAMETERS = (
     Param('publish_clock', False, 'publish /clock from a steady replay clock (run the other nodes '
           'with use_sim_time:=true); a looped replay then repeats its stamps and /clock jumps '
           'back at every loop, as `ros2 bag play --clock --loop` does', None, True),
+    Param('audio', '', "'' = publish the transcripts; 'espeak' = speak the recording's lines "
+          'with espeak-ng onto /audio; a WAV path = replay that file onto /audio from the start',
+          read_only=True),
+    Param('audio_rate', 16000, 'sample rate of the spoken lines (audio: espeak), Hz',
+          at_least(8000), True),
+    Param('audio_chunk', 0.05, 'seconds of audio per AudioChunk', greater_than(0.0), True),
+    Param('audio_voice', 'en-us', 'espeak-ng voice of the spoken lines', None, True),
+    Param('audio_snr_db', 0.0, 'white noise this many dB below the speech; 0 = faint room '
+          'noise only', at_least(0.0), True),
 )
 
 
@@ -70,6 +84,7 @@ class SensorSimNode(GuardedNode):
                          if p['recording']
                          else generate_session(p['seed'], duration=p['duration']))
         self.schedule = ReplaySchedule(self.sequence, p['rate'], p['loop'])
+        self.audio = self.load_audio() if p['audio'] else None
         self.done = Future()
         self.diagnostics = NodeDiagnostics(self, self.health)
         self.skeletons = self.create_publisher(SkeletonArray, topics.OPENPOSE_SKELETONS,
@@ -81,6 +96,8 @@ class SensorSimNode(GuardedNode):
                       if p['publish_clock'] else None)
         self.start = None  # replay-clock int ns of the first event, set on the first tick
         self.start_stamp = None  # its stamp (int ns)
+        self.microphone = self.create_publisher(AudioChunk, topics.AUDIO, qos.RESULTS) \
+            if self.audio else None
         self.next_report = 0.0
         self.finished_at = None
         self.get_logger().info(
@@ -142,15 +159,18 @@ class SensorSimNode(GuardedNode):
             end = self.start_stamp + seconds_to_ns(event.time - shift)
             if event.kind == FRAME:
                 self.publish_frame(event.index, end)
-            else:
-                self.publish_utterance(event.index,
-                                       self.start_stamp + seconds_to_ns(event.start - shift), end)
+            elif self.audio is None:
+                start = self.start_stamp + seconds_to_ns(event.start - shift)
+                self.publish_utterance(event.index, start, end)
+        if self.audio is not None:
+            self.publish_audio(elapsed)
         if elapsed >= self.next_report:
             self.next_report += 10.0
             self.get_logger().info(
                 f'{self.diagnostics.counters["frames_published"]} frames, '
                 f'{self.diagnostics.counters["transcripts_published"]} transcripts published')
-        if self.schedule.finished and self.finished_at is None:
+        if self.schedule.finished and (self.audio is None or self.audio.finished) \
+                and self.finished_at is None:
             self.finished_at = elapsed
             self.get_logger().info(f'end of recording after '
                                    f'{self.diagnostics.counters["frames_published"]} frames')
@@ -177,6 +197,31 @@ class SensorSimNode(GuardedNode):
         msg.header.stamp = ns_to_stamp(end)
         self.transcripts.publish(msg)
         self.diagnostics.counters['transcripts_published'] += 1
+
+    def load_audio(self) -> AudioChunker:
+        """Build the audio track: the lines spoken at their times, or a WAV file."""
+        p = self.params.values
+        if p['rate'] != 1.0 or p['loop']:
+            raise ValueError('audio replay needs rate 1.0 and loop false')
+        if p['audio'] != 'espeak':
+            samples, rate, channels = read_wav(p['audio'])
+            return AudioChunker(samples, rate, channels, p['audio_chunk'])
+        t0 = float(self.sequence.stamps[0])
+        lines = [Utterance(u.start - t0, u.end - t0, u.text) for u in self.sequence.utterances]
+        track, _ = synthesise_track(lines, self.sequence.duration, p['audio_rate'],
+                                    Voice(p['audio_voice']), p['seed'],
+                                    p['audio_snr_db'] or float('inf'))
+        return AudioChunker(track, p['audio_rate'], 1, p['audio_chunk'])
+
+    def publish_audio(self, elapsed: float) -> None:
+        """Publish the audio chunks captured by now, stamped with their first sample."""
+        for offset, samples in self.audio.due(elapsed):
+            msg = AudioChunk(sample_rate=self.audio.rate, channels=self.audio.channels,
+                             samples=samples.tolist())
+            msg.header.stamp = ns_to_stamp(self.start_stamp + offset)
+            msg.header.frame_id = 'microphone'
+            self.microphone.publish(msg)
+            self.diagnostics.counters['audio_chunks_published'] += 1
 
     def health(self):
         """Level, message and extra values for /diagnostics."""
