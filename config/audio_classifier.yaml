@@ -4,8 +4,9 @@
     model_path: ''
     # Activities YAML (labels, verbs, synonyms); empty = the installed config/activities.yaml.
     activities_file: ''
-    # Softmax temperature over the cosine similarities (smaller = sharper); fitted by `avar train fusion`.
-    temperature: 0.0346
+    # Fusion model file whose fitted audio temperature the softmax uses (the fusion node's model_path);
+    # empty = the installed share/avar_ros/models/fusion_default.npz.
+    fusion_model_path: ''
     # Answer "unknown" when the verb's best cosine similarity with a class is below this (fitted).
     min_similarity: 0.56
     # Transcripts longer than this many characters are cut (at a word boundary) before parsing.

@@ -52,7 +52,8 @@ def _classifier_arguments(parser) -> None:
     parser.add_argument('--model', default=DEFAULT_MODEL, help='fastText model path')
     parser.add_argument('--activities', default=None, help='activities YAML (default: config/)')
     parser.add_argument('--temperature', type=float, default=None,
-                        help='softmax temperature (default: config/audio_classifier.yaml)')
+                        help='softmax temperature (default: the installed fusion model\'s, as '
+                             'the audio node reads it)')
     parser.add_argument('--min-similarity', type=float, default=None,
                         help='rejection threshold (default: config/audio_classifier.yaml)')
     parser.add_argument('--no-light-verbs', action='store_true',
@@ -84,12 +85,17 @@ def _make_classifier(args, model=None, resolve=None, extractor=None, synonyms=Tr
     from avar_ros.core.activities import load_activities
     from avar_ros.core.audio.classifier import AudioClassifier
     from avar_ros.core.audio.vectors import FastTextVectors
+    from avar_ros.core.fusion.model import read_audio_temperature
+    from avar_ros.core.share import share_path
     defaults = config_defaults()
     temperature = getattr(args, 'temperature', None)
+    if temperature is None:
+        temperature = read_audio_temperature(
+            defaults['fusion_model_path'] or share_path('models', 'fusion_default.npz'))
     min_similarity = getattr(args, 'min_similarity', None)
     return AudioClassifier(
         FastTextVectors(model or args.model), load_activities(getattr(args, 'activities', None)),
-        temperature=defaults['temperature'] if temperature is None else temperature,
+        temperature=temperature,
         min_similarity=defaults['min_similarity'] if min_similarity is None else min_similarity,
         max_chars=defaults['max_chars'],
         resolve_light_verbs=(not args.no_light_verbs) if resolve is None else resolve,

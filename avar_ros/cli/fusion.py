@@ -3,7 +3,9 @@
 The samples are the vision model's own validation and test windows (its split, its seed): the
 fusion trains on validation windows (the vision model never trained on them, so its outputs there
 are honest) and is scored on test windows. Each window gets a synthetic spoken line or silence
-(`avar_ros.core.fusion.samples`), classified by the real audio model.
+(`avar_ros.core.fusion.samples`), classified by the real audio model; some lines are heard with a
+recogniser confidence below 1 (and then sometimes misheard). The fitted audio temperature is
+stored in the fusion model file, where the audio node reads it.
 """
 import json
 from pathlib import Path
@@ -15,6 +17,7 @@ VISION_MODEL = 'models/vision_default.npz'
 FUSION_MODEL = 'models/fusion_default.npz'
 FIGURE = 'docs/figures/fusion.png'
 KIND_RATES = (0.3, 0.45, 0.1, 0.15)  # silent, right, neutral, wrong
+UNSURE = 0.3  # share of spoken lines heard with a recogniser confidence below 1
 
 
 def register(commands, bench) -> None:
@@ -41,10 +44,13 @@ def register(commands, bench) -> None:
     parser.add_argument('--repeats', type=int, default=3,
                         help='speech draws per window (validation and test): more samples, '
                              'steadier figures')
+    parser.add_argument('--unsure', type=float, default=UNSURE,
+                        help='share of spoken lines heard with a confidence below 1 (and then '
+                             'misheard with probability 1 - confidence)')
     parser.add_argument('--temperature-start', type=float, default=None,
-                        help='audio temperature the fit starts from (default: the audio node\'s, '
-                             'config/audio_classifier.yaml); 100 epochs of Adam move it, they do '
-                             'not converge it')
+                        help='audio temperature the fit starts from (default: '
+                             'DEFAULT_AUDIO_TEMPERATURE of avar_ros.core.fusion.model); 100 '
+                             'epochs of Adam move it, they do not converge it')
     parser.add_argument('--epochs', type=int, default=100)
     parser.add_argument('--lr', type=float, default=1e-3)
     parser.add_argument('--seed', type=int, default=0)
@@ -93,7 +99,10 @@ def vision_probabilities(args):
 
 
 def audio_classifier(args, activities):
-    """Return the audio classifier as the audio node builds it (config/audio_classifier.yaml)."""
+    """Return the audio classifier as the audio node builds it (config/audio_classifier.yaml).
+
+    Its temperature does not matter here: the samples keep the similarities, not p_a.
+    """
     import os
 
     from avar_ros.cli.audio import config_defaults
@@ -104,9 +113,9 @@ def audio_classifier(args, activities):
     if not path:
         raise ValueError('no --fasttext-model and $AVAR_FASTTEXT_MODEL is unset '
                          '(source scripts/env.sh)')
-    return AudioClassifier(FastTextVectors(path), activities, params['temperature'],
-                           params['min_similarity'], params['max_chars'],
-                           params['light_verb_resolution'])
+    return AudioClassifier(FastTextVectors(path), activities,
+                           min_similarity=params['min_similarity'], max_chars=params['max_chars'],
+                           resolve_light_verbs=params['light_verb_resolution'])
 
 
 def evaluate_all(test, model, classes):
@@ -116,16 +125,20 @@ def evaluate_all(test, model, classes):
     from avar_ros.core.fusion.model import FusionModel
     from avar_ros.core.fusion.samples import KINDS
     from avar_ros.core.fusion.training import audio_probabilities, evaluate
-    p_audio = audio_probabilities(test.similarities, test.has_speech, model.audio_temperature)
+    p_audio = audio_probabilities(test.similarities, test.has_speech, model.audio_temperature,
+                                  test.confidence)
     fused = model.fuse(test.p_vision, p_audio)
     results = {'vision alone': evaluate(test.y, test.p_vision, classes),
                'audio alone': evaluate(test.y, p_audio, classes),
                'fused, unit weights': evaluate(
                    test.y, FusionModel.unit(classes).fuse(test.p_vision, p_audio), classes),
+               'fused, confidence ignored': evaluate(test.y, model.fuse(
+                   test.p_vision, audio_probabilities(test.similarities, test.has_speech,
+                                                      model.audio_temperature)), classes),
                'fused (trained)': evaluate(test.y, fused, classes)}
     by_kind = {}
-    for kind in KINDS:
-        mask = test.kind == kind
+    masks = [(kind, test.kind == kind) for kind in KINDS]
+    for kind, mask in masks + [('unsure', test.confidence < 1.0)]:
         if np.any(mask):
             by_kind[kind] = {'windows': int(mask.sum()), **{
                 name: evaluate(test.y[mask], p[mask], classes)['accuracy']
@@ -150,7 +163,7 @@ def train_fusion(args) -> int:
     import numpy as np
 
     from avar_ros.core.activities import load_activities
-    from avar_ros.core.fusion.model import config_path, FusionModel
+    from avar_ros.core.fusion.model import config_path, DEFAULT_AUDIO_TEMPERATURE, FusionModel
     from avar_ros.core.fusion.samples import build_samples, KINDS
     from avar_ros.core.fusion.training import train_fusion as learn
     if args.json and Path(args.json).resolve() == config_path(args.output).resolve():
@@ -165,12 +178,13 @@ def train_fusion(args) -> int:
     FusionModel.unit(classes).check_labels(classifier.labels, 'audio model')
     rng = np.random.default_rng(args.seed)
     fit = build_samples(np.tile(y_val, args.repeats), np.tile(p_val, (args.repeats, 1)),
-                        activities, classifier, rng, args.rates, split='train')
+                        activities, classifier, rng, args.rates, 'train', args.unsure)
     test = build_samples(np.tile(y_test, args.repeats), np.tile(p_test, (args.repeats, 1)),
-                         activities, classifier, rng, args.rates, split='test')
-    start = args.temperature_start or classifier.temperature
+                         activities, classifier, rng, args.rates, 'test', args.unsure)
+    start = args.temperature_start or DEFAULT_AUDIO_TEMPERATURE
     model, history = learn(classes, fit.p_vision, fit.similarities, fit.has_speech, fit.y,
-                           start, epochs=args.epochs, lr=args.lr, seed=args.seed)
+                           start, epochs=args.epochs, lr=args.lr, seed=args.seed,
+                           confidence=fit.confidence)
     results, by_kind = evaluate_all(test, model, classes)
     kind = 'SYNTHETIC' if data['synthetic'] else 'recorded'
     print(f'{kind} skeletons + synthetic speech; {args.repeats} speech draws per window: '
@@ -184,17 +198,18 @@ def train_fusion(args) -> int:
     model.info.update({
         'data': {**data, 'speech': 'synthetic spoken lines (avar_ros.core.data.spoken_lines)'},
         'vision_model': Path(args.vision_model).name, 'rates': dict(zip(KINDS, args.rates)),
-        'repeats': args.repeats, 'seed': args.seed,
+        'repeats': args.repeats, 'seed': args.seed, 'unsure': args.unsure,
         'audio_temperature_start': start,
         'test': {name: {k: r[k] for k in ('accuracy', 'nll', 'per_class')}
                  for name, r in results.items()},
         'test_by_kind': by_kind})
     model.save(args.output)
-    print(f'wrote {args.output} (+ .json); the audio node must run with temperature '
-          f'{model.audio_temperature:.4f} (config/audio_classifier.yaml)')
+    print(f'wrote {args.output} (+ .json), audio temperature {model.audio_temperature:.4f} '
+          '(the audio node reads it from there)')
     if args.figure:
         from avar_ros.core.fusion.figures import confusion_figure
-        confusion_figure(results, classes, args.figure, f'fusion, {kind} skeletons + synthetic '
+        shown = {k: v for k, v in results.items() if k != 'fused, confidence ignored'}
+        confusion_figure(shown, classes, args.figure, f'fusion, {kind} skeletons + synthetic '
                          f'speech: {len(y_test)} test windows x {args.repeats} speech draws',
                          by_kind)
         print(f'wrote {args.figure}')

@@ -9,10 +9,12 @@ from avar_msgs.msg import ActivityProbabilities, Transcript
 from avar_ros.core.activities import UNKNOWN, load_activities
 from avar_ros.core.audio.classifier import AudioClassifier
 from avar_ros.core.audio.vectors import FastTextVectors
+from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE, read_audio_temperature
+from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import probabilities_message, stamp_to_sec
 from avar_ros.ros.diagnostics import OK, WARN, NodeDiagnostics
-from avar_ros.ros.params import NodeParameters, Param, at_least, greater_than, in_range
+from avar_ros.ros.params import NodeParameters, Param, at_least, in_range
 from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'audio_classifier'
@@ -22,8 +24,9 @@ PARAMETERS = (
           read_only=True),
     Param('activities_file', '', 'activities YAML; empty = the installed config/activities.yaml',
           read_only=True),
-    Param('temperature', 0.0346, 'softmax temperature over cosine similarities (smaller = '
-          'sharper); fitted with the fusion', greater_than(0.0)),
+    Param('fusion_model_path', '', 'fusion model file whose fitted audio temperature the softmax '
+          'uses (the fusion node\'s model_path); empty = the installed '
+          'share/avar_ros/models/fusion_default.npz', read_only=True),
     Param('min_similarity', 0.56, 'answer "unknown" when the best cosine similarity is below this',
           in_range(-1.0, 1.0)),
     Param('max_chars', 2000, 'longer transcripts are cut to this many characters', at_least(1)),
@@ -44,10 +47,11 @@ class AudioNode(Node):
         model = self.params['model_path'] or os.environ.get('AVAR_FASTTEXT_MODEL', '')
         if not model:
             raise FileNotFoundError('no model_path and $AVAR_FASTTEXT_MODEL is unset')
+        temperature, self.temperature_problem = self.load_temperature()
         self.classifier = AudioClassifier(
             FastTextVectors(model),
             load_activities(self.params['activities_file'] or None),
-            self.params['temperature'], self.params['min_similarity'], self.params['max_chars'],
+            temperature, self.params['min_similarity'], self.params['max_chars'],
             self.params['light_verb_resolution'])
         self.publisher = self.create_publisher(
             ActivityProbabilities, topics.AUDIO_PROBABILITIES, qos.RESULTS)
@@ -57,10 +61,19 @@ class AudioNode(Node):
             self.create_subscription(String, topics.SPEECH_TEXT, self.text_callback, qos.RESULTS)
         self.get_logger().info(f'classifying {self.classifier.labels} with {model}')
 
+    def load_temperature(self):
+        """Return (T, problem): the fusion model file's audio temperature, or the default and why."""
+        path = self.params['fusion_model_path'] or share_path('models', 'fusion_default.npz')
+        try:
+            return read_audio_temperature(path), ''
+        except (FileNotFoundError, ValueError) as err:
+            self.get_logger().error(f'{err}: using the default audio temperature '
+                                    f'{DEFAULT_AUDIO_TEMPERATURE}')
+            return DEFAULT_AUDIO_TEMPERATURE, f'default temperature ({err})'
+
     def parameters_changed(self, changed) -> None:
         """Apply run-time changes of the tunables."""
         c = self.classifier
-        c.temperature = changed.get('temperature', c.temperature)
         c.min_similarity = changed.get('min_similarity', c.min_similarity)
         c.max_chars = changed.get('max_chars', c.max_chars)
         c.extractor.resolve_light_verbs = changed.get(
@@ -69,27 +82,28 @@ class AudioNode(Node):
     def transcript_callback(self, msg: Transcript) -> None:
         """Classify one recognised utterance; stamp = its end, window_start = its start."""
         end = stamp_to_sec(msg.header.stamp)
-        self.classify(msg.text, end, min(stamp_to_sec(msg.start), end))
+        self.classify(msg.text, end, min(stamp_to_sec(msg.start), end), msg.confidence)
 
     def text_callback(self, msg: String) -> None:
         """Classify plain text; it carries no time, so its receive time stamps the output."""
         now = self.get_clock().now().nanoseconds * 1e-9
         self.classify(msg.data, now, now)
 
-    def classify(self, text: str, end: float, start: float) -> None:
-        """Classify `text`, count what happened, publish when there is evidence."""
+    def classify(self, text: str, end: float, start: float, confidence: float = 1.0) -> None:
+        """Classify `text` heard with `confidence`, count what happened, publish any evidence."""
         counters = self.diagnostics.counters
         counters['utterances'] += 1
         try:
             with self.diagnostics.timer:
-                result = self.classifier.classify(text)
+                result = self.classifier.classify(text, confidence)
         except Exception as err:  # a parser or model failure must not end the node
             counters['errors'] += 1
             self.get_logger().error(f'classification failed: {err!r}', throttle_duration_sec=5.0)
             return
         for note in result.notes:
             counters[note] += 1
-            self.get_logger().warning(f'transcript {note} ({len(text)} characters)',
+            self.get_logger().warning(f'transcript {note} ({len(text)} characters, '
+                                      f'confidence {confidence})',
                                       throttle_duration_sec=5.0)
         if result.prediction is None:
             counters[f'no_output_{result.reason}'] += 1
@@ -105,7 +119,11 @@ class AudioNode(Node):
         slow = summary['processing_ms_median'] != 'n/a' and \
             float(summary['processing_ms_median']) > SLOW_MS
         message = 'slow: median processing above 50 ms' if slow else 'ok'
-        return (WARN if slow else OK), message, {'model': str(self.classifier.vectors.path)}
+        if self.temperature_problem:
+            message = self.temperature_problem
+        return (WARN if slow or self.temperature_problem else OK), message, {
+            'model': str(self.classifier.vectors.path),
+            'temperature': f'{self.classifier.temperature:.4g}'}
 
 
 def main(args=None):

@@ -46,7 +46,8 @@ def test_train_fusion_writes_a_loadable_model_and_figure(tmp_path, capsys):
     model = FusionModel.load(out, LABELS, LABELS)
     assert model.info['trained'] and model.info['data']['synthetic']
     assert set(model.info['test']) == {'vision alone', 'audio alone', 'fused, unit weights',
-                                       'fused (trained)'}
+                                       'fused, confidence ignored', 'fused (trained)'}
+    assert model.info['unsure'] == 0.3 and 'unsure' in model.info['test_by_kind']
     assert (tmp_path / 'fusion.png').stat().st_size > 5000
     figures = json.loads((tmp_path / 'figures.json').read_text())
     assert len(figures['loss']) == 5

@@ -2,6 +2,7 @@
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.serialization import serialize_message
@@ -102,6 +103,31 @@ def test_plain_text_topic_is_stamped_with_its_receive_time(domain_id):
         assert out[0].label == 'roll'
         assert stamp_to_sec(out[0].header.stamp) == pytest.approx(sent, abs=2.0)
         assert out[0].window_start == out[0].header.stamp
+
+
+def test_temperature_comes_from_the_fusion_model_and_confidence_weighs_the_answer(
+        domain_id, tmp_path):
+    from avar_ros.core.fusion.model import FusionModel
+    from avar_ros.nodes.audio_node import PARAMETERS
+    assert 'temperature' not in {p.name for p in PARAMETERS}
+    path = FusionModel.unit(LABELS).save(tmp_path / 'fusion.npz')
+    FusionModel(LABELS, [1.0] * len(LABELS), [1.0] * len(LABELS), 0.005).save(path)
+    ros_args = PARAMS + ['-p', f'fusion_model_path:={path}']
+    with NodeProcess('audio_node', domain_id, ros_args) as node, RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        for i, confidence in enumerate((1.0, 0.5, float('nan'))):
+            msg = transcript('stir the soup', 10.0 + i, 10.5 + i)
+            msg.confidence = confidence
+            pub.publish(msg)
+        assert probe.spin_until(lambda: len(out) == 3, 10.0), node.output()
+        sure, unsure, unknown = (np.asarray(m.probabilities) for m in out)
+        assert sure.max() > 0.99  # T = 0.005 from the file: nearly one-hot
+        np.testing.assert_allclose(unsure, 0.5 * sure + 0.5 / len(LABELS), atol=1e-6)
+        np.testing.assert_allclose(unknown, sure, atol=1e-6)
+        assert [m.label for m in out] == ['stir'] * 3
+        assert probe.spin_until(lambda: diagnostics and counters(diagnostics).get(
+            'invalid_confidence') == '1', 5.0), node.output()
+        assert counters(diagnostics)['temperature'] == '0.005'
 
 
 def test_missing_model_ends_the_node_with_a_message_naming_it(domain_id, tmp_path):

@@ -3,14 +3,19 @@
 As in the thesis, with its gaps closed: the verb comes through light-verb resolution (verbs.py),
 the softmax has a temperature (cosines lie in [-1, 1], so a plain softmax over them is nearly
 uniform), a class may list synonyms (its similarity is the maximum over its words), and the
-answer is "unknown" when the best similarity stays below `min_similarity`.
+answer is "unknown" when the best similarity stays below `min_similarity`. The recogniser's
+confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
+probability 1 - c the transcript was misheard and says nothing (`weigh_by_confidence`).
 
 What yields no answer (`AudioResult.prediction is None`, `reason` says why): empty or whitespace
 text ('empty'), no letters at all, e.g. only emoji ('no_words'), mostly non-English words
 ('not_english'), no verb ('no_verb'). A verb that resembles no class yields an "unknown" answer.
 Replacement characters of invalid UTF-8 are dropped and text over `max_chars` is cut at a word
-boundary before parsing; both are noted in `AudioResult.notes`.
+boundary before parsing; both are noted in `AudioResult.notes`, as is a confidence outside
+[0, 1] ('invalid_confidence': NaN counts as 1, the value when the recogniser gives none; others are
+clipped).
 """
+import math
 from dataclasses import dataclass, field
 from typing import Dict, Optional, Sequence, Tuple
 
@@ -18,6 +23,7 @@ import numpy as np
 
 from avar_ros.core.activities import UNKNOWN, ActivityClass, Prediction
 from avar_ros.core.audio.verbs import VerbExtractor
+from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE
 
 REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid bytes
 
@@ -30,7 +36,7 @@ class AudioResult:
     verb: Optional[str] = None
     similarities: Dict[str, float] = field(default_factory=dict)
     reason: Optional[str] = None  # why there is no prediction
-    notes: Tuple[str, ...] = ()  # 'invalid_utf8', 'truncated'
+    notes: Tuple[str, ...] = ()  # 'invalid_utf8', 'truncated', 'invalid_confidence'
 
 
 def softmax(x: np.ndarray, temperature: float) -> np.ndarray:
@@ -40,10 +46,29 @@ def softmax(x: np.ndarray, temperature: float) -> np.ndarray:
     return e / e.sum()
 
 
+def weigh_by_confidence(probabilities, confidence):
+    """Return c * p + (1 - c) / C: an unsure transcript moves p towards uniform.
+
+    Plain arithmetic, so it serves numpy arrays and torch tensors alike (training uses it too).
+
+    Args:
+        probabilities: (..., C) probability vectors.
+        confidence: recogniser confidence in [0, 1], a scalar or (..., 1).
+    """
+    return confidence * probabilities + (1.0 - confidence) / probabilities.shape[-1]
+
+
+def clip_confidence(confidence: float) -> Tuple[float, bool]:
+    """Return the confidence clipped to [0, 1] (NaN -> 1: unknown) and whether it was invalid."""
+    if math.isnan(confidence):
+        return 1.0, True
+    return min(max(confidence, 0.0), 1.0), not 0.0 <= confidence <= 1.0
+
+
 class AudioClassifier:
     """Classifies utterances by the similarity of their content verb with each class's verbs."""
 
-    def __init__(self, vectors, activities: Sequence[ActivityClass], temperature: float = 0.06,
+    def __init__(self, vectors, activities: Sequence[ActivityClass], temperature: float = DEFAULT_AUDIO_TEMPERATURE,
                  min_similarity: float = 0.56, max_chars: int = 2000,
                  resolve_light_verbs: bool = True, use_synonyms: bool = True,
                  extractor: Optional[VerbExtractor] = None):
@@ -52,7 +77,8 @@ class AudioClassifier:
         Args:
             vectors: an object with `vector(word) -> unit np.ndarray` (FastTextVectors).
             activities: the classes; each is scored by its verb and synonyms.
-            temperature: softmax temperature over cosine similarities (> 0; smaller = sharper).
+            temperature: softmax temperature over cosine similarities (> 0; smaller = sharper);
+                the fusion model file holds the fitted one.
             min_similarity: below this best cosine similarity the answer is "unknown".
             max_chars: longer text is cut to this many characters before parsing.
             resolve_light_verbs: follow "going to / want to X" down to X (VerbExtractor).
@@ -77,17 +103,25 @@ class AudioClassifier:
         v = self.vectors.vector(verb)
         return np.array([float(np.max(m @ v)) for m in self._class_vectors])
 
-    def predict_verb(self, verb: str) -> Tuple[Prediction, np.ndarray]:
-        """Return the prediction for a content verb and the similarities it came from."""
+    def predict_verb(self, verb: str, confidence: float = 1.0) -> Tuple[Prediction, np.ndarray]:
+        """Return the prediction for a content verb (heard with `confidence`) and its similarities."""
         sims = self.similarities(verb)
-        p = softmax(sims, self.temperature)
+        p = weigh_by_confidence(softmax(sims, self.temperature), confidence)
         best = int(np.argmax(p))
         label = self.labels[best] if sims[best] >= self.min_similarity else UNKNOWN
         return Prediction(self.labels, p, label, float(p[best])), sims
 
-    def classify(self, text: str) -> AudioResult:
-        """Return the answer for one transcribed utterance (see the module docstring)."""
+    def classify(self, text: str, confidence: float = 1.0) -> AudioResult:
+        """Return the answer for one transcribed utterance (see the module docstring).
+
+        Args:
+            text: the transcript.
+            confidence: the recogniser's confidence in it (1 = sure or unknown).
+        """
         notes = []
+        confidence, invalid = clip_confidence(float(confidence))
+        if invalid:
+            notes.append('invalid_confidence')
         if REPLACEMENT_CHARACTER in text:
             notes.append('invalid_utf8')
             text = text.replace(REPLACEMENT_CHARACTER, ' ')
@@ -101,6 +135,6 @@ class AudioClassifier:
         extraction = self.extractor.extract(text)
         if extraction.verb is None:
             return AudioResult(None, reason=extraction.reason, notes=tuple(notes))
-        prediction, sims = self.predict_verb(extraction.verb)
+        prediction, sims = self.predict_verb(extraction.verb, confidence)
         return AudioResult(prediction, extraction.verb,
                            dict(zip(self.labels, (float(s) for s in sims))), notes=tuple(notes))

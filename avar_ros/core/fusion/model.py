@@ -5,6 +5,9 @@ float64 (no pickles); the readable `<stem>.json` beside it holds `format`, `vers
 (the class list, in the order of the weights), `audio_temperature` (the softmax temperature of the
 audio model's cosine similarities, fitted with the fusion), the weights again for reading, the
 sha256 of the .npz, and free-form `info` (how it was trained, its metrics).
+
+The file is the one source of the audio temperature: the audio node reads it from there
+(`read_audio_temperature`), since the weights were fitted on p_a at that temperature.
 """
 import hashlib
 import json
@@ -18,9 +21,10 @@ from avar_ros.core.activities import Prediction
 
 FORMAT = 'avar_fusion'
 FORMAT_VERSION = 1
-# Temperature used where no fitted one exists: cosine similarities differ by ~0.1-0.5 between
-# classes, so 0.1 turns them into a usable distribution (plain softmax, T = 1, is nearly uniform).
-DEFAULT_AUDIO_TEMPERATURE = 0.1
+# The one default of the audio temperature, used where no fitted one exists (untrained unit weights,
+# the start of `avar train fusion`): cosine similarities differ by ~0.1-0.5 between classes, so
+# 0.05 turns them into a usable distribution (a plain softmax, T = 1, is nearly uniform).
+DEFAULT_AUDIO_TEMPERATURE = 0.05
 # Tolerance on sum(p) = 1 (the vectors travel as float32).
 SUM_TOLERANCE = 1e-3
 
@@ -155,6 +159,15 @@ class FusionModel:
         if audio_labels is not None:
             model.check_labels(audio_labels, 'audio model')
         return model
+
+
+def read_audio_temperature(path) -> float:
+    """Return the audio temperature stored in the fusion model file `path` (.npz or its .json).
+
+    Raises:
+        FileNotFoundError, ValueError: as `FusionModel.load`.
+    """
+    return FusionModel.load(Path(path).with_suffix('.npz')).audio_temperature
 
 
 def config_path(path) -> Path:

@@ -4,26 +4,33 @@ The audio temperature T turns the audio model's cosine similarities s (C,) into
 p_a = softmax(s / T). It is learnt together with w_a and w_v by minimising the FUSED cross-entropy
 against the true activity. (Minimising the audio NLL of the class a line names instead degenerates
 here: the audio model's best class is nearly always the named one, so that NLL falls towards T -> 0
-and p_a becomes one-hot, losing how sure the audio model was.)
+and p_a becomes one-hot, losing how sure the audio model was.) The recogniser's confidence c of
+each transcript weighs p_a as the audio node does (`weigh_by_confidence`), in training too.
 """
-from typing import Dict, List, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import torch
 
-from avar_ros.core.fusion.model import FusionModel, softmax
+from avar_ros.core.audio.classifier import weigh_by_confidence
+from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE, FusionModel, softmax
 
 
-def audio_probabilities(similarities: np.ndarray, has_speech: np.ndarray,
-                        temperature: float) -> np.ndarray:
-    """Return p_a (N, C): softmax(s / T) where speech counts, zeros where none (or rejected)."""
-    return softmax(np.asarray(similarities) / temperature) * np.asarray(has_speech)[:, None]
+def audio_probabilities(similarities: np.ndarray, has_speech: np.ndarray, temperature: float,
+                        confidence: Optional[np.ndarray] = None) -> np.ndarray:
+    """Return p_a (N, C): softmax(s / T) weighed by the confidence where speech counts, else 0."""
+    p = softmax(np.asarray(similarities) / temperature)
+    if confidence is not None:
+        p = weigh_by_confidence(p, np.asarray(confidence, dtype=np.float64)[:, None])
+    return p * np.asarray(has_speech)[:, None]
 
 
 def train_fusion(labels: Sequence[str], p_vision: np.ndarray, similarities: np.ndarray,
-                 has_speech: np.ndarray, y: np.ndarray, audio_temperature: float = 0.05,
+                 has_speech: np.ndarray, y: np.ndarray,
+                 audio_temperature: float = DEFAULT_AUDIO_TEMPERATURE,
                  fit_temperature: bool = True, epochs: int = 100, lr: float = 1e-3,
-                 batch_size: int = 32, seed: int = 0) -> Tuple[FusionModel, List[float]]:
+                 batch_size: int = 32, seed: int = 0,
+                 confidence: Optional[np.ndarray] = None) -> Tuple[FusionModel, List[float]]:
     """Train w_a, w_v (initialised to ones) and log T with cross-entropy and Adam.
 
     Args:
@@ -35,6 +42,7 @@ def train_fusion(labels: Sequence[str], p_vision: np.ndarray, similarities: np.n
         audio_temperature: T to start from (or to keep, without `fit_temperature`).
         fit_temperature: learn T together with the weights.
         epochs, lr, batch_size, seed: of the Adam mini-batch loop.
+        confidence: (N,) recogniser confidence of each transcript (None: all 1).
 
     Returns:
         The trained model and the mean training loss of every epoch.
@@ -43,6 +51,8 @@ def train_fusion(labels: Sequence[str], p_vision: np.ndarray, similarities: np.n
     pv = torch.as_tensor(np.asarray(p_vision), dtype=torch.float32)
     sims = torch.as_tensor(np.asarray(similarities), dtype=torch.float32)
     mask = torch.as_tensor(np.asarray(has_speech), dtype=torch.float32)[:, None]
+    heard = torch.ones(len(mask), 1) if confidence is None else torch.as_tensor(
+        np.asarray(confidence), dtype=torch.float32)[:, None]
     target = torch.as_tensor(np.asarray(y), dtype=torch.long)
     w_audio = torch.ones(len(labels), requires_grad=True)
     w_vision = torch.ones(len(labels), requires_grad=True)
@@ -54,7 +64,8 @@ def train_fusion(labels: Sequence[str], p_vision: np.ndarray, similarities: np.n
         order = torch.randperm(len(target), generator=generator)
         total = 0.0
         for batch in order.split(batch_size):
-            p_audio = torch.softmax(sims[batch] / log_t.exp(), dim=1) * mask[batch]
+            p_audio = weigh_by_confidence(torch.softmax(sims[batch] / log_t.exp(), dim=1),
+                                          heard[batch]) * mask[batch]
             logits = w_audio * p_audio + w_vision * pv[batch]
             loss = torch.nn.functional.cross_entropy(logits, target[batch])
             optimiser.zero_grad()

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from avar_ros.core.activities import UNKNOWN, load_activities
-from avar_ros.core.audio.classifier import AudioClassifier, softmax
+from avar_ros.core.audio.classifier import AudioClassifier, softmax, weigh_by_confidence
 
 
 @pytest.fixture(scope='module')
@@ -98,3 +98,38 @@ def test_synonyms_count_through_the_max_over_a_class(vectors):
 def test_non_positive_temperature_is_refused(vectors):
     with pytest.raises(ValueError, match='temperature'):
         AudioClassifier(vectors, load_activities(), temperature=0.0)
+
+
+def test_an_unsure_transcript_moves_the_answer_towards_uniform(classifier):
+    sure = classifier.classify('stir the soup please').prediction
+    unsure = classifier.classify('stir the soup please', confidence=0.4).prediction
+    c = len(sure.labels)
+    np.testing.assert_allclose(unsure.probabilities, 0.4 * sure.probabilities + 0.6 / c)
+    assert unsure.label == sure.label == 'stir'
+    assert unsure.confidence == pytest.approx(0.4 * sure.confidence + 0.6 / c)
+
+
+@pytest.mark.parametrize('confidence,used', [(float('nan'), 1.0), (1.5, 1.0), (-0.5, 0.0)],
+                         ids=['nan-is-unknown', 'above-one', 'negative'])
+def test_an_invalid_confidence_is_noted_and_clipped(classifier, confidence, used):
+    sure = classifier.classify('stir the soup please').prediction
+    result = classifier.classify('stir the soup please', confidence=confidence)
+    assert result.notes == ('invalid_confidence',)
+    np.testing.assert_allclose(result.prediction.probabilities,
+                               weigh_by_confidence(sure.probabilities, used))
+
+
+def test_weigh_by_confidence_serves_numpy_and_torch_alike():
+    import torch
+    p = np.array([[0.7, 0.2, 0.1], [0.1, 0.1, 0.8]])
+    c = np.array([[1.0], [0.25]])
+    expected = [[0.7, 0.2, 0.1], [0.25 * 0.1 + 0.25, 0.25 * 0.1 + 0.25, 0.25 * 0.8 + 0.25]]
+    np.testing.assert_allclose(weigh_by_confidence(p, c), expected)
+    np.testing.assert_allclose(weigh_by_confidence(torch.tensor(p), torch.tensor(c)).numpy(),
+                               expected)
+
+
+def test_the_default_temperature_is_the_fusion_models_one(vectors):
+    from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE, FusionModel
+    assert AudioClassifier(vectors, load_activities()).temperature == DEFAULT_AUDIO_TEMPERATURE
+    assert FusionModel.unit(['a', 'b']).audio_temperature == DEFAULT_AUDIO_TEMPERATURE

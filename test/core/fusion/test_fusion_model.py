@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from avar_ros.core.activities import UNKNOWN
-from avar_ros.core.fusion.model import config_path, FusionModel, probability_problem, softmax
+from avar_ros.core.fusion.model import config_path, FusionModel, probability_problem, \
+    read_audio_temperature, softmax
 
 LABELS = ('sweep', 'wipe', 'cut')
 
@@ -109,3 +110,21 @@ def test_load_refuses_other_files(tmp_path):
 def test_constructor_refuses_wrong_weight_shape():
     with pytest.raises(ValueError, match='w_vision must hold 3 finite weights'):
         FusionModel(LABELS, np.ones(3), np.ones(4))
+
+
+def test_the_audio_temperature_is_read_from_the_model_file_only(tmp_path):
+    path = FusionModel(LABELS, np.ones(3), np.ones(3), audio_temperature=0.0123).save(
+        tmp_path / 'fusion.npz')
+    assert read_audio_temperature(path) == 0.0123
+    assert read_audio_temperature(config_path(path)) == 0.0123
+    with pytest.raises(FileNotFoundError):
+        read_audio_temperature(tmp_path / 'missing.npz')
+
+
+def test_no_config_copies_the_audio_temperature():
+    import yaml
+    from avar_ros.core.share import share_path
+    config = yaml.safe_load(share_path('config', 'audio_classifier.yaml').read_text())
+    assert 'temperature' not in config['/audio_classifier']['ros__parameters']
+    installed = share_path('models', 'fusion_default.npz')
+    assert read_audio_temperature(installed) == FusionModel.load(installed).audio_temperature

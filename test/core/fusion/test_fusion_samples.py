@@ -64,3 +64,22 @@ def test_classified_speech_keeps_similarities_in_label_order():
 def test_rates_must_sum_to_one():
     with pytest.raises(ValueError, match='sum to 1'):
         samples((0.5, 0.5, 0.5, 0.0))
+
+
+def test_unsure_lines_carry_their_confidence_and_are_sometimes_misheard():
+    y = np.random.default_rng(1).integers(0, 3, 3000)
+    s = build_samples(y, np.eye(3)[y], ACTIVITIES, KeywordClassifier(),
+                      np.random.default_rng(1), (0.0, 1.0, 0.0, 0.0), unsure=0.5)
+    unsure = s.confidence < 1.0
+    assert 0.45 < unsure.mean() < 0.55
+    assert s.confidence[unsure].min() >= 0.2 and s.confidence[unsure].max() <= 0.9
+    heard = s.similarities.argmax(axis=1)
+    assert np.all(heard[~unsure] == y[~unsure])
+    wrong = np.mean(heard[unsure] != y[unsure])  # misheard 1 - c of the time, 2/3 of it wrong
+    assert wrong == pytest.approx((1 - 0.55) * 2 / 3, abs=0.04)
+
+
+def test_unsure_share_outside_zero_one_is_refused():
+    with pytest.raises(ValueError, match='unsure'):
+        build_samples(np.zeros(2, int), np.eye(3)[[0, 0]], ACTIVITIES, KeywordClassifier(),
+                      np.random.default_rng(0), (1.0, 0.0, 0.0, 0.0), unsure=1.5)

@@ -102,3 +102,20 @@ def test_evaluate_counts_confusion_and_unanswered_as_wrong():
     assert result['confusion'][0] == [1, 1, 0, 0]
     assert result['per_class']['cut'] == 0.0
     assert result['nll'] == pytest.approx(-np.log([0.9, 1e-12, 1.0]).mean())
+
+
+def test_training_on_unsure_transcripts_uses_the_confidence():
+    rng = np.random.default_rng(8)
+    y, p_v, sims, speech = toy_samples(800, 0.7, 0.95, seed=8)
+    confidence = np.where(rng.random(len(y)) < 0.5, rng.uniform(0.2, 0.9, len(y)), 1.0)
+    misheard = rng.random(len(y)) >= confidence
+    sims[misheard] = sims[misheard][:, ::-1]  # an unsure transcript is sometimes wrong
+    model, history = train_fusion(LABELS, p_v, sims, speech, y, epochs=30,
+                                  confidence=confidence)
+    assert history[-1] < history[0]
+    weighed = audio_probabilities(sims, speech, 0.1, confidence)
+    plain = audio_probabilities(sims, speech, 0.1)
+    np.testing.assert_allclose(weighed, confidence[:, None] * plain + (1 - confidence[:, None]) / C)
+    sure = model.fuse(p_v, audio_probabilities(sims, speech, model.audio_temperature, confidence))
+    blind = model.fuse(p_v, audio_probabilities(sims, speech, model.audio_temperature))
+    assert evaluate(y, sure, LABELS)['nll'] < evaluate(y, blind, LABELS)['nll']
