@@ -10,3 +10,6 @@
     reject_threshold: 0.0
     # Audio results kept for matching; the oldest go first.
     audio_buffer_size: 32
+    # Seconds a vision result may wait for an utterance that ended inside its window but has not
+    # arrived yet (0 = answer at once). Costs up to this much latency while nobody speaks.
+    audio_grace: 0.0

@@ -1,4 +1,4 @@
-"""`avar train fusion`: fit the audio temperature and the fusion weights on aligned samples.
+"""`avar train fusion` (fit the audio temperature and the fusion weights) and `avar bench fusion`.
 
 The samples are the vision model's own validation and test windows (its split, its seed): the
 fusion trains on validation windows (the vision model never trained on them, so its outputs there
@@ -55,6 +55,13 @@ def register(commands, bench) -> None:
     parser.add_argument('--lr', type=float, default=1e-3)
     parser.add_argument('--seed', type=int, default=0)
     parser.set_defaults(handler=train_fusion)
+
+    parser = bench.add_parser('fusion', help='latency that audio_grace costs (installed '
+                                             'fusion_node over Fast DDS)')
+    parser.add_argument('--grace', type=float, nargs='+', default=(0.0, 0.5, 1.0),
+                        help='audio_grace values to measure, seconds')
+    parser.add_argument('--windows', type=int, default=40, help='vision results per value')
+    parser.set_defaults(handler=bench_fusion)
 
 
 def vision_probabilities(args):
@@ -217,3 +224,75 @@ def train_fusion(args) -> int:
         Path(args.json).write_text(json.dumps({'results': results, 'by_kind': by_kind,
                                                'loss': history}, indent=1))
     return 0
+
+
+def bench_fusion(args) -> int:
+    """Vision-result-to-Activity latency of the installed fusion_node for each audio_grace."""
+    import numpy as np
+    print('fusion_node over Fast DDS, vision results at 5 Hz: send-to-receive latency, ms '
+          '(silent: no speech at all; speech after: an utterance that ended after the window '
+          'arrives 0.1 s after its vision result)')
+    print('| audio_grace (s) | silent: median | silent: max | speech after: median |\n'
+          '|---|---|---|---|')
+    for grace in args.grace:
+        silent = np.asarray(_grace_latencies(grace, args.windows, False)) * 1e3
+        speech = np.asarray(_grace_latencies(grace, args.windows, True)) * 1e3
+        print(f'| {grace:g} | {np.median(silent):.1f} | {silent.max():.1f} | '
+              f'{np.median(speech):.1f} |')
+    return 0
+
+
+def _grace_latencies(grace, windows, speech_after):
+    """Seconds from publishing each vision result to receiving its Activity."""
+    import time
+
+    import numpy as np
+    import rclpy
+
+    from avar_msgs.msg import Activity, ActivityProbabilities
+    from avar_ros.cli.processes import start_node, stop_node
+    from avar_ros.core.activities import load_activities, Prediction
+    from avar_ros.ros import qos, topics
+    from avar_ros.ros.conversions import probabilities_message
+
+    labels = tuple(a.label for a in load_activities())
+    p = np.full(len(labels), 1.0 / len(labels))
+
+    def message(source, end, start):
+        return probabilities_message(Prediction(labels, p, labels[0], float(p[0])), end, start,
+                                     source)
+    process = start_node('fusion_node', ['-p', f'audio_grace:={grace}'])
+    rclpy.init()
+    node = rclpy.create_node('bench_fusion')
+    received = {}
+    node.create_subscription(Activity, topics.ACTIVITY, lambda m: received.setdefault(
+        m.header.stamp.sec, time.perf_counter()), qos.RESULTS)
+    vision = node.create_publisher(ActivityProbabilities, topics.VISION_PROBABILITIES,
+                                   qos.RESULTS)
+    audio = node.create_publisher(ActivityProbabilities, topics.AUDIO_PROBABILITIES, qos.RESULTS)
+    sent = {}
+    try:
+        deadline = time.monotonic() + 60
+        while (vision.get_subscription_count() == 0 or audio.get_subscription_count() == 0
+               or node.count_publishers(topics.ACTIVITY) == 0):
+            if time.monotonic() > deadline or process.poll() is not None:
+                raise RuntimeError('fusion_node did not come up within 60 s')
+            rclpy.spin_once(node, timeout_sec=0.1)
+        for i in range(windows):
+            end = 1000 + 2 * i
+            sent[end] = time.perf_counter()
+            vision.publish(message('vision', end, end - 2))
+            for half in range(2):  # 0.2 s per vision result: 5 per second
+                stop = time.monotonic() + 0.1
+                while time.monotonic() < stop:
+                    rclpy.spin_once(node, timeout_sec=0.01)
+                if speech_after and half == 0:
+                    audio.publish(message('audio', end + 0.5, end + 0.1))
+        stop = time.monotonic() + grace + 2.0
+        while time.monotonic() < stop and len(received) < windows:
+            rclpy.spin_once(node, timeout_sec=0.05)
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+        stop_node(process)
+    return [received[k] - sent[k] for k in sent if k in received]

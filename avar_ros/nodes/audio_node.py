@@ -62,7 +62,7 @@ class AudioNode(Node):
         self.get_logger().info(f'classifying {self.classifier.labels} with {model}')
 
     def load_temperature(self):
-        """Return (T, problem): the fusion model file's audio temperature, or the default and why."""
+        """Return (T, problem): the fusion model's audio temperature, or the default and why."""
         path = self.params['fusion_model_path'] or share_path('models', 'fusion_default.npz')
         try:
             return read_audio_temperature(path), ''

@@ -1,11 +1,12 @@
 """fusion: fuses each vision result with the speech heard around its window into /avar/activity."""
+import time
 
 import numpy as np
 from rclpy.node import Node
 
 from avar_msgs.msg import Activity, ActivityProbabilities
 from avar_ros.core.activities import load_activities, UNKNOWN
-from avar_ros.core.fusion.matching import AudioBuffer
+from avar_ros.core.fusion.matching import AudioBuffer, GraceQueue
 from avar_ros.core.fusion.model import FusionModel, probability_problem
 from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
@@ -25,7 +26,11 @@ PARAMETERS = (
           '(0 = never reject)', in_range(0.0, 1.0)),
     Param('audio_buffer_size', 32, 'audio results kept for matching; the oldest go first',
           at_least(1), read_only=True),
+    Param('audio_grace', 0.0, 'seconds a vision result may wait for an utterance that ended '
+          'inside its window but has not arrived yet (0 = answer at once); adds up to this '
+          'much latency while nobody speaks', at_least(0.0), read_only=True),
 )
+GRACE_CHECK_S = 0.01  # period of the check for vision results whose grace period is over
 
 
 class FusionNode(Node):
@@ -40,6 +45,9 @@ class FusionNode(Node):
         self.reported_mismatches = set()
         self.model, self.model_problem = self.load_model()
         self.audio = AudioBuffer(self.params['audio_buffer_size'])
+        self.waiting = GraceQueue(self.params['audio_grace'])
+        if self.waiting.grace > 0:
+            self.create_timer(GRACE_CHECK_S, self.grace_timer_callback)
         self.publisher = self.create_publisher(Activity, topics.ACTIVITY, qos.RESULTS)
         self.create_subscription(ActivityProbabilities, topics.VISION_PROBABILITIES,
                                  self.vision_callback, qos.RESULTS)
@@ -84,13 +92,30 @@ class FusionNode(Node):
             self.diagnostics.counters['audio_rejected'] += 1
         elif self.accepted(msg, 'audio'):
             self.audio.add(stamp_to_sec(msg.header.stamp), msg)
+        else:
+            return
+        self.waiting.heard(stamp_to_sec(msg.header.stamp))
+        self.release_waiting()
 
     def vision_callback(self, msg: ActivityProbabilities) -> None:
-        """Fuse a vision result with the latest matching utterance; publish with its stamp."""
+        """Hold a valid vision result for late audio (`audio_grace`), then fuse it."""
         self.diagnostics.counters['vision_in'] += 1
+        if self.accepted(msg, 'vision'):
+            self.waiting.push(stamp_to_sec(msg.header.stamp), msg, time.monotonic())
+            self.release_waiting()
+
+    def grace_timer_callback(self) -> None:
+        """Fuse the vision results whose grace period is over."""
+        self.release_waiting()
+
+    def release_waiting(self) -> None:
+        """Fuse and publish every vision result that need wait no longer, oldest first."""
+        for msg in self.waiting.ready(time.monotonic()):
+            self.fuse(msg)
+
+    def fuse(self, msg: ActivityProbabilities) -> None:
+        """Fuse a vision result with the latest matching utterance; publish with its stamp."""
         with self.diagnostics.timer:
-            if not self.accepted(msg, 'vision'):
-                return
             start, memory = stamp_to_sec(msg.window_start), self.params['audio_memory']
             audio = self.audio.latest(start, stamp_to_sec(msg.header.stamp), memory)
             self.audio.drop_before(start - memory)
@@ -119,6 +144,7 @@ class FusionNode(Node):
                    f'with speech; model: {self.model_problem or "trained"}')
         return level, message, {'model': self.model_problem or 'trained',
                                 'audio_buffered': str(len(self.audio)),
+                                'vision_waiting': str(len(self.waiting)),
                                 'invalid_parameters': str(self.params.invalid_count)}
 
 

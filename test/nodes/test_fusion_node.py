@@ -1,4 +1,6 @@
 """fusion_node as an installed process over Fast DDS, fed timed audio and vision results."""
+import time
+
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -158,3 +160,33 @@ def test_installed_default_model_is_used_without_model_path(domain_id):
                                    default.fuse(np.asarray(vision.probabilities)), atol=1e-6)
         status = pipe.status(lambda s: True)
         assert status.level == DiagnosticStatus.OK and values(status)['model'] == 'trained'
+
+
+def test_late_audio_inside_the_window_is_fused_within_audio_grace_and_not_after(
+        domain_id, model_file):
+    grace = 1.5
+    _, path = model_file
+    ros_args = PARAMS + ['-p', f'model_path:={path}', '-p', f'audio_grace:={grace}']
+    with NodeProcess('fusion_node', domain_id, ros_args) as node, RosProbe(domain_id) as probe:
+        pipe = Pipeline(probe, node)
+        out = pipe.activities
+        # 1: the utterance ended inside the window and arrives 0.3 s after its vision result.
+        pipe.vision.publish(result('vision', 12.0, 10.0, 'wipe'))
+        probe.spin_for(0.3)
+        pipe.audio.publish(result('audio', 11.5, 10.5, 'cut'))
+        assert probe.spin_until(lambda: len(out) == 1, grace + 5.0), node.output()
+        assert out[0].used_audio and out[0].label == 'cut'
+        # 2: it arrives after the grace period: the window is answered from vision alone.
+        pipe.vision.publish(result('vision', 22.0, 20.0, 'wipe'))
+        assert probe.spin_until(lambda: len(out) == 2, grace + 5.0), node.output()
+        pipe.audio.publish(result('audio', 21.5, 20.5, 'cut'))
+        probe.spin_for(0.5)
+        assert len(out) == 2 and not out[1].used_audio and out[1].label == 'wipe'
+        # 3: an utterance that ended after the window shows nothing more is coming: no wait.
+        pipe.vision.publish(result('vision', 32.0, 30.0, 'wipe'))
+        probe.spin_for(0.2)
+        sent = time.monotonic()
+        pipe.audio.publish(result('audio', 32.5, 32.2, 'peel'))
+        assert probe.spin_until(lambda: len(out) == 3, grace + 5.0), node.output()
+        assert time.monotonic() - sent < grace - 0.2 and not out[2].used_audio
+        assert [stamp_to_sec(a.header.stamp) for a in out] == [12.0, 22.0, 32.0]

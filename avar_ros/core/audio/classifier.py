@@ -68,7 +68,8 @@ def clip_confidence(confidence: float) -> Tuple[float, bool]:
 class AudioClassifier:
     """Classifies utterances by the similarity of their content verb with each class's verbs."""
 
-    def __init__(self, vectors, activities: Sequence[ActivityClass], temperature: float = DEFAULT_AUDIO_TEMPERATURE,
+    def __init__(self, vectors, activities: Sequence[ActivityClass],
+                 temperature: float = DEFAULT_AUDIO_TEMPERATURE,
                  min_similarity: float = 0.56, max_chars: int = 2000,
                  resolve_light_verbs: bool = True, use_synonyms: bool = True,
                  extractor: Optional[VerbExtractor] = None):
@@ -104,7 +105,7 @@ class AudioClassifier:
         return np.array([float(np.max(m @ v)) for m in self._class_vectors])
 
     def predict_verb(self, verb: str, confidence: float = 1.0) -> Tuple[Prediction, np.ndarray]:
-        """Return the prediction for a content verb (heard with `confidence`) and its similarities."""
+        """Return the prediction for a verb heard with `confidence`, and its similarities."""
         sims = self.similarities(verb)
         p = weigh_by_confidence(softmax(sims, self.temperature), confidence)
         best = int(np.argmax(p))

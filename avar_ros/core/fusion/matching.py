@@ -48,3 +48,42 @@ class AudioBuffer:
         """Forget results whose utterance ended before `time` seconds (no window can use them)."""
         index = bisect.bisect_left(self._ends, time)
         del self._ends[:index], self._items[:index]
+
+
+class GraceQueue:
+    """Vision results that wait up to `grace` seconds for late audio, released in arrival order.
+
+    An utterance that ended inside a window may reach the fusion after the window's vision result
+    (the recogniser needs time after the end of speech). A result is held until `grace` seconds
+    (monotonic clock) after its arrival, or until an audio result whose utterance ended at or
+    after the window's end has arrived: audio results come in order of their end, so nothing that
+    ended inside the window can still be on its way. `grace` 0 releases every result at once.
+    """
+
+    def __init__(self, grace: float = 0.0):
+        """Wait at most `grace` seconds (>= 0) per vision result."""
+        if grace < 0:
+            raise ValueError(f'grace must be >= 0 seconds, got {grace}')
+        self.grace = float(grace)
+        self._waiting: List[Tuple[float, float, Any]] = []  # (deadline, window end, item)
+        self.audio_end = float('-inf')  # end of the latest utterance heard so far
+
+    def __len__(self) -> int:
+        """Return the number of waiting results."""
+        return len(self._waiting)
+
+    def heard(self, end: float) -> None:
+        """Note an audio result (accepted or rejected) whose utterance ended at `end`."""
+        self.audio_end = max(self.audio_end, end)
+
+    def push(self, window_end: float, item: Any, now: float) -> None:
+        """Hold `item`, a vision result whose window ended at `window_end`, arrived at `now`."""
+        self._waiting.append((now + self.grace, window_end, item))
+
+    def ready(self, now: float) -> List[Any]:
+        """Return the results that need wait no longer at `now`, oldest first (FIFO order)."""
+        out = []
+        while self._waiting and (self._waiting[0][0] <= now
+                                 or self._waiting[0][1] <= self.audio_end):
+            out.append(self._waiting.pop(0)[2])
+        return out

@@ -21,9 +21,10 @@ from avar_ros.core.activities import Prediction
 
 FORMAT = 'avar_fusion'
 FORMAT_VERSION = 1
-# The one default of the audio temperature, used where no fitted one exists (untrained unit weights,
-# the start of `avar train fusion`): cosine similarities differ by ~0.1-0.5 between classes, so
-# 0.05 turns them into a usable distribution (a plain softmax, T = 1, is nearly uniform).
+# The one default of the audio temperature, used where no fitted one exists (untrained unit
+# weights, the start of `avar train fusion`): cosine similarities differ by ~0.1-0.5 between
+# classes, so 0.05 turns them into a usable distribution (a plain softmax, T = 1, is nearly
+# uniform).
 DEFAULT_AUDIO_TEMPERATURE = 0.05
 # Tolerance on sum(p) = 1 (the vectors travel as float32).
 SUM_TOLERANCE = 1e-3

@@ -6,10 +6,10 @@ classifier. What reaches the fusion follows the audio node: no verb (no predicti
 nothing and a rejected answer ("unknown", best similarity below `min_similarity`) is not fused, so
 both give p_a = 0 exactly like silence.
 
-A recogniser is sometimes unsure, and then sometimes wrong: a share `unsure` of the spoken lines is
-heard with a confidence c drawn uniformly from `UNSURE_CONFIDENCE`, and such a line is misheard with
-probability 1 - c (it is replaced by a line naming a random activity), so that c means what it says
-and the fusion learns what an unsure transcript is worth. The other lines have c = 1.
+A recogniser is sometimes unsure, and then sometimes wrong: a share `unsure` of the spoken lines
+is heard with a confidence c drawn uniformly from `UNSURE_CONFIDENCE`, and such a line is misheard
+with probability 1 - c (it is replaced by a line naming a random activity), so that c means what
+it says and the fusion learns what an unsure transcript is worth. The other lines have c = 1.
 """
 from dataclasses import dataclass
 from typing import Sequence

@@ -1,7 +1,7 @@
 """Temporal matching: which audio results a vision window fuses."""
 import pytest
 
-from avar_ros.core.fusion.matching import AudioBuffer
+from avar_ros.core.fusion.matching import AudioBuffer, GraceQueue
 
 
 def buffer_with(*ends):
@@ -46,3 +46,41 @@ def test_drop_before_forgets_old_results():
 
 def test_empty_buffer_matches_nothing():
     assert AudioBuffer().latest(0.0, 1.0, 5.0) is None
+
+
+def test_grace_zero_releases_every_vision_result_at_once():
+    queue = GraceQueue(0.0)
+    queue.push(12.0, 'window@12', now=100.0)
+    assert queue.ready(100.0) == ['window@12'] and len(queue) == 0
+
+
+def test_a_vision_result_waits_for_its_grace_period_without_later_audio():
+    queue = GraceQueue(0.8)
+    queue.push(12.0, 'window@12', now=100.0)
+    queue.heard(11.5)  # an utterance inside the window: more may follow before 12
+    assert queue.ready(100.79) == []
+    assert queue.ready(100.8) == ['window@12']
+
+
+def test_audio_ending_after_the_window_releases_it_early():
+    queue = GraceQueue(5.0)
+    queue.push(12.0, 'window@12', now=100.0)
+    queue.push(14.0, 'window@14', now=101.0)
+    queue.heard(12.0)  # ended at the first window's end: nothing inside it can still come
+    assert queue.ready(101.5) == ['window@12']
+    queue.heard(15.0)
+    assert queue.ready(101.6) == ['window@14']
+
+
+def test_waiting_results_leave_in_arrival_order():
+    queue = GraceQueue(1.0)
+    for i, end in enumerate((12.0, 14.0, 16.0)):
+        queue.push(end, f'window@{end:g}', now=100.0 + 0.1 * i)
+    assert queue.ready(100.5) == []
+    assert queue.ready(101.15) == ['window@12', 'window@14']
+    assert queue.ready(102.0) == ['window@16']
+
+
+def test_negative_grace_is_refused():
+    with pytest.raises(ValueError, match='grace'):
+        GraceQueue(-0.1)

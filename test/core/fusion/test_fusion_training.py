@@ -115,7 +115,8 @@ def test_training_on_unsure_transcripts_uses_the_confidence():
     assert history[-1] < history[0]
     weighed = audio_probabilities(sims, speech, 0.1, confidence)
     plain = audio_probabilities(sims, speech, 0.1)
-    np.testing.assert_allclose(weighed, confidence[:, None] * plain + (1 - confidence[:, None]) / C)
+    c = confidence[:, None]
+    np.testing.assert_allclose(weighed, c * plain + (1 - c) / C)
     sure = model.fuse(p_v, audio_probabilities(sims, speech, model.audio_temperature, confidence))
     blind = model.fuse(p_v, audio_probabilities(sims, speech, model.audio_temperature))
     assert evaluate(y, sure, LABELS)['nll'] < evaluate(y, blind, LABELS)['nll']
