@@ -69,8 +69,9 @@ def config_defaults() -> dict:
 
 
 def build_fasttext(args) -> int:
-    """Train (or keep) the fastText model at `args.output`."""
+    """Train (or keep) the fastText model at `args.output` and its compact 8-bit copy."""
     from avar_ros.core.audio.fasttext_model import TrainingParameters, build_model
+    from avar_ros.core.audio.vectors import FastTextVectors
     if not args.output:
         raise ValueError('no --output and $AVAR_FASTTEXT_MODEL is unset (source scripts/env.sh)')
     params = TrainingParameters(dim=args.dim, thread=args.threads)
@@ -78,6 +79,7 @@ def build_fasttext(args) -> int:
     state = 'trained' if trained else 'up to date'
     print(f"[fasttext] {args.output}: {state} ({sidecar['tokens']} tokens, "
           f"vocabulary {sidecar['vocabulary']}, {sidecar['train_seconds']} s to train)")
+    print(f'[fasttext] compact 8-bit copy: {FastTextVectors(args.output).compact}')
     return 0
 
 

@@ -65,7 +65,8 @@ def test_node_publishes_probabilities_stamped_with_the_utterance(domain_id):
             'published') == '2', 5.0)
         assert float(counters(diagnostics)['processing_ms_median']) > 0.0
         maps = Path(f'/proc/{node.process.pid}/maps').read_text()
-        assert 'fasttext' in maps and 'libtorch' not in maps  # the node must not load torch
+        assert 'libtorch' not in maps  # the node must not load torch
+        assert 'matrix.npy' in maps  # the 8-bit vectors are memory-mapped, not loaded
 
 
 def test_node_survives_bad_transcripts_and_publishes_only_evidence(domain_id):

@@ -30,3 +30,39 @@ def test_unseen_words_still_get_a_vector_from_subwords(vectors):
     v = vectors.vector('resweepingly')
     assert np.linalg.norm(v) == pytest.approx(1.0)
     assert v @ vectors.vector('sweeping') > 0.3
+
+
+WORDS = ['sweep', 'julienne', 'resweepingly', 'crème', 'brûlée', 'ß', '日本語', 'a', 'x',
+         'Sweep', '</s>', 'spatula-ish']
+
+
+def test_compact_vectors_equal_fasttexts_own_within_8_bits(vectors):
+    import fasttext
+    fasttext.FastText.eprint = lambda *args, **kwargs: None
+    model = fasttext.load_model(str(vectors.path))
+    for word in WORDS:
+        assert vectors.subword_ids(word) == list(model.get_subwords(word)[1]), word
+        expected = model.get_word_vector(word)
+        assert vectors.vector(word) @ (expected / np.linalg.norm(expected)) > 0.9999, word
+    assert not vectors.vector('').any() and not model.get_word_vector('').any()
+
+
+def test_the_compact_matrix_is_8_bit_and_memory_mapped(vectors):
+    assert vectors._matrix.dtype == np.int8 and isinstance(vectors._matrix, np.memmap)
+    assert vectors._matrix.shape == (len(vectors._ids) + 200000, vectors.dim)
+
+
+def test_a_changed_model_file_gets_a_new_compact_copy(vectors, tmp_path):
+    import os
+    copy = tmp_path / 'model.bin'
+    copy.write_bytes(vectors.path.read_bytes())
+    os.environ['AVAR_CACHE'], old = str(tmp_path / 'cache'), os.environ.get('AVAR_CACHE')
+    try:
+        first = FastTextVectors(copy)
+        assert first.compact.parent == tmp_path / 'cache' / 'fasttext' / 'compact'
+        os.utime(copy, ns=(0, 0))
+        second = FastTextVectors(copy)
+    finally:
+        os.environ.pop('AVAR_CACHE') if old is None else os.environ.update(AVAR_CACHE=old)
+    assert second.compact != first.compact and (second.compact / 'matrix.npy').is_file()
+    np.testing.assert_array_equal(first.vector('sweep'), second.vector('sweep'))

@@ -91,3 +91,18 @@ def test_every_sentence_contributes_a_candidate_and_the_first_wins(resolving):
                                         ('cutting', 'cut'), ('stirring', 'stir')])
 def test_ing_forms_lemmatise_to_the_verb(resolving, form, lemma):
     assert resolving.verb_lemma(form) == lemma
+
+
+def test_the_string_store_stays_bounded_over_many_new_words(resolving):
+    strings = resolving.nlp.vocab.strings
+    resolving.extract('please florbize the zqxwug now')
+    before = len(strings)
+    for i in range(3000):
+        resolving.extract(f'please florb{i}ize the zqx{i}wug with the {i}gloop')
+    assert len(strings) == before  # without the memory zone: about 3 new strings per line
+    assert resolving.extract('I am going to sweep the kitchen').verb == 'sweep'
+
+
+def test_components_the_extractor_does_not_use_are_not_loaded(resolving):
+    assert resolving.nlp.component_names == ['tok2vec', 'tagger', 'parser', 'attribute_ruler',
+                                             'lemmatizer']
