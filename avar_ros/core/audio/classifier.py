@@ -3,7 +3,14 @@
 As in the thesis, with its gaps closed: the verb comes through light-verb resolution (verbs.py),
 the softmax has a temperature (cosines lie in [-1, 1], so a plain softmax over them is nearly
 uniform), a class may list synonyms (its similarity is the maximum over its words), and the
-answer is "unknown" when the best similarity stays below `min_similarity`. The recogniser's
+answer is "unknown" when the best similarity stays below `min_similarity`.
+
+Verbs no class lists (with `cues`, WordNet's tables of wordnet.py): an unlisted verb's similarity
+with a class is the larger of its cosine and its WordNet score (julienne is a manner of cutting).
+When the verb still resembles no class (or there is none), a tool or object noun of the parse
+decides ("I'm working with the rolling pin", "now the peeler"), but only after a verb that acts
+on things or a generic one (`GENERIC_VERBS`: use, work, do, ...) or with no verb at all: "pass
+me the knife" names no activity. A listed verb always wins, since it scores 1. The recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
 probability 1 - c the transcript was misheard and says nothing (`weigh_by_confidence`).
 
@@ -23,9 +30,13 @@ import numpy as np
 
 from avar_ros.core.activities import UNKNOWN, ActivityClass, Prediction
 from avar_ros.core.audio.verbs import VerbExtractor
+from avar_ros.core.audio.wordnet import WordNetCues
 from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE
 
 REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid bytes
+# Verbs that say one works on something without saying how: their tool or object may decide.
+GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'finish', 'continue',
+                           'start', 'get', 'go', 'prepare', 'take care', 'be'})
 
 
 @dataclass(frozen=True)
@@ -36,6 +47,7 @@ class AudioResult:
     verb: Optional[str] = None
     similarities: Dict[str, float] = field(default_factory=dict)
     reason: Optional[str] = None  # why there is no prediction
+    cue: Optional[str] = None  # the tool / object noun that decided, when the verb did not
     notes: Tuple[str, ...] = ()  # 'invalid_utf8', 'truncated', 'invalid_confidence'
 
 
@@ -72,7 +84,8 @@ class AudioClassifier:
                  temperature: float = DEFAULT_AUDIO_TEMPERATURE,
                  min_similarity: float = 0.56, max_chars: int = 2000,
                  resolve_light_verbs: bool = True, use_synonyms: bool = True,
-                 extractor: Optional[VerbExtractor] = None):
+                 extractor: Optional[VerbExtractor] = None,
+                 cues: Optional[WordNetCues] = None):
         """Precompute the class-word vectors.
 
         Args:
@@ -85,6 +98,7 @@ class AudioClassifier:
             resolve_light_verbs: follow "going to / want to X" down to X (VerbExtractor).
             use_synonyms: score a class by the max over its verb and synonyms, else its verb only.
             extractor: a VerbExtractor to share (its own setting wins over resolve_light_verbs).
+            cues: WordNet cues of these activities, for verbs no class lists (None: cosine only).
         """
         if temperature <= 0:
             raise ValueError(f'temperature must be > 0, got {temperature}')
@@ -98,19 +112,43 @@ class AudioClassifier:
                              for a in activities]
         self._class_vectors = [np.stack([vectors.vector(w) for w in words])
                                for words in self._class_words]
+        self._listed = frozenset(w for words in self._class_words for w in words)
+        if cues is not None and cues.labels != self.labels:
+            raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
+        self.cues = cues
 
     def similarities(self, verb: str) -> np.ndarray:
-        """Return the cosine similarity of `verb` with each class (max over the class's words)."""
-        v = self.vectors.vector(verb)
-        return np.array([float(np.max(m @ v)) for m in self._class_vectors])
+        """Return the similarity of `verb` with each class.
 
-    def predict_verb(self, verb: str, confidence: float = 1.0) -> Tuple[Prediction, np.ndarray]:
-        """Return the prediction for a verb heard with `confidence`, and its similarities."""
-        sims = self.similarities(verb)
+        That is the cosine (max over the class's words), or the WordNet score of an unlisted verb
+        where that is higher.
+        """
+        v = self.vectors.vector(verb)
+        sims = np.array([float(np.max(m @ v)) for m in self._class_vectors])
+        related = self.cues.verb(verb) if self.cues and verb not in self._listed else None
+        return sims if related is None else np.maximum(sims, related)
+
+    def object_similarities(self, verb: Optional[str],
+                            objects) -> Tuple[Optional[np.ndarray], Optional[str]]:
+        """Return the WordNet scores of the first tool / object noun with any, and its term.
+
+        Only after a verb that acts on things, a generic verb or no verb (module docstring).
+        """
+        if self.cues is None or not (verb is None or verb in GENERIC_VERBS
+                                     or self.cues.acts_on_things(verb)):
+            return None, None
+        for terms in objects:
+            scores = self.cues.noun(terms)
+            if scores is not None:
+                return scores, terms[0]
+        return None, None
+
+    def predict(self, sims: np.ndarray, confidence: float = 1.0) -> Prediction:
+        """Return the prediction from class similarities, heard with `confidence`."""
         p = weigh_by_confidence(softmax(sims, self.temperature), confidence)
         best = int(np.argmax(p))
         label = self.labels[best] if sims[best] >= self.min_similarity else UNKNOWN
-        return Prediction(self.labels, p, label, float(p[best])), sims
+        return Prediction(self.labels, p, label, float(p[best]))
 
     def classify(self, text: str, confidence: float = 1.0) -> AudioResult:
         """Return the answer for one transcribed utterance (see the module docstring).
@@ -134,8 +172,15 @@ class AudioClassifier:
         if not text:
             return AudioResult(None, reason='empty', notes=tuple(notes))
         extraction = self.extractor.extract(text)
-        if extraction.verb is None:
+        verb = extraction.verb
+        sims = None if verb is None else self.similarities(verb)
+        cue = None
+        if sims is None or sims.max() < self.min_similarity:
+            found, cue = self.object_similarities(verb, extraction.objects)
+            if found is not None:
+                sims = found if sims is None else np.maximum(sims, found)
+        if sims is None:
             return AudioResult(None, reason=extraction.reason, notes=tuple(notes))
-        prediction, sims = self.predict_verb(extraction.verb, confidence)
-        return AudioResult(prediction, extraction.verb,
-                           dict(zip(self.labels, (float(s) for s in sims))), notes=tuple(notes))
+        return AudioResult(self.predict(sims, confidence), verb,
+                           dict(zip(self.labels, (float(s) for s in sims))), cue=cue,
+                           notes=tuple(notes))

@@ -23,6 +23,12 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    ("Okay. Now I am going to stir." -> stir). All candidates are returned for inspection.
 5. No verb at all ("hello there", "the kitchen is dirty") -> None: no evidence, not a guess.
 
+Beside the verb, the nouns that may name a tool or the thing worked on are returned (`objects`):
+in the sentence of the content verb its objects, prepositional objects and conjuncts ("mop the
+floor with the sponge"); without any verb only a noun that is the sentence root ("now the rolling
+pin") or follows "with" / "using". Tools ("with" / "using") come first; each is given as its
+terms, compound first ("rolling_pin", "pin"), for the classifier's WordNet cues.
+
 Text that is mostly not English (fewer than `min_english` of its words are in spaCy's English
 lemma tables or stop words: "Ich schneide die Zwiebeln") yields None as well, with reason
 'not_english', since the English parser would otherwise turn a German pronoun into a verb.
@@ -67,6 +73,7 @@ class VerbExtraction:
     verb: Optional[str]
     candidates: Tuple[str, ...] = ()
     reason: Optional[str] = None  # 'no_words' | 'not_english' | 'no_verb' when verb is None
+    objects: Tuple[Tuple[str, ...], ...] = ()  # tool / object nouns, each as its terms
 
 
 class VerbExtractor:
@@ -108,16 +115,19 @@ class VerbExtractor:
                     for t in words)
         if known < self.min_english * len(words):
             return VerbExtraction(None, reason='not_english')
-        candidates = []
+        candidates, first = [], None
         for sentence in doc.sents:
             verb = self._sentence_verb(sentence)
             if verb:
                 candidates.append(verb)
+                first = first or sentence
         if not candidates:
-            return VerbExtraction(None, reason='no_verb')
-        return VerbExtraction(candidates[0], tuple(candidates))
+            objects = tuple(o for sentence in doc.sents for o in _objects(sentence, False))
+            return VerbExtraction(None, reason='no_verb', objects=objects)
+        return VerbExtraction(candidates[0], tuple(candidates), objects=_objects(first, True))
 
     def _sentence_verb(self, sentence) -> Optional[str]:
+        """Return the content verb of one sentence (module docstring, steps 1-3), or None."""
         token = sentence.root
         if self.resolve_light_verbs:
             token = self._resolve(token)
@@ -190,3 +200,27 @@ class VerbExtractor:
         doc = Doc(self.nlp.vocab, words=[word], pos=['VERB'], tags=['VBG'])
         lemmas = self._lemmatizer.rule_lemmatize(doc[0])
         return lemmas[0].lower() if lemmas else word
+
+
+_OBJECT_DEPS = ('dobj', 'pobj', 'nsubjpass', 'conj', 'attr', 'oprd', 'npadvmod', 'appos', 'ROOT')
+_INSTRUMENT = ('with', 'using')
+
+
+def _objects(sentence, has_verb: bool) -> Tuple[Tuple[str, ...], ...]:
+    """Return the terms of the tool / object nouns of `sentence` (module docstring)."""
+    tools, out = [], []
+    for token in sentence:
+        if token.pos_ not in ('NOUN', 'PROPN') or token.dep_ == 'compound':
+            continue
+        tool = token.dep_ == 'pobj' and token.head.lower_ in _INSTRUMENT
+        if has_verb:
+            if token.dep_ not in _OBJECT_DEPS:
+                continue
+        elif not (token.dep_ == 'ROOT' or tool):
+            continue
+        parts = [c.lower_ for c in token.children if c.i < token.i
+                 and (c.dep_ == 'compound' or (c.dep_ == 'amod' and c.tag_ == 'VBG'))]
+        head = token.lemma_.lower()
+        terms = ('_'.join(parts + [head]), head) if parts else (head,)
+        (tools if tool else out).append(terms)
+    return tuple(tools + out)

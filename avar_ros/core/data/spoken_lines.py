@@ -5,6 +5,11 @@ the floor", "let me give the sauce a stir"). The verbs and synonyms come from th
 the sentence templates and objects live here. Templates are split into two disjoint halves,
 'train' and 'test', so that a held-out set never shares a sentence frame with what a model was
 tuned on.
+
+A second kind of line names the activity by words no class list holds (`unlisted_set`): a verb
+that is a manner or near-synonym of it ("julienne the carrots"), or only the tool or the thing
+worked on ("let me use the rolling pin on the dough"). Its words and templates come in two
+disjoint banks, 'tune' and 'report': rules are tuned on one and measured on the other.
 """
 import re
 import zlib
@@ -246,3 +251,87 @@ def _distinct(draw, count: int, label: Optional[str]) -> List[Tuple[str, Optiona
         seen.add(text)
         out.append((text, label))
     return out
+
+
+# Words no class list holds, per activity label and bank: verbs (manners, near-synonyms), tools
+# and objects. The banks share no word; labels not listed get no such lines.
+_UNLISTED: Dict[str, Dict[str, Dict[str, Tuple[str, ...]]]] = {
+    'sweep': {'tune': {'verbs': (), 'tools': ('broom',), 'objects': ('the crumbs',)},
+              'report': {'verbs': (), 'tools': ('dustpan', 'besom'),
+                         'objects': ('the dirt on the floor',)}},
+    'wipe': {'tune': {'verbs': ('sponge', 'mop', 'scour', 'wash'), 'tools': ('sponge', 'cloth'),
+                      'objects': ('the spill',)},
+             'report': {'verbs': ('swab', 'towel', 'dust', 'rub'), 'tools': ('rag', 'dishcloth'),
+                        'objects': ('the stains',)}},
+    'cut': {'tune': {'verbs': ('mince', 'carve', 'hack', 'cube'),
+                     'tools': ('knife', 'chopping board'), 'objects': ()},
+            'report': {'verbs': ('julienne', 'trim', 'halve', 'shred'),
+                       'tools': ('cleaver', 'cutting board'), 'objects': ()}},
+    'stir': {'tune': {'verbs': ('swirl', 'churn'), 'tools': ('wooden spoon', 'ladle'),
+                      'objects': ()},
+             'report': {'verbs': ('agitate',), 'tools': ('spoon', 'stirrer'), 'objects': ()}},
+    'roll': {'tune': {'verbs': ('press out', 'spread out'), 'tools': ('rolling pin',),
+                      'objects': ('the dough',)},
+             'report': {'verbs': ('stretch out', 'thin out'), 'tools': ('pin',),
+                        'objects': ('the pastry', 'the pie crust')}},
+    'mix': {'tune': {'verbs': ('combine', 'whip', 'cream'), 'tools': ('mixer',),
+                     'objects': ('the batter',)},
+            'report': {'verbs': ('fold', 'toss', 'scramble', 'incorporate'),
+                       'tools': ('blender', 'mixing bowl'), 'objects': ()}},
+    'peel': {'tune': {'verbs': ('pare', 'strip', 'shell'), 'tools': ('peeler',),
+                      'objects': ('the skins',)},
+             'report': {'verbs': ('husk', 'zest', 'scrape', 'hull'),
+                        'tools': ('paring knife', 'vegetable peeler'), 'objects': ('the rind',)}},
+}
+BANKS = ('tune', 'report')
+_UNLISTED_TEMPLATES = {
+    'verbs': {'tune': ("I'm going to {base} {obj}", '{base} {obj} please', 'I am {ing} {obj}',
+                       'let me {base} {obj}', 'now I {base} {obj}'),
+              'report': ("I'll {base} {obj} now", 'time to {base} {obj}', 'I {past} {obj}',
+                         'could you {base} {obj}', "I'm just {ing} {obj}")},
+    'tools': {'tune': ('let me use the {tool} on {obj}', "I'm working with the {tool}",
+                       'now the {tool}', "I'll do {obj} with the {tool}"),
+              'report': ('using the {tool} on {obj} now', "I'm busy with the {tool}",
+                         'okay, {obj} with the {tool}', 'time for the {tool}')},
+    'objects': {'tune': ("I'm working on {thing}", 'I will deal with {thing} now'),
+                'report': ('now {thing}', 'let me handle {thing}')},
+}
+
+
+def unlisted_line(label: str, rng: np.random.Generator, bank: str = 'report') -> str:
+    """Return a synthetic line naming activity `label` by an unlisted verb, a tool or an object.
+
+    Raises:
+        ValueError: unknown bank, or no unlisted words for `label`.
+    """
+    if bank not in BANKS:
+        raise ValueError(f'bank must be one of {list(BANKS)}, got {bank!r}')
+    words = _UNLISTED.get(label, {}).get(bank)
+    if not words:
+        raise ValueError(f'no unlisted words for activity {label!r}')
+    kind = _pick(rng, [k for k in ('verbs', 'tools', 'objects') if words[k]])
+    template = _pick(rng, _UNLISTED_TEMPLATES[kind][bank])
+    obj = _pick(rng, _OBJECTS.get(label, ()) + _GENERIC_OBJECTS)
+    if kind == 'verbs':
+        text = template.format(obj=obj, **verb_forms(_pick(rng, words['verbs'])))
+    elif kind == 'tools':
+        text = template.format(obj=obj, tool=_pick(rng, words['tools']))
+    else:
+        text = template.format(thing=_pick(rng, words['objects']))
+    return _finish(text)
+
+
+def unlisted_set(activities: Sequence[ActivityClass], seed: int, per_class: int = 30,
+                 bank: str = 'report') -> List[Tuple[str, Optional[str]]]:
+    """Return shuffled (text, label) lines naming activities by unlisted words (`unlisted_line`).
+
+    Activities without unlisted words in this generator are left out.
+    """
+    rng = np.random.default_rng(seed)
+    items: List[Tuple[str, Optional[str]]] = []
+    for activity in activities:
+        if activity.label in _UNLISTED:
+            items += _distinct(lambda: unlisted_line(activity.label, rng, bank), per_class,
+                               activity.label)
+    order = rng.permutation(len(items))
+    return [items[i] for i in order]

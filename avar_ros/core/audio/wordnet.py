@@ -1,0 +1,275 @@
+"""WordNet cues for verbs and nouns no class lists: manners of an activity, its tools and objects.
+
+WordNet 3.0 (Debian `wordnet-base`) knows that julienne and mince are manners of cutting, that
+sponge and towel are manners of wiping, that a broom is "a cleaning implement for sweeping" and
+that dough is "stiff enough to knead or roll". From the class words of the activities (verb and
+synonyms) this module builds one small table per class list:
+
+- `verbs`: verb lemma -> score per class. A verb scores with a class when one of its first
+  `VERB_SENSES` senses, or a hypernym of it up to `VERB_DEPTH` steps up (a troponym is a manner
+  of its hypernym), holds a class word (or one with a particle: wipe_up): score
+  `VERB_BASE * SENSE_DECAY**rank * DEPTH_DECAY**depth`; or when the sense's gloss holds one
+  ("mop: to wash or wipe with a mop"), scored as in a noun's gloss.
+- `nouns`: noun lemma (compounds joined by '_') -> score per class, from its first `NOUN_SENSES`
+  senses and their direct hypernyms: a verb sense derived from it (peeler -> peel, broom -> the
+  verb broom, a manner of sweeping), a class word in a compound ("rolling_pin"), or a class word in the
+  gloss, stronger in a purpose clause ("for sweeping", "used to roll").
+- `activity_verbs`: verbs whose first sense acts on a thing (lexicographer files verb.contact,
+  verb.change, verb.creation) without being a manner of moving it ("put" is not); only with such a
+  verb (or none) does a tool or object decide the activity ("pass me the knife" does not).
+
+nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
+and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
+files that are links or lie outside its data path, so the files are copied into the cache. nltk
+imports scipy and torch-aware code, so the table is built in a child process
+(`python -m avar_ros.core.audio.wordnet`) and cached as JSON, keyed by the class words and this
+file's source: the node only reads the JSON.
+"""
+import hashlib
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from typing import Dict, Iterable, Optional, Sequence
+
+import numpy as np
+
+WORDNET_DIR = Path('/usr/share/wordnet')
+VERB_SENSES, VERB_DEPTH, VERB_BASE, SENSE_DECAY, DEPTH_DECAY = 4, 2, 0.9, 0.93, 0.9
+NOUN_SENSES = 2
+DERIVED, COMPOUND, PURPOSE, GLOSS, HYPERNYM_DECAY = 0.85, 0.85, 0.8, 0.7, 0.85
+ACTIVITY_LEXNAMES = ('verb.contact', 'verb.change', 'verb.creation')
+PLACING = 'move.v.02'  # "cause to move or shift into a new position": put, place, set, ...
+_PURPOSE_WORDS = ('for', 'to', 'in')  # "for sweeping", "used to roll", "used in paring"
+_PARTICLES = ('up', 'down', 'out', 'off', 'away', 'over')  # wipe_up, roll_out, peel_off
+# The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
+LEXNAMES = (
+    'adj.all adj.pert adv.all noun.Tops noun.act noun.animal noun.artifact noun.attribute '
+    'noun.body noun.cognition noun.communication noun.event noun.feeling noun.food noun.group '
+    'noun.location noun.motive noun.object noun.person noun.phenomenon noun.plant '
+    'noun.possession noun.process noun.quantity noun.relation noun.shape noun.state '
+    'noun.substance noun.time verb.body verb.change verb.cognition verb.communication '
+    'verb.competition verb.consumption verb.contact verb.creation verb.emotion verb.motion '
+    'verb.perception verb.possession verb.social verb.stative verb.weather adj.ppl').split()
+_SYNTACTIC_CATEGORY = {'adj': 3, 'adv': 4, 'noun': 1, 'verb': 2}
+_WORD = re.compile(r"[a-z]+")
+
+
+def default_cache() -> Path:
+    """Return the folder of the WordNet copy and the cue tables ($AVAR_CACHE/wordnet)."""
+    return Path(os.environ.get('AVAR_CACHE', Path.home() / '.cache' / 'avar_ros')) / 'wordnet'
+
+
+def open_wordnet(cache: Path):
+    """Return nltk's WordNet reader over a copy of the Debian files in `cache`/dict.
+
+    Raises:
+        FileNotFoundError: the Debian package wordnet-base is not installed.
+    """
+    source = WORDNET_DIR / 'data.verb'
+    if not source.is_file():
+        raise FileNotFoundError(f'{source} missing: `apt-get install -y wordnet-base`')
+    folder = Path(cache) / 'dict'
+    folder.mkdir(parents=True, exist_ok=True)
+    for name in [f'{kind}.{pos}' for kind in ('data', 'index')
+                 for pos in ('noun', 'verb', 'adj', 'adv')] + [
+                     f'{pos}.exc' for pos in ('noun', 'verb', 'adj', 'adv')]:
+        target = folder / name
+        if not target.is_file() or target.stat().st_size != (WORDNET_DIR / name).stat().st_size:
+            shutil.copyfile(WORDNET_DIR / name, target)
+    (folder / 'lexnames').write_text(''.join(
+        f'{i:02d}\t{name}\t{_SYNTACTIC_CATEGORY[name.split(".")[0]]}\n'
+        for i, name in enumerate(LEXNAMES)))
+    import warnings
+
+    import nltk.data
+    from nltk.corpus.reader.wordnet import WordNetCorpusReader
+    if str(folder) not in nltk.data.path:
+        nltk.data.path.append(str(folder))
+
+    class OfflineWordNet(WordNetCorpusReader):
+        def map_wn(self, version='oewn'):
+            return None
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore')  # "multilingual functions are not available"
+        return OfflineWordNet(str(folder), None)
+
+
+def _class_of(name: str, owner: Dict[str, str]) -> Optional[str]:
+    """Return the class of a WordNet lemma name: a class word, or one with a particle (wipe_up)."""
+    if name in owner:
+        return owner[name]
+    head, _, rest = name.partition('_')
+    return owner.get(head) if rest in _PARTICLES else None
+
+
+def synset_scores(synset, owner: Dict[str, str], skip: str = '') -> Dict[str, float]:
+    """Return class -> score of a verb sense through its lemmas and hypernyms (depth-decayed)."""
+    scores: Dict[str, float] = {}
+    frontier, seen = [(synset, 0)], set()
+    while frontier:
+        current, depth = frontier.pop(0)
+        if current in seen:
+            continue
+        seen.add(current)
+        for name in current.lemma_names():
+            label = _class_of(name, owner) if name != skip else None
+            if label:
+                scores[label] = max(scores.get(label, 0.0), DEPTH_DECAY ** depth)
+        if depth < VERB_DEPTH:
+            frontier += [(h, depth + 1) for h in current.hypernyms() + current.verb_groups()]
+    return scores
+
+
+def verb_scores(wn, verb: str, owner: Dict[str, str], prefixes) -> Dict[str, float]:
+    """Return class -> score of `verb` through its senses, hypernyms and glosses."""
+    scores: Dict[str, float] = {}
+    for rank, sense in enumerate(wn.synsets(verb, 'v')[:VERB_SENSES]):
+        found = {label: score * VERB_BASE
+                 for label, score in synset_scores(sense, owner, verb).items()}
+        for label, score in _gloss_scores(wn, sense, owner, prefixes, verb).items():
+            found[label] = max(found.get(label, 0.0), score)
+        for label, score in found.items():
+            scores[label] = max(scores.get(label, 0.0), score * SENSE_DECAY ** rank)
+    return scores
+
+
+def _gloss_scores(wn, synset, owner: Dict[str, str], prefixes, skip: str = '') -> Dict[str, float]:
+    words = _WORD.findall(synset.definition().lower())
+    scores: Dict[str, float] = {}
+    for i, word in enumerate(words):
+        if word[:3] not in prefixes:
+            continue
+        lemma = word if word in owner else wn.morphy(word, 'v')
+        if lemma in owner and lemma != skip:
+            purpose = i > 0 and words[i - 1] in _PURPOSE_WORDS
+            score = PURPOSE if purpose else GLOSS
+            scores[owner[lemma]] = max(scores.get(owner[lemma], 0.0), score)
+    return scores
+
+
+def noun_scores(wn, noun: str, owner: Dict[str, str], prefixes) -> Dict[str, float]:
+    """Return class -> score of a tool or object noun (module docstring)."""
+    scores: Dict[str, float] = {}
+
+    def add(found: Dict[str, float], factor: float) -> None:
+        for label, score in found.items():
+            scores[label] = max(scores.get(label, 0.0), score * factor)
+    for rank, sense in enumerate(wn.synsets(noun, 'n')[:NOUN_SENSES]):
+        decay = SENSE_DECAY ** rank
+        for lemma in sense.lemmas():
+            for related in lemma.derivationally_related_forms():
+                if related.synset().pos() == 'v':  # that verb sense and its hypernyms
+                    add(synset_scores(related.synset(), owner), decay * DERIVED)
+            for part in lemma.name().split('_')[:-1]:
+                part = part if part in owner else wn.morphy(part, 'v')
+                if part in owner:
+                    add({owner[part]: COMPOUND}, decay)
+        add(_gloss_scores(wn, sense, owner, prefixes), decay)
+        for hypernym in sense.hypernyms():
+            add(_gloss_scores(wn, hypernym, owner, prefixes), decay * HYPERNYM_DECAY)
+    return scores
+
+
+def build_tables(class_words: Dict[str, Sequence[str]], cache: Path) -> dict:
+    """Return the cue tables for `class_words` (label -> verb and synonyms)."""
+    wn = open_wordnet(cache)
+    owner = {w.replace(' ', '_'): label for label, words in class_words.items() for w in words}
+    prefixes = {w[:3] for w in owner}
+    verbs = {}
+    for verb in wn.all_lemma_names('v'):
+        found = verb_scores(wn, verb, owner, prefixes)
+        if found and verb not in owner:
+            verbs[verb] = found
+    nouns = {}
+    for noun in wn.all_lemma_names('n'):
+        found = noun_scores(wn, noun, owner, prefixes)
+        if found:
+            nouns[noun] = found
+    activity = sorted(v for v in wn.all_lemma_names('v') if _acts_on_things(wn, v))
+    return {'classes': {k: list(v) for k, v in class_words.items()},
+            'verbs': verbs, 'nouns': nouns, 'activity_verbs': activity}
+
+
+def _acts_on_things(wn, verb: str) -> bool:
+    senses = wn.synsets(verb, 'v')
+    if not senses or senses[0].lexname() not in ACTIVITY_LEXNAMES:
+        return False
+    ancestors = {s.name() for path in senses[0].hypernym_paths() for s in path}
+    return PLACING not in ancestors
+
+
+class WordNetCues:
+    """The cue tables of one class list, read from the cache (built in a child process)."""
+
+    def __init__(self, labels: Sequence[str], tables: dict):
+        """Index `tables` (from `build_tables`) by the class order of `labels`."""
+        self.labels = tuple(labels)
+        index = {label: i for i, label in enumerate(self.labels)}
+
+        def vectors(table):
+            out = {}
+            for word, found in table.items():
+                v = np.zeros(len(self.labels))
+                for label, score in found.items():
+                    v[index[label]] = score
+                out[word] = v
+            return out
+        self._verbs = vectors(tables['verbs'])
+        self._nouns = vectors(tables['nouns'])
+        self._activity_verbs = frozenset(tables['activity_verbs'])
+
+    @classmethod
+    def load(cls, activities, cache: Optional[Path] = None) -> 'WordNetCues':
+        """Return the cues of `activities` (ActivityClass list), building them when missing.
+
+        Raises:
+            FileNotFoundError: WordNet is not installed.
+            RuntimeError: the child process that builds the tables failed (its output is named).
+        """
+        cache = Path(cache or default_cache())
+        class_words = {a.label: [a.verb, *a.synonyms] for a in activities}
+        source = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()  # the scoring rules
+        key = hashlib.sha256(json.dumps([source, class_words]).encode()).hexdigest()[:16]
+        path = cache / f'cues-{key}.json'
+        if not path.is_file():
+            spec = cache / f'classes-{key}.json'
+            cache.mkdir(parents=True, exist_ok=True)
+            spec.write_text(json.dumps(class_words))
+            done = subprocess.run([sys.executable, '-m', 'avar_ros.core.audio.wordnet',
+                                   str(spec), str(path)], capture_output=True, text=True)
+            if done.returncode != 0 or not path.is_file():
+                raise RuntimeError(f'building the WordNet cues failed: {done.stderr[-2000:]}')
+        return cls([a.label for a in activities], json.loads(path.read_text()))
+
+    def verb(self, lemma: str) -> Optional[np.ndarray]:
+        """Return the class scores of an unlisted verb, or None when WordNet relates it to none."""
+        return self._verbs.get(lemma)
+
+    def noun(self, terms: Iterable[str]) -> Optional[np.ndarray]:
+        """Return the class scores of the first of `terms` (compound first) WordNet relates."""
+        for term in terms:
+            if term in self._nouns:
+                return self._nouns[term]
+        return None
+
+    def acts_on_things(self, lemma: str) -> bool:
+        """Whether `lemma` is a verb whose object or tool may name the activity."""
+        return lemma in self._activity_verbs
+
+
+def main(argv=None) -> int:
+    """Build a cue table: `python -m avar_ros.core.audio.wordnet CLASSES.json OUT.json`."""
+    spec, out = (argv or sys.argv[1:])[:2]
+    tables = build_tables(json.loads(Path(spec).read_text()), Path(out).parent)
+    partial = Path(f'{out}.partial-{os.getpid()}')
+    partial.write_text(json.dumps(tables))
+    partial.replace(out)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
