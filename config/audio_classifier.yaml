@@ -13,5 +13,8 @@
     max_chars: 2000
     # Resolve light verbs ("I am going to / want to / let me X") down to the content verb X.
     light_verb_resolution: true
+    # Score verbs no class lists, and tool / object nouns ("with the rolling pin"), by WordNet
+    # (tables cached in $AVAR_CACHE/wordnet, built on first use; setup builds them).
+    wordnet_cues: true
     # Also classify std_msgs/String on /speech/text; its outputs carry the receive time as stamp.
     text_topic_enabled: false

@@ -13,7 +13,8 @@ ALTERNATIVE = {'corpus': 'wordnet', 'dim': 50, 'file': 'avar_wordnet_50d.bin'}
 
 def register(commands, bench) -> None:
     """Add the audio commands."""
-    build = commands.add_parser('build-fasttext', help='train the offline fastText model')
+    build = commands.add_parser('build-fasttext', help='train the offline fastText model (and '
+                                                       'build the WordNet cues)')
     build.add_argument('--output', default=DEFAULT_MODEL,
                        help='model path (default: $AVAR_FASTTEXT_MODEL)')
     build.add_argument('--corpus', choices=('gcide+wordnet', 'wordnet'), default='gcide+wordnet')
@@ -37,6 +38,8 @@ def register(commands, bench) -> None:
     parser.add_argument('--neutral-fraction', type=float, default=0.15)
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--activities', default=None, help='activities YAML (default: config/)')
+    parser.add_argument('--unlisted-per-class', type=int, default=30,
+                        help='lines per class naming it by an unlisted verb, tool or object')
     parser.add_argument('--json', default=None, help='also write all figures to this file')
     parser.set_defaults(handler=evaluate_audio)
 
@@ -69,9 +72,11 @@ def config_defaults() -> dict:
 
 
 def build_fasttext(args) -> int:
-    """Train (or keep) the fastText model at `args.output` and its compact 8-bit copy."""
+    """Train (or keep) the fastText model, its compact 8-bit copy and the WordNet cues."""
+    from avar_ros.core.activities import load_activities
     from avar_ros.core.audio.fasttext_model import TrainingParameters, build_model
     from avar_ros.core.audio.vectors import FastTextVectors
+    from avar_ros.core.audio.wordnet import WordNetCues
     if not args.output:
         raise ValueError('no --output and $AVAR_FASTTEXT_MODEL is unset (source scripts/env.sh)')
     params = TrainingParameters(dim=args.dim, thread=args.threads)
@@ -80,10 +85,12 @@ def build_fasttext(args) -> int:
     print(f"[fasttext] {args.output}: {state} ({sidecar['tokens']} tokens, "
           f"vocabulary {sidecar['vocabulary']}, {sidecar['train_seconds']} s to train)")
     print(f'[fasttext] compact 8-bit copy: {FastTextVectors(args.output).compact}')
+    cues = WordNetCues.load(load_activities())
+    print(f'[wordnet] cues for {list(cues.labels)} cached')
     return 0
 
 
-def _make_classifier(args, model=None, resolve=None, extractor=None, synonyms=True):
+def _make_classifier(args, model=None, resolve=None, extractor=None, synonyms=True, cues=None):
     from avar_ros.core.activities import load_activities
     from avar_ros.core.audio.classifier import AudioClassifier
     from avar_ros.core.audio.vectors import FastTextVectors
@@ -101,7 +108,7 @@ def _make_classifier(args, model=None, resolve=None, extractor=None, synonyms=Tr
         min_similarity=defaults['min_similarity'] if min_similarity is None else min_similarity,
         max_chars=defaults['max_chars'],
         resolve_light_verbs=(not args.no_light_verbs) if resolve is None else resolve,
-        use_synonyms=synonyms, extractor=extractor)
+        use_synonyms=synonyms, extractor=extractor, cues=cues)
 
 
 def classify_text(args) -> int:
@@ -174,9 +181,42 @@ def evaluate_audio(args) -> int:
     print('|---' * (len(best['columns']) + 1) + '|')
     for row, counts in zip(best['rows'], best['confusion']):
         print(f'| {row} | ' + ' | '.join(str(n) for n in counts) + ' |')
+    report.extend(_evaluate_unlisted(args, activities, splits, models[0]))
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=2) + '\n')
     return 0
+
+
+def _evaluate_unlisted(args, activities, splits, model):
+    """Print the table of lines naming an activity by an unlisted verb, tool or object."""
+    from avar_ros.core.audio import evaluation
+    from avar_ros.core.audio.verbs import VerbExtractor
+    from avar_ros.core.audio.wordnet import WordNetCues
+    from avar_ros.core.data.spoken_lines import unlisted_set
+    labels = [a.label for a in activities]
+    tune = unlisted_set(activities, args.seed + 2, args.unlisted_per_class, 'tune')
+    held = unlisted_set(activities, args.seed + 3, args.unlisted_per_class, 'report')
+    print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on): '
+          f"{len(held)} lines naming an activity by an unlisted verb, tool or object, from the "
+          "'report' bank (words and templates disjoint from the 'tune' bank the rules were "
+          "tuned on); min_similarity fitted on the train lines + "
+          f"{len(tune)} 'tune' lines; listed and neutral: the test lines above.\n")
+    print('| WordNet cues | min_similarity | unlisted verb / tool / object lines | '
+          'listed verbs and forms | neutral rejection |\n|---|---|---|---|---|')
+    extractor, out = VerbExtractor(True), []
+    for cues in (None, WordNetCues.load(activities)):
+        classifier = _make_classifier(args, model, True, extractor, True, cues)
+        threshold = evaluation.fit_min_similarity(
+            evaluation.score(classifier, splits['train'] + tune), labels)
+        listed = evaluation.metrics(evaluation.score(classifier, splits['test']), labels,
+                                    threshold)
+        unlisted = evaluation.metrics(evaluation.score(classifier, held), labels, threshold)
+        out.append({'model': model, 'wordnet_cues': cues is not None, 'min_similarity': threshold,
+                    'unlisted_accuracy': unlisted['accuracy'], 'listed_accuracy':
+                    listed['accuracy'], 'neutral_rejection': listed['neutral_rejection']})
+        print(f"| {'on' if cues else 'off'} | {threshold:.2f} | {unlisted['accuracy']:.1%} | "
+              f"{listed['accuracy']:.1%} | {listed['neutral_rejection']:.1%} |")
+    return out
 
 
 def bench_audio(args) -> int:

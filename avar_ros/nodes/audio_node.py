@@ -9,6 +9,7 @@ from avar_msgs.msg import ActivityProbabilities, Transcript
 from avar_ros.core.activities import UNKNOWN, load_activities
 from avar_ros.core.audio.classifier import AudioClassifier
 from avar_ros.core.audio.vectors import FastTextVectors
+from avar_ros.core.audio.wordnet import WordNetCues
 from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE, read_audio_temperature
 from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
@@ -31,6 +32,8 @@ PARAMETERS = (
           in_range(-1.0, 1.0)),
     Param('max_chars', 2000, 'longer transcripts are cut to this many characters', at_least(1)),
     Param('light_verb_resolution', True, 'resolve "going to / want to / let me X" down to X'),
+    Param('wordnet_cues', True, 'score verbs no class lists, and tool / object nouns, by '
+          'WordNet (cached tables, built on first use)', read_only=True),
     Param('text_topic_enabled', False, 'also classify std_msgs/String on /speech/text '
           '(stamped with the receive time)', read_only=True),
 )
@@ -43,16 +46,17 @@ class AudioNode(Node):
         """Load the model and the class list, create the topics."""
         super().__init__(NODE_NAME, **kwargs)
         self.params = NodeParameters(self, PARAMETERS, self.parameters_changed)
+        self.cues_problem = ''
         self.diagnostics = NodeDiagnostics(self, self.status)
         model = self.params['model_path'] or os.environ.get('AVAR_FASTTEXT_MODEL', '')
         if not model:
             raise FileNotFoundError('no model_path and $AVAR_FASTTEXT_MODEL is unset')
         temperature, self.temperature_problem = self.load_temperature()
+        activities = load_activities(self.params['activities_file'] or None)
         self.classifier = AudioClassifier(
-            FastTextVectors(model),
-            load_activities(self.params['activities_file'] or None),
-            temperature, self.params['min_similarity'], self.params['max_chars'],
-            self.params['light_verb_resolution'])
+            FastTextVectors(model), activities, temperature, self.params['min_similarity'],
+            self.params['max_chars'], self.params['light_verb_resolution'],
+            cues=self.load_cues(activities))
         self.publisher = self.create_publisher(
             ActivityProbabilities, topics.AUDIO_PROBABILITIES, qos.RESULTS)
         self.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT, self.transcript_callback,
@@ -70,6 +74,17 @@ class AudioNode(Node):
             self.get_logger().error(f'{err}: using the default audio temperature '
                                     f'{DEFAULT_AUDIO_TEMPERATURE}')
             return DEFAULT_AUDIO_TEMPERATURE, f'default temperature ({err})'
+
+    def load_cues(self, activities):
+        """Return the WordNet cues of `activities`, or None (switched off, or unavailable)."""
+        if not self.params['wordnet_cues']:
+            return None
+        try:
+            return WordNetCues.load(activities)
+        except (FileNotFoundError, RuntimeError) as err:
+            self.get_logger().error(f'no WordNet cues, verbs no class lists stay unknown: {err}')
+            self.cues_problem = f'no WordNet cues ({err})'
+            return None
 
     def parameters_changed(self, changed) -> None:
         """Apply run-time changes of the tunables."""
@@ -111,6 +126,7 @@ class AudioNode(Node):
                                    throttle_duration_sec=5.0)
             return
         counters['unknown' if result.prediction.label == UNKNOWN else 'published'] += 1
+        counters['decided_by_tool_or_object'] += result.cue is not None
         self.publisher.publish(probabilities_message(result.prediction, end, start, 'audio'))
 
     def status(self):
@@ -119,9 +135,9 @@ class AudioNode(Node):
         slow = summary['processing_ms_median'] != 'n/a' and \
             float(summary['processing_ms_median']) > SLOW_MS
         message = 'slow: median processing above 50 ms' if slow else 'ok'
-        if self.temperature_problem:
-            message = self.temperature_problem
-        return (WARN if slow or self.temperature_problem else OK), message, {
+        problem = self.temperature_problem or self.cues_problem
+        message = problem or message
+        return (WARN if slow or problem else OK), message, {
             'model': str(self.classifier.vectors.path),
             'temperature': f'{self.classifier.temperature:.4g}'}
 

@@ -12,8 +12,8 @@ synonyms) this module builds one small table per class list:
   ("mop: to wash or wipe with a mop"), scored as in a noun's gloss.
 - `nouns`: noun lemma (compounds joined by '_') -> score per class, from its first `NOUN_SENSES`
   senses and their direct hypernyms: a verb sense derived from it (peeler -> peel, broom -> the
-  verb broom, a manner of sweeping), a class word in a compound ("rolling_pin"), or a class word in the
-  gloss, stronger in a purpose clause ("for sweeping", "used to roll").
+  verb broom, a manner of sweeping), a class word in a compound ("rolling_pin"), or a class word
+  in the gloss, stronger in a purpose clause ("for sweeping", "used to roll").
 - `activity_verbs`: verbs whose first sense acts on a thing (lexicographer files verb.contact,
   verb.change, verb.creation) without being a manner of moving it ("put" is not); only with such a
   verb (or none) does a tool or object decide the activity ("pass me the knife" does not).
@@ -137,7 +137,8 @@ def verb_scores(wn, verb: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
     return scores
 
 
-def _gloss_scores(wn, synset, owner: Dict[str, str], prefixes, skip: str = '') -> Dict[str, float]:
+def _gloss_scores(wn, synset, owner: Dict[str, str], prefixes,
+                  skip: str = '') -> Dict[str, float]:
     words = _WORD.findall(synset.definition().lower())
     scores: Dict[str, float] = {}
     for i, word in enumerate(words):

@@ -1,0 +1,103 @@
+"""WordNet cues: the offline reader, the cue tables, and the classifier's use of them."""
+import pytest
+
+from avar_ros.core.activities import ActivityClass, load_activities, UNKNOWN
+from avar_ros.core.audio.classifier import AudioClassifier
+from avar_ros.core.audio.wordnet import default_cache, open_wordnet, WordNetCues
+
+ACTIVITIES = load_activities()
+LABELS = [a.label for a in ACTIVITIES]
+
+
+@pytest.fixture(scope='module')
+def cues():
+    return WordNetCues.load(ACTIVITIES)
+
+
+@pytest.fixture(scope='module')
+def classifier(vectors, cues):
+    return AudioClassifier(vectors, ACTIVITIES, cues=cues)
+
+
+def best(scores):
+    return LABELS[int(scores.argmax())]
+
+
+def test_the_debian_wordnet_reads_offline_with_its_hierarchy():
+    wn = open_wordnet(default_cache())
+    assert wn.synsets('julienne', 'v')[0].hypernyms()[0].name() == 'cut.v.01'
+    assert wn.synsets('sponge', 'v')[0].hypernyms()[0].name() == 'wipe.v.01'
+    assert wn.synsets('swab', 'v')[0].hypernyms()[0].name() == 'wipe_up.v.01'
+
+
+@pytest.mark.parametrize('verb, label', [('julienne', 'cut'), ('mince', 'cut'), ('carve', 'cut'),
+                                         ('sponge', 'wipe'), ('towel', 'wipe'), ('whip', 'mix'),
+                                         ('pare', 'peel'), ('mop', 'wipe')])
+def test_manners_of_an_activity_score_with_it(cues, verb, label):
+    assert best(cues.verb(verb)) == label and cues.verb(verb).max() > 0.56
+
+
+@pytest.mark.parametrize('noun, label', [('broom', 'sweep'), ('rolling_pin', 'roll'),
+                                         ('chopping_board', 'cut'), ('peeler', 'peel'),
+                                         ('blender', 'mix'), ('dough', 'roll')])
+def test_tools_and_objects_score_with_their_activity(cues, noun, label):
+    assert best(cues.noun([noun])) == label
+
+
+def test_the_compound_is_looked_up_before_its_head(cues):
+    assert cues.noun(['rolling_pin', 'pin']) is cues.noun(['rolling_pin'])
+    assert cues.noun(['no_such_thing', 'peeler']) is cues.noun(['peeler'])
+    assert cues.noun(['pin']) is None and cues.verb('read') is None
+
+
+def test_placing_and_handing_over_are_not_acting_on_a_thing(cues):
+    assert not any(cues.acts_on_things(v) for v in ('put', 'hand', 'pass', 'bring', 'forget'))
+    assert cues.acts_on_things('knead') and cues.acts_on_things('mop')
+
+
+UNLISTED = [
+    ('I will julienne the carrots', 'cut', None),
+    ('sponge the counter please', 'wipe', None),
+    ('let me use the rolling pin on the dough', 'roll', 'rolling_pin'),
+    ("I'm busy with the broom", 'sweep', 'broom'),
+    ('I am working with the peeler', 'peel', 'peeler'),
+    ('mop the floor with the sponge', 'wipe', None),
+]
+
+
+@pytest.mark.parametrize('text, label, cue', UNLISTED, ids=[t for t, _, _ in UNLISTED])
+def test_lines_naming_no_listed_verb_get_their_activity(classifier, text, label, cue):
+    result = classifier.classify(text)
+    assert result.prediction.label == label and result.cue == cue
+
+
+LISTED_WINS = [('I sweep the floor with the sponge', 'sweep'),
+               ('chop the dough', 'cut'), ('stir the batter with the whisk', 'stir')]
+
+
+@pytest.mark.parametrize('text, label', LISTED_WINS, ids=[t for t, _ in LISTED_WINS])
+def test_a_listed_verb_wins_over_tools_and_objects(classifier, text, label):
+    result = classifier.classify(text)
+    assert result.prediction.label == label and result.cue is None
+    assert result.similarities[label] == pytest.approx(1.0)
+
+
+NEUTRAL = ['pass me the knife', 'where is the spatula', 'I forgot the peeler',
+           'the broom is in the corner', 'put the rolling pin away']
+
+
+@pytest.mark.parametrize('text', NEUTRAL)
+def test_a_tool_that_is_only_handled_names_no_activity(classifier, text):
+    result = classifier.classify(text)
+    assert result.prediction is None or result.prediction.label == UNKNOWN, result
+
+
+def test_without_cues_such_lines_stay_unknown(vectors):
+    plain = AudioClassifier(vectors, ACTIVITIES)
+    assert plain.classify('I will julienne the carrots').prediction.label == UNKNOWN
+    assert plain.classify("I'm busy with the broom").prediction is None
+
+
+def test_cues_of_another_class_list_are_refused(vectors, cues):
+    with pytest.raises(ValueError, match='WordNet cues'):
+        AudioClassifier(vectors, (ActivityClass('sweep', 'sweep'),), cues=cues)
