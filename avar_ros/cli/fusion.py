@@ -115,14 +115,16 @@ def audio_classifier(args, activities):
     from avar_ros.cli.audio import config_defaults
     from avar_ros.core.audio.classifier import AudioClassifier
     from avar_ros.core.audio.vectors import FastTextVectors
+    from avar_ros.core.audio.wordnet import WordNetCues
     params = config_defaults()
     path = args.fasttext_model or params['model_path'] or os.environ.get('AVAR_FASTTEXT_MODEL')
     if not path:
         raise ValueError('no --fasttext-model and $AVAR_FASTTEXT_MODEL is unset '
                          '(source scripts/env.sh)')
+    cues = WordNetCues.load(activities) if params['wordnet_cues'] else None
     return AudioClassifier(FastTextVectors(path), activities,
                            min_similarity=params['min_similarity'], max_chars=params['max_chars'],
-                           resolve_light_verbs=params['light_verb_resolution'])
+                           resolve_light_verbs=params['light_verb_resolution'], cues=cues)
 
 
 def evaluate_all(test, model, classes):
@@ -155,11 +157,11 @@ def evaluate_all(test, model, classes):
 
 def print_report(results, by_kind, classes) -> None:
     """Print overall and per-class accuracy of every model, and accuracy by what was said."""
-    print(f'{"test samples":<22} {"acc":>6} {"NLL":>6}  '
+    print(f'{"test samples":<26} {"acc":>6} {"NLL":>6}  '
           + ' '.join(f'{c[:5]:>5}' for c in classes))
     for name, result in results.items():
         cells = ' '.join(f'{result["per_class"][label]:5.2f}' for label in classes)
-        print(f'{name:<22} {result["accuracy"]:6.3f} {result["nll"]:6.3f}  {cells}')
+        print(f'{name:<26} {result["accuracy"]:6.3f} {result["nll"]:6.3f}  {cells}')
     print('by what was said: ' + ', '.join(
         f'{kind} ({v["windows"]}): vision {v["vision"]:.3f} -> fused {v["fused"]:.3f}'
         for kind, v in by_kind.items()))

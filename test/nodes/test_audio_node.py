@@ -131,6 +131,19 @@ def test_temperature_comes_from_the_fusion_model_and_confidence_weighs_the_answe
         assert counters(diagnostics)['temperature'] == '0.005'
 
 
+def test_unlisted_verbs_and_tools_name_activities_but_handing_a_tool_does_not(domain_id):
+    with NodeProcess('audio_node', domain_id, PARAMS) as node, RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        lines = ['I will julienne the carrots', 'let me use the rolling pin on the dough',
+                 'pass me the peeler', "I'm busy with the broom"]
+        for i, text in enumerate(lines):
+            pub.publish(transcript(text, 10.0 + i, 10.5 + i))
+        assert probe.spin_until(lambda: len(out) == 4, 10.0), node.output()
+        assert [m.label for m in out] == ['cut', 'roll', 'unknown', 'sweep']
+        assert probe.spin_until(lambda: diagnostics and counters(diagnostics).get(
+            'decided_by_tool_or_object') == '2', 5.0), node.output()
+
+
 def test_missing_model_ends_the_node_with_a_message_naming_it(domain_id, tmp_path):
     missing = tmp_path / 'no_such_model.bin'
     node = NodeProcess('audio_node', domain_id, PARAMS + ['-p', f'model_path:={missing}'])
