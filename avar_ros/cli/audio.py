@@ -111,11 +111,21 @@ def _make_classifier(args, model=None, resolve=None, extractor=None, synonyms=Tr
         use_synonyms=synonyms, extractor=extractor, cues=cues)
 
 
+def _node_cues(args):
+    """Return the WordNet cues as the audio node uses them (config `wordnet_cues`), or None."""
+    from avar_ros.core.activities import load_activities
+    from avar_ros.core.audio.wordnet import WordNetCues
+    if not config_defaults()['wordnet_cues']:
+        return None
+    return WordNetCues.load(load_activities(getattr(args, 'activities', None)))
+
+
 def classify_text(args) -> int:
     """Print the extracted verb, the similarities and the probabilities of one utterance."""
-    classifier = _make_classifier(args)
+    classifier = _make_classifier(args, cues=_node_cues(args))
     result = classifier.classify(args.text)
-    print(f'verb: {result.verb}' + (f'  (no evidence: {result.reason})' if result.reason else ''))
+    print(f'verb: {result.verb}' + (f'  (no evidence: {result.reason})' if result.reason else '')
+          + (f'  (decided by the tool / object: {result.cue})' if result.cue else ''))
     if result.notes:
         print(f"notes: {', '.join(result.notes)}")
     if result.prediction is None:
@@ -227,7 +237,7 @@ def bench_audio(args) -> int:
     from avar_ros.core.data.spoken_lines import utterance_set
     args.no_light_verbs = False
     start = time.perf_counter()
-    classifier = _make_classifier(args)
+    classifier = _make_classifier(args, cues=_node_cues(args))
     load_s = time.perf_counter() - start
     items = utterance_set(load_activities(), 7, max(args.utterances // 7, 1), 0.15, 'any')
     times = []

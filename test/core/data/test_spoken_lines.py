@@ -109,3 +109,26 @@ def test_held_out_set_uses_only_test_templates(monkeypatch):
 def test_utterance_set_rejects_bad_neutral_fraction():
     with pytest.raises(ValueError, match='neutral_fraction'):
         utterance_set(ACTIVITIES, seed=0, neutral_fraction=1.0)
+
+
+def test_unlisted_banks_share_no_word_or_template_and_name_no_class_word():
+    from avar_ros.core.data.spoken_lines import _UNLISTED, _UNLISTED_TEMPLATES
+    listed = {w for a in load_activities() for w in (a.verb, *a.synonyms)}
+    for kind in ('verbs', 'tools', 'objects'):
+        banks = [{w for words in _UNLISTED.values() for w in words[bank][kind]}
+                 for bank in ('tune', 'report')]
+        assert not banks[0] & banks[1], kind
+        assert not set(_UNLISTED_TEMPLATES[kind]['tune']) & set(
+            _UNLISTED_TEMPLATES[kind]['report'])
+        assert not {part for w in banks[0] | banks[1] for part in w.split()} & listed, kind
+
+
+def test_unlisted_set_is_seeded_and_covers_every_activity():
+    from avar_ros.core.data.spoken_lines import unlisted_set
+    activities = load_activities()
+    lines = unlisted_set(activities, seed=3, per_class=10, bank='report')
+    assert lines == unlisted_set(activities, seed=3, per_class=10, bank='report')
+    assert sorted({label for _, label in lines}) == sorted(a.label for a in activities)
+    assert len(lines) == 10 * len(activities)
+    with pytest.raises(ValueError, match='bank'):
+        unlisted_set(activities, seed=3, bank='test')
