@@ -1,6 +1,7 @@
 """audio_classifier: transcribed utterances -> activity probabilities (source "audio")."""
 import os
 import sys
+import threading
 
 from rclpy.node import Node
 from std_msgs.msg import String
@@ -46,7 +47,7 @@ class AudioNode(Node):
         """Load the model and the class list, create the topics."""
         super().__init__(NODE_NAME, **kwargs)
         self.params = NodeParameters(self, PARAMETERS, self.parameters_changed)
-        self.cues_problem = ''
+        self.cues_state = 'off'
         self.diagnostics = NodeDiagnostics(self, self.status)
         model = self.params['model_path'] or os.environ.get('AVAR_FASTTEXT_MODEL', '')
         if not model:
@@ -55,8 +56,8 @@ class AudioNode(Node):
         activities = load_activities(self.params['activities_file'] or None)
         self.classifier = AudioClassifier(
             FastTextVectors(model), activities, temperature, self.params['min_similarity'],
-            self.params['max_chars'], self.params['light_verb_resolution'],
-            cues=self.load_cues(activities))
+            self.params['max_chars'], self.params['light_verb_resolution'])
+        self.start_cues(activities)
         self.publisher = self.create_publisher(
             ActivityProbabilities, topics.AUDIO_PROBABILITIES, qos.RESULTS)
         self.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT, self.transcript_callback,
@@ -75,16 +76,33 @@ class AudioNode(Node):
                                     f'{DEFAULT_AUDIO_TEMPERATURE}')
             return DEFAULT_AUDIO_TEMPERATURE, f'default temperature ({err})'
 
-    def load_cues(self, activities):
-        """Return the WordNet cues of `activities`, or None (switched off, or unavailable)."""
+    def start_cues(self, activities) -> None:
+        """Use the cached WordNet cues of `activities`, or build them in a worker thread.
+
+        Building takes tens of seconds (a child process); until then verbs no class lists stay
+        unknown, and the topics are served meanwhile.
+        """
         if not self.params['wordnet_cues']:
-            return None
+            self.cues_state = 'off'
+            return
+        cues = WordNetCues.cached(activities)
+        if cues is not None:
+            self.classifier.cues, self.cues_state = cues, 'ready'
+            return
+        self.cues_state = 'building'
+        threading.Thread(target=self.build_cues, args=(activities,), daemon=True).start()
+
+    def build_cues(self, activities) -> None:
+        """Build the WordNet cues of `activities` (worker thread), hand them to the classifier."""
         try:
-            return WordNetCues.load(activities)
+            cues = WordNetCues.load(activities)
         except (FileNotFoundError, RuntimeError) as err:
             self.get_logger().error(f'no WordNet cues, verbs no class lists stay unknown: {err}')
-            self.cues_problem = f'no WordNet cues ({err})'
-            return None
+            self.cues_state = f'unavailable ({err})'
+            return
+        if cues.labels == self.classifier.labels:
+            self.classifier.cues, self.cues_state = cues, 'ready'
+            self.get_logger().info('WordNet cues ready')
 
     def parameters_changed(self, changed) -> None:
         """Apply run-time changes of the tunables."""
@@ -135,11 +153,14 @@ class AudioNode(Node):
         slow = summary['processing_ms_median'] != 'n/a' and \
             float(summary['processing_ms_median']) > SLOW_MS
         message = 'slow: median processing above 50 ms' if slow else 'ok'
-        problem = self.temperature_problem or self.cues_problem
+        problem = self.temperature_problem or (
+            f'WordNet cues {self.cues_state}' if self.cues_state.startswith('unavailable')
+            else '')
         message = problem or message
         return (WARN if slow or problem else OK), message, {
             'model': str(self.classifier.vectors.path),
-            'temperature': f'{self.classifier.temperature:.4g}'}
+            'temperature': f'{self.classifier.temperature:.4g}',
+            'wordnet_cues': self.cues_state}
 
 
 def main(args=None):

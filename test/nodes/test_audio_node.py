@@ -144,6 +144,20 @@ def test_unlisted_verbs_and_tools_name_activities_but_handing_a_tool_does_not(do
             'decided_by_tool_or_object') == '2', 5.0), node.output()
 
 
+def test_a_new_class_list_is_served_at_once_while_its_wordnet_cues_build(domain_id, tmp_path):
+    activities = tmp_path / 'activities.yaml'
+    activities.write_text('activities:\n  - {label: sweep, verb: sweep}\n'
+                          '  - {label: cut, verb: cut, synonyms: [chop]}\n')
+    ros_args = PARAMS + ['-p', f'activities_file:={activities}']
+    with NodeProcess('audio_node', domain_id, ros_args) as node, RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        pub.publish(transcript('I am sweeping the floor', 10.0, 11.0))
+        assert probe.spin_until(lambda: len(out) == 1, 10.0), node.output()
+        assert out[0].label == 'sweep' and list(out[0].labels) == ['sweep', 'cut']
+        assert probe.spin_until(lambda: diagnostics, 5.0)
+        assert counters(diagnostics)['wordnet_cues'] in ('building', 'ready')
+
+
 def test_missing_model_ends_the_node_with_a_message_naming_it(domain_id, tmp_path):
     missing = tmp_path / 'no_such_model.bin'
     node = NodeProcess('audio_node', domain_id, PARAMS + ['-p', f'model_path:={missing}'])

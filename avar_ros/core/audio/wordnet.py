@@ -22,8 +22,8 @@ nltk's WordNet reader reads the Debian files offline once two gaps are filled: a
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
 files that are links or lie outside its data path, so the files are copied into the cache. nltk
 imports scipy and torch-aware code, so the table is built in a child process
-(`python -m avar_ros.core.audio.wordnet`) and cached as JSON, keyed by the class words and this
-file's source: the node only reads the JSON.
+(`python -m avar_ros.core.audio.wordnet`) and cached as JSON, keyed by this file's source and the
+class words (tables of an older source are removed): the node only reads the JSON.
 """
 import hashlib
 import json
@@ -223,6 +223,22 @@ class WordNetCues:
         self._nouns = vectors(tables['nouns'])
         self._activity_verbs = frozenset(tables['activity_verbs'])
 
+    @staticmethod
+    def _path(activities, cache: Optional[Path]):
+        class_words = {a.label: [a.verb, *a.synonyms] for a in activities}
+        source = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:12]  # the rules
+        classes = hashlib.sha256(json.dumps(class_words).encode()).hexdigest()[:12]
+        return Path(cache or default_cache()), f'{source}-{classes}', class_words
+
+    @classmethod
+    def cached(cls, activities, cache: Optional[Path] = None) -> Optional['WordNetCues']:
+        """Return the cues of `activities` when the cache holds them, else None (no build)."""
+        cache, key, _ = cls._path(activities, cache)
+        path = cache / f'cues-{key}.json'
+        if not path.is_file():
+            return None
+        return cls([a.label for a in activities], json.loads(path.read_text()))
+
     @classmethod
     def load(cls, activities, cache: Optional[Path] = None) -> 'WordNetCues':
         """Return the cues of `activities` (ActivityClass list), building them when missing.
@@ -231,19 +247,21 @@ class WordNetCues:
             FileNotFoundError: WordNet is not installed.
             RuntimeError: the child process that builds the tables failed (its output is named).
         """
-        cache = Path(cache or default_cache())
-        class_words = {a.label: [a.verb, *a.synonyms] for a in activities}
-        source = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()  # the scoring rules
-        key = hashlib.sha256(json.dumps([source, class_words]).encode()).hexdigest()[:16]
-        path = cache / f'cues-{key}.json'
-        if not path.is_file():
-            spec = cache / f'classes-{key}.json'
-            cache.mkdir(parents=True, exist_ok=True)
-            spec.write_text(json.dumps(class_words))
-            done = subprocess.run([sys.executable, '-m', 'avar_ros.core.audio.wordnet',
-                                   str(spec), str(path)], capture_output=True, text=True)
-            if done.returncode != 0 or not path.is_file():
-                raise RuntimeError(f'building the WordNet cues failed: {done.stderr[-2000:]}')
+        found = cls.cached(activities, cache)
+        if found is not None:
+            return found
+        cache, key, class_words = cls._path(activities, cache)
+        path, spec = cache / f'cues-{key}.json', cache / f'classes-{key}.json'
+        cache.mkdir(parents=True, exist_ok=True)
+        spec.write_text(json.dumps(class_words))
+        done = subprocess.run([sys.executable, '-m', 'avar_ros.core.audio.wordnet',
+                               str(spec), str(path)], capture_output=True, text=True)
+        if done.returncode != 0 or not path.is_file():
+            raise RuntimeError(f'building the WordNet cues failed: {done.stderr[-2000:]}')
+        spec.unlink()
+        for stale in cache.glob('cues-*.json'):  # tables of older rules
+            if not stale.name.startswith(f'cues-{key.split("-")[0]}-'):
+                stale.unlink(missing_ok=True)
         return cls([a.label for a in activities], json.loads(path.read_text()))
 
     def verb(self, lemma: str) -> Optional[np.ndarray]:
