@@ -258,7 +258,6 @@ class WordNetCues:
                                str(spec), str(path)], capture_output=True, text=True)
         if done.returncode != 0 or not path.is_file():
             raise RuntimeError(f'building the WordNet cues failed: {done.stderr[-2000:]}')
-        spec.unlink()
         for stale in cache.glob('cues-*.json'):  # tables of older rules
             if not stale.name.startswith(f'cues-{key.split("-")[0]}-'):
                 stale.unlink(missing_ok=True)
@@ -287,6 +286,7 @@ def main(argv=None) -> int:
     partial = Path(f'{out}.partial-{os.getpid()}')
     partial.write_text(json.dumps(tables))
     partial.replace(out)
+    Path(spec).unlink(missing_ok=True)
     return 0
 
 
