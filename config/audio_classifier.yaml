@@ -4,13 +4,17 @@
     model_path: ''
     # Activities YAML (labels, verbs, synonyms); empty = the installed config/activities.yaml.
     activities_file: ''
-    # Softmax temperature over the cosine similarities (smaller = sharper); fitted by `avar train fusion`.
-    temperature: 0.0346
+    # Fusion model file whose fitted audio temperature the softmax uses (the fusion node's model_path);
+    # empty = the installed share/avar_ros/models/fusion_default.npz.
+    fusion_model_path: ''
     # Answer "unknown" when the verb's best cosine similarity with a class is below this (fitted).
     min_similarity: 0.56
     # Transcripts longer than this many characters are cut (at a word boundary) before parsing.
     max_chars: 2000
     # Resolve light verbs ("I am going to / want to / let me X") down to the content verb X.
     light_verb_resolution: true
+    # Score verbs no class lists, and tool / object nouns ("with the rolling pin"), by WordNet
+    # (tables cached in $AVAR_CACHE/wordnet, built on first use; setup builds them).
+    wordnet_cues: true
     # Also classify std_msgs/String on /speech/text; its outputs carry the receive time as stamp.
     text_topic_enabled: false

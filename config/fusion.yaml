@@ -13,3 +13,6 @@
     # A vision or audio stamp more than this many seconds before the newest one empties the audio
     # buffer (the streams started over, e.g. a looped replay).
     max_gap: 1.0
+    # Seconds a vision result may wait for an utterance that ended inside its window but has not
+    # arrived yet (0 = answer at once). Costs up to this much latency while nobody speaks.
+    audio_grace: 0.0

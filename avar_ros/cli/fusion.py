@@ -1,9 +1,11 @@
-"""`avar train fusion`: fit the audio temperature and the fusion weights on aligned samples.
+"""`avar train fusion` (fit the audio temperature and the fusion weights) and `avar bench fusion`.
 
 The samples are the vision model's own validation and test windows (its split, its seed): the
 fusion trains on validation windows (the vision model never trained on them, so its outputs there
 are honest) and is scored on test windows. Each window gets a synthetic spoken line or silence
-(`avar_ros.core.fusion.samples`), classified by the real audio model.
+(`avar_ros.core.fusion.samples`), classified by the real audio model; some lines are heard with a
+recogniser confidence below 1 (and then sometimes misheard). The fitted audio temperature is
+stored in the fusion model file, where the audio node reads it.
 """
 import json
 from pathlib import Path
@@ -15,6 +17,7 @@ VISION_MODEL = 'models/vision_default.npz'
 FUSION_MODEL = 'models/fusion_default.npz'
 FIGURE = 'docs/figures/fusion.png'
 KIND_RATES = (0.3, 0.45, 0.1, 0.15)  # silent, right, neutral, wrong
+UNSURE = 0.3  # share of spoken lines heard with a recogniser confidence below 1
 
 
 def register(commands, bench) -> None:
@@ -41,14 +44,24 @@ def register(commands, bench) -> None:
     parser.add_argument('--repeats', type=int, default=3,
                         help='speech draws per window (validation and test): more samples, '
                              'steadier figures')
+    parser.add_argument('--unsure', type=float, default=UNSURE,
+                        help='share of spoken lines heard with a confidence below 1 (and then '
+                             'misheard with probability 1 - confidence)')
     parser.add_argument('--temperature-start', type=float, default=None,
-                        help='audio temperature the fit starts from (default: the audio node\'s, '
-                             'config/audio_classifier.yaml); 100 epochs of Adam move it, they do '
-                             'not converge it')
+                        help='audio temperature the fit starts from (default: '
+                             'DEFAULT_AUDIO_TEMPERATURE of avar_ros.core.fusion.model); 100 '
+                             'epochs of Adam move it, they do not converge it')
     parser.add_argument('--epochs', type=int, default=100)
     parser.add_argument('--lr', type=float, default=1e-3)
     parser.add_argument('--seed', type=int, default=0)
     parser.set_defaults(handler=train_fusion)
+
+    parser = bench.add_parser('fusion', help='latency that audio_grace costs (installed '
+                                             'fusion_node over Fast DDS)')
+    parser.add_argument('--grace', type=float, nargs='+', default=(0.0, 0.5, 1.0),
+                        help='audio_grace values to measure, seconds')
+    parser.add_argument('--windows', type=int, default=40, help='vision results per value')
+    parser.set_defaults(handler=bench_fusion)
 
 
 def vision_probabilities(args):
@@ -93,20 +106,25 @@ def vision_probabilities(args):
 
 
 def audio_classifier(args, activities):
-    """Return the audio classifier as the audio node builds it (config/audio_classifier.yaml)."""
+    """Return the audio classifier as the audio node builds it (config/audio_classifier.yaml).
+
+    Its temperature does not matter here: the samples keep the similarities, not p_a.
+    """
     import os
 
     from avar_ros.cli.audio import config_defaults
     from avar_ros.core.audio.classifier import AudioClassifier
     from avar_ros.core.audio.vectors import FastTextVectors
+    from avar_ros.core.audio.wordnet import WordNetCues
     params = config_defaults()
     path = args.fasttext_model or params['model_path'] or os.environ.get('AVAR_FASTTEXT_MODEL')
     if not path:
         raise ValueError('no --fasttext-model and $AVAR_FASTTEXT_MODEL is unset '
                          '(source scripts/env.sh)')
-    return AudioClassifier(FastTextVectors(path), activities, params['temperature'],
-                           params['min_similarity'], params['max_chars'],
-                           params['light_verb_resolution'])
+    cues = WordNetCues.load(activities) if params['wordnet_cues'] else None
+    return AudioClassifier(FastTextVectors(path), activities,
+                           min_similarity=params['min_similarity'], max_chars=params['max_chars'],
+                           resolve_light_verbs=params['light_verb_resolution'], cues=cues)
 
 
 def evaluate_all(test, model, classes):
@@ -116,16 +134,20 @@ def evaluate_all(test, model, classes):
     from avar_ros.core.fusion.model import FusionModel
     from avar_ros.core.fusion.samples import KINDS
     from avar_ros.core.fusion.training import audio_probabilities, evaluate
-    p_audio = audio_probabilities(test.similarities, test.has_speech, model.audio_temperature)
+    p_audio = audio_probabilities(test.similarities, test.has_speech, model.audio_temperature,
+                                  test.confidence)
     fused = model.fuse(test.p_vision, p_audio)
     results = {'vision alone': evaluate(test.y, test.p_vision, classes),
                'audio alone': evaluate(test.y, p_audio, classes),
                'fused, unit weights': evaluate(
                    test.y, FusionModel.unit(classes).fuse(test.p_vision, p_audio), classes),
+               'fused, confidence ignored': evaluate(test.y, model.fuse(
+                   test.p_vision, audio_probabilities(test.similarities, test.has_speech,
+                                                      model.audio_temperature)), classes),
                'fused (trained)': evaluate(test.y, fused, classes)}
     by_kind = {}
-    for kind in KINDS:
-        mask = test.kind == kind
+    masks = [(kind, test.kind == kind) for kind in KINDS]
+    for kind, mask in masks + [('unsure', test.confidence < 1.0)]:
         if np.any(mask):
             by_kind[kind] = {'windows': int(mask.sum()), **{
                 name: evaluate(test.y[mask], p[mask], classes)['accuracy']
@@ -135,11 +157,11 @@ def evaluate_all(test, model, classes):
 
 def print_report(results, by_kind, classes) -> None:
     """Print overall and per-class accuracy of every model, and accuracy by what was said."""
-    print(f'{"test samples":<22} {"acc":>6} {"NLL":>6}  '
+    print(f'{"test samples":<26} {"acc":>6} {"NLL":>6}  '
           + ' '.join(f'{c[:5]:>5}' for c in classes))
     for name, result in results.items():
         cells = ' '.join(f'{result["per_class"][label]:5.2f}' for label in classes)
-        print(f'{name:<22} {result["accuracy"]:6.3f} {result["nll"]:6.3f}  {cells}')
+        print(f'{name:<26} {result["accuracy"]:6.3f} {result["nll"]:6.3f}  {cells}')
     print('by what was said: ' + ', '.join(
         f'{kind} ({v["windows"]}): vision {v["vision"]:.3f} -> fused {v["fused"]:.3f}'
         for kind, v in by_kind.items()))
@@ -150,7 +172,7 @@ def train_fusion(args) -> int:
     import numpy as np
 
     from avar_ros.core.activities import load_activities
-    from avar_ros.core.fusion.model import config_path, FusionModel
+    from avar_ros.core.fusion.model import config_path, DEFAULT_AUDIO_TEMPERATURE, FusionModel
     from avar_ros.core.fusion.samples import build_samples, KINDS
     from avar_ros.core.fusion.training import train_fusion as learn
     if args.json and Path(args.json).resolve() == config_path(args.output).resolve():
@@ -165,12 +187,13 @@ def train_fusion(args) -> int:
     FusionModel.unit(classes).check_labels(classifier.labels, 'audio model')
     rng = np.random.default_rng(args.seed)
     fit = build_samples(np.tile(y_val, args.repeats), np.tile(p_val, (args.repeats, 1)),
-                        activities, classifier, rng, args.rates, split='train')
+                        activities, classifier, rng, args.rates, 'train', args.unsure)
     test = build_samples(np.tile(y_test, args.repeats), np.tile(p_test, (args.repeats, 1)),
-                         activities, classifier, rng, args.rates, split='test')
-    start = args.temperature_start or classifier.temperature
+                         activities, classifier, rng, args.rates, 'test', args.unsure)
+    start = args.temperature_start or DEFAULT_AUDIO_TEMPERATURE
     model, history = learn(classes, fit.p_vision, fit.similarities, fit.has_speech, fit.y,
-                           start, epochs=args.epochs, lr=args.lr, seed=args.seed)
+                           start, epochs=args.epochs, lr=args.lr, seed=args.seed,
+                           confidence=fit.confidence)
     results, by_kind = evaluate_all(test, model, classes)
     kind = 'SYNTHETIC' if data['synthetic'] else 'recorded'
     print(f'{kind} skeletons + synthetic speech; {args.repeats} speech draws per window: '
@@ -184,17 +207,18 @@ def train_fusion(args) -> int:
     model.info.update({
         'data': {**data, 'speech': 'synthetic spoken lines (avar_ros.core.data.spoken_lines)'},
         'vision_model': Path(args.vision_model).name, 'rates': dict(zip(KINDS, args.rates)),
-        'repeats': args.repeats, 'seed': args.seed,
+        'repeats': args.repeats, 'seed': args.seed, 'unsure': args.unsure,
         'audio_temperature_start': start,
         'test': {name: {k: r[k] for k in ('accuracy', 'nll', 'per_class')}
                  for name, r in results.items()},
         'test_by_kind': by_kind})
     model.save(args.output)
-    print(f'wrote {args.output} (+ .json); the audio node must run with temperature '
-          f'{model.audio_temperature:.4f} (config/audio_classifier.yaml)')
+    print(f'wrote {args.output} (+ .json), audio temperature {model.audio_temperature:.4f} '
+          '(the audio node reads it from there)')
     if args.figure:
         from avar_ros.core.fusion.figures import confusion_figure
-        confusion_figure(results, classes, args.figure, f'fusion, {kind} skeletons + synthetic '
+        shown = {k: v for k, v in results.items() if k != 'fused, confidence ignored'}
+        confusion_figure(shown, classes, args.figure, f'fusion, {kind} skeletons + synthetic '
                          f'speech: {len(y_test)} test windows x {args.repeats} speech draws',
                          by_kind)
         print(f'wrote {args.figure}')
@@ -202,3 +226,75 @@ def train_fusion(args) -> int:
         Path(args.json).write_text(json.dumps({'results': results, 'by_kind': by_kind,
                                                'loss': history}, indent=1))
     return 0
+
+
+def bench_fusion(args) -> int:
+    """Vision-result-to-Activity latency of the installed fusion_node for each audio_grace."""
+    import numpy as np
+    print('fusion_node over Fast DDS, vision results at 5 Hz: send-to-receive latency, ms '
+          '(silent: no speech at all; speech after: an utterance that ended after the window '
+          'arrives 0.1 s after its vision result)')
+    print('| audio_grace (s) | silent: median | silent: max | speech after: median |\n'
+          '|---|---|---|---|')
+    for grace in args.grace:
+        silent = np.asarray(_grace_latencies(grace, args.windows, False)) * 1e3
+        speech = np.asarray(_grace_latencies(grace, args.windows, True)) * 1e3
+        print(f'| {grace:g} | {np.median(silent):.1f} | {silent.max():.1f} | '
+              f'{np.median(speech):.1f} |')
+    return 0
+
+
+def _grace_latencies(grace, windows, speech_after):
+    """Seconds from publishing each vision result to receiving its Activity."""
+    import time
+
+    import numpy as np
+    import rclpy
+
+    from avar_msgs.msg import Activity, ActivityProbabilities
+    from avar_ros.cli.processes import start_node, stop_node
+    from avar_ros.core.activities import load_activities, Prediction
+    from avar_ros.ros import qos, topics
+    from avar_ros.ros.conversions import probabilities_message
+
+    labels = tuple(a.label for a in load_activities())
+    p = np.full(len(labels), 1.0 / len(labels))
+
+    def message(source, end, start):
+        return probabilities_message(Prediction(labels, p, labels[0], float(p[0])), end, start,
+                                     source)
+    process = start_node('fusion_node', ['-p', f'audio_grace:={grace}'])
+    rclpy.init()
+    node = rclpy.create_node('bench_fusion')
+    received = {}
+    node.create_subscription(Activity, topics.ACTIVITY, lambda m: received.setdefault(
+        m.header.stamp.sec, time.perf_counter()), qos.RESULTS)
+    vision = node.create_publisher(ActivityProbabilities, topics.VISION_PROBABILITIES,
+                                   qos.RESULTS)
+    audio = node.create_publisher(ActivityProbabilities, topics.AUDIO_PROBABILITIES, qos.RESULTS)
+    sent = {}
+    try:
+        deadline = time.monotonic() + 60
+        while (vision.get_subscription_count() == 0 or audio.get_subscription_count() == 0
+               or node.count_publishers(topics.ACTIVITY) == 0):
+            if time.monotonic() > deadline or process.poll() is not None:
+                raise RuntimeError('fusion_node did not come up within 60 s')
+            rclpy.spin_once(node, timeout_sec=0.1)
+        for i in range(windows):
+            end = 1000 + 2 * i
+            sent[end] = time.perf_counter()
+            vision.publish(message('vision', end, end - 2))
+            for half in range(2):  # 0.2 s per vision result: 5 per second
+                stop = time.monotonic() + 0.1
+                while time.monotonic() < stop:
+                    rclpy.spin_once(node, timeout_sec=0.01)
+                if speech_after and half == 0:
+                    audio.publish(message('audio', end + 0.5, end + 0.1))
+        stop = time.monotonic() + grace + 2.0
+        while time.monotonic() < stop and len(received) < windows:
+            rclpy.spin_once(node, timeout_sec=0.05)
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+        stop_node(process)
+    return [received[k] - sent[k] for k in sent if k in received]

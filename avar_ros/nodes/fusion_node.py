@@ -1,10 +1,11 @@
 """fusion: fuses each vision result with the speech heard around its window into /avar/activity."""
+import time
 
 import numpy as np
 
 from avar_msgs.msg import Activity, ActivityProbabilities
 from avar_ros.core.activities import load_activities, UNKNOWN
-from avar_ros.core.fusion.matching import AudioBuffer
+from avar_ros.core.fusion.matching import AudioBuffer, GraceQueue
 from avar_ros.core.fusion.model import FusionModel, probability_problem
 from avar_ros.core.share import share_path
 from avar_ros.core.stamps import seconds_to_ns
@@ -31,7 +32,11 @@ PARAMETERS = (
     Param('max_gap', 1.0, 'a vision or audio stamp more than this many seconds before the newest '
           'one empties the audio buffer (the streams started over, e.g. a looped replay)',
           greater_than(0.0)),
+    Param('audio_grace', 0.0, 'seconds a vision result may wait for an utterance that ended '
+          'inside its window but has not arrived yet (0 = answer at once); adds up to this '
+          'much latency while nobody speaks', at_least(0.0), read_only=True),
 )
+GRACE_CHECK_S = 0.01  # period of the check for vision results whose grace period is over
 
 
 class FusionNode(GuardedNode):
@@ -48,6 +53,9 @@ class FusionNode(GuardedNode):
         self.audio = AudioBuffer(self.params['audio_buffer_size'])
         self.newest = {'vision': None, 'audio': None}  # newest stamp per input, int ns
         self.audio_restarted = False  # an audio jump since the last vision result
+        self.waiting = GraceQueue(self.params['audio_grace'])
+        if self.waiting.grace > 0:
+            self.create_timer(GRACE_CHECK_S, self.grace_timer_callback)
         self.publisher = self.create_publisher(Activity, topics.ACTIVITY, qos.RESULTS)
         self.create_subscription(ActivityProbabilities, topics.VISION_PROBABILITIES,
                                  self.vision_callback, qos.RESULTS)
@@ -114,15 +122,33 @@ class FusionNode(GuardedNode):
             self.diagnostics.counters['audio_rejected'] += 1
         elif self.accepted(msg, 'audio'):
             self.audio.add(stamp, msg)
+        else:
+            return
+        self.waiting.heard(stamp)
+        self.release_waiting()
 
     def vision_callback(self, msg: ActivityProbabilities) -> None:
-        """Fuse a vision result with the latest matching utterance; publish with its stamp."""
+        """Hold a valid vision result for late audio (`audio_grace`), then fuse it."""
         self.diagnostics.counters['vision_in'] += 1
         stamp = stamp_to_ns(msg.header.stamp)
         self.check_time('vision', stamp)
+        if self.accepted(msg, 'vision'):
+            self.waiting.push(stamp, msg, time.monotonic())
+            self.release_waiting()
+
+    def grace_timer_callback(self) -> None:
+        """Fuse the vision results whose grace period is over."""
+        self.release_waiting()
+
+    def release_waiting(self) -> None:
+        """Fuse and publish every vision result that need wait no longer, oldest first."""
+        for msg in self.waiting.ready(time.monotonic()):
+            self.fuse(msg)
+
+    def fuse(self, msg: ActivityProbabilities) -> None:
+        """Fuse a vision result with the latest matching utterance; publish with its stamp."""
         with self.diagnostics.timer:
-            if not self.accepted(msg, 'vision'):
-                return
+            stamp = stamp_to_ns(msg.header.stamp)
             start = stamp_to_ns(msg.window_start)
             memory = seconds_to_ns(self.params['audio_memory'])
             audio = self.audio.latest(start, stamp, memory)
@@ -151,7 +177,8 @@ class FusionNode(GuardedNode):
         message = (f'{counters["activity_out"]} activities, {counters["fused_with_audio"]} '
                    f'with speech; model: {self.model_problem or "trained"}')
         return level, message, {'model': self.model_problem or 'trained',
-                                'audio_buffered': str(len(self.audio))}
+                                'audio_buffered': str(len(self.audio)),
+                                'vision_waiting': str(len(self.waiting))}
 
 
 def main(args=None):

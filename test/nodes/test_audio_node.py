@@ -2,6 +2,7 @@
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.serialization import serialize_message
@@ -78,7 +79,8 @@ def test_node_publishes_probabilities_stamped_with_the_utterance(domain_id):
             'published') == '2', 5.0)
         assert float(counters(diagnostics)['processing_ms_median']) > 0.0
         maps = Path(f'/proc/{node.process.pid}/maps').read_text()
-        assert 'fasttext' in maps and 'libtorch' not in maps  # the node must not load torch
+        assert 'libtorch' not in maps  # the node must not load torch
+        assert 'matrix.npy' in maps  # the 8-bit vectors are memory-mapped, not loaded
 
 
 def test_node_survives_bad_transcripts_and_publishes_only_evidence(domain_id):
@@ -116,6 +118,58 @@ def test_plain_text_topic_is_stamped_with_its_receive_time(domain_id):
         assert out[0].label == 'roll'
         assert stamp_to_ns(out[0].header.stamp) * 1e-9 == pytest.approx(sent, abs=2.0)
         assert out[0].window_start == out[0].header.stamp
+
+
+def test_temperature_comes_from_the_fusion_model_and_confidence_weighs_the_answer(
+        domain_id, tmp_path):
+    from avar_ros.core.fusion.model import FusionModel
+    from avar_ros.nodes.audio_node import PARAMETERS
+    assert 'temperature' not in {p.name for p in PARAMETERS}
+    path = FusionModel.unit(LABELS).save(tmp_path / 'fusion.npz')
+    FusionModel(LABELS, [1.0] * len(LABELS), [1.0] * len(LABELS), 0.005).save(path)
+    ros_args = PARAMS + ['-p', f'fusion_model_path:={path}']
+    with NodeProcess('audio_node', domain_id, ros_args) as node, RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        for i, confidence in enumerate((1.0, 0.5, float('nan'))):
+            msg = transcript('stir the soup', 10.0 + i, 10.5 + i)
+            msg.confidence = confidence
+            pub.publish(msg)
+        assert probe.spin_until(lambda: len(out) == 3, 10.0), node.output()
+        sure, unsure, unknown = (np.asarray(m.probabilities) for m in out)
+        assert sure.max() > 0.99  # T = 0.005 from the file: nearly one-hot
+        np.testing.assert_allclose(unsure, 0.5 * sure + 0.5 / len(LABELS), atol=1e-6)
+        np.testing.assert_allclose(unknown, sure, atol=1e-6)
+        assert [m.label for m in out] == ['stir'] * 3
+        assert probe.spin_until(lambda: diagnostics and counters(diagnostics).get(
+            'invalid_confidence') == '1', 5.0), node.output()
+        assert counters(diagnostics)['temperature'] == '0.005'
+
+
+def test_unlisted_verbs_and_tools_name_activities_but_handing_a_tool_does_not(domain_id):
+    with NodeProcess('audio_node', domain_id, PARAMS) as node, RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        lines = ['I will julienne the carrots', 'let me use the rolling pin on the dough',
+                 'pass me the peeler', "I'm busy with the broom"]
+        for i, text in enumerate(lines):
+            pub.publish(transcript(text, 10.0 + i, 10.5 + i))
+        assert probe.spin_until(lambda: len(out) == 4, 10.0), node.output()
+        assert [m.label for m in out] == ['cut', 'roll', 'unknown', 'sweep']
+        assert probe.spin_until(lambda: diagnostics and counters(diagnostics).get(
+            'decided_by_tool_or_object') == '2', 5.0), node.output()
+
+
+def test_a_new_class_list_is_served_at_once_while_its_wordnet_cues_build(domain_id, tmp_path):
+    activities = tmp_path / 'activities.yaml'
+    activities.write_text('activities:\n  - {label: sweep, verb: sweep}\n'
+                          '  - {label: cut, verb: cut, synonyms: [chop]}\n')
+    ros_args = PARAMS + ['-p', f'activities_file:={activities}']
+    with NodeProcess('audio_node', domain_id, ros_args) as node, RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        pub.publish(transcript('I am sweeping the floor', 10.0, 11.0))
+        assert probe.spin_until(lambda: len(out) == 1, 10.0), node.output()
+        assert out[0].label == 'sweep' and list(out[0].labels) == ['sweep', 'cut']
+        assert probe.spin_until(lambda: diagnostics, 5.0)
+        assert counters(diagnostics)['wordnet_cues'] in ('building', 'ready')
 
 
 def test_missing_model_ends_the_node_with_a_message_naming_it(domain_id, tmp_path):
