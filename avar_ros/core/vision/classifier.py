@@ -75,6 +75,20 @@ class VisionClassifier:
         zeros = np.broadcast_to(self._zeros, (len(features), self._zeros.shape[1]))
         return np.asarray(self._network(features, zeros)[-1])
 
+    def embeddings(self, windows: Sequence[tuple]) -> np.ndarray:
+        """Return the (B, D) float32 embeddings of (stamps, joints) windows.
+
+        The embedding is the global latent the decoder reads after the last message-passing step,
+        so `logits_from_embeddings(embeddings(w))` equals the logits of `probabilities(w)`.
+        """
+        features = window_features(self.model, windows)
+        zeros = np.broadcast_to(self._zeros, (len(features), self._zeros.shape[1]))
+        return np.asarray(self._network.latent_globals(features, zeros)[-1], np.float32)
+
+    def logits_from_embeddings(self, embeddings: np.ndarray) -> np.ndarray:
+        """Return the (B, C) logits the decoder (head) gives for (B, D) embeddings."""
+        return np.asarray(self._network.decode(np.asarray(embeddings, np.float32)))
+
     def probabilities(self, windows: Sequence[tuple]) -> np.ndarray:
         """Return (B, C) class probabilities of (stamps, joints) windows."""
         return softmax(self.logits(window_features(self.model, windows)))

@@ -87,6 +87,10 @@ class EncodeProcessDecode(nn.Module):
         Returns:
             `steps` tensors (B, num_classes): the decoded logits after each step (answer = last).
         """
+        return [self.decoder(z) for z in self.latent_globals(nodes, globals_)]
+
+    def latent_globals(self, nodes: torch.Tensor, globals_: torch.Tensor) -> List[torch.Tensor]:
+        """Return the (B, d) latent global after each message-passing step (decoder inputs)."""
         batch, num_nodes, _ = nodes.shape
         topo = self._topology(num_nodes)
         encoded_nodes = self.encoder_node(nodes.reshape(batch * num_nodes, -1)).reshape(
@@ -98,7 +102,7 @@ class EncodeProcessDecode(nn.Module):
             latent_nodes, latent_globals = self._core(
                 torch.cat([encoded_nodes, latent_nodes], -1),
                 torch.cat([encoded_globals, latent_globals], -1), topo)
-            outputs.append(self.decoder(latent_globals))
+            outputs.append(latent_globals)
         return outputs
 
 

@@ -167,6 +167,14 @@ class NumpyGraphNetwork:
         Returns:
             `steps` float32 arrays (B, num_classes): decoded logits after each step.
         """
+        return [self.decode(z) for z in self.latent_globals(nodes, globals_)]
+
+    def decode(self, latent_global: np.ndarray) -> np.ndarray:
+        """Map (B, d) latent globals to (B, num_classes) logits (the decoder)."""
+        return self.blocks['decoder'](np.asarray(latent_global, np.float32))
+
+    def latent_globals(self, nodes: np.ndarray, globals_: np.ndarray) -> List[np.ndarray]:
+        """Return the (B, d) latent global after each message-passing step (decoder inputs)."""
         nodes = np.asarray(nodes, np.float32)
         globals_ = np.asarray(globals_, np.float32)
         batch, num_nodes, _ = nodes.shape
@@ -180,5 +188,5 @@ class NumpyGraphNetwork:
             latent_nodes, latent_globals = self._core(
                 np.concatenate([encoded_nodes, latent_nodes], -1),
                 np.concatenate([encoded_globals, latent_globals], -1), topo)
-            outputs.append(self.blocks['decoder'](latent_globals))
+            outputs.append(latent_globals)
         return outputs

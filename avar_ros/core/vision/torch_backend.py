@@ -43,3 +43,17 @@ class TorchNetwork:
             outputs = self.network(torch.from_numpy(np.array(nodes, np.float32)),
                                    torch.from_numpy(np.array(globals_, np.float32)))
         return [o.numpy() for o in outputs]
+
+    def latent_globals(self, nodes: np.ndarray, globals_: np.ndarray) -> List[np.ndarray]:
+        """Return the (B, d) latent global after each step as numpy arrays."""
+        with torch.no_grad():
+            outputs = self.network.latent_globals(
+                torch.from_numpy(np.array(nodes, np.float32)),
+                torch.from_numpy(np.array(globals_, np.float32)))
+        return [o.numpy() for o in outputs]
+
+    def decode(self, latent_global: np.ndarray) -> np.ndarray:
+        """Map (B, d) latent globals to (B, num_classes) logits."""
+        with torch.no_grad():
+            return self.network.decoder(
+                torch.from_numpy(np.array(latent_global, np.float32))).numpy()

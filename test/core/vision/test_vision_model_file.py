@@ -42,6 +42,23 @@ def test_loaded_model_classifies_like_the_saved_one_on_both_backends(saved):
     assert direct.sum() == pytest.approx(1.0)
 
 
+def test_embeddings_are_the_decoder_input_on_both_backends(saved):
+    model, path = saved
+    rng = np.random.default_rng(2)
+    windows = [(np.linspace(0, 2, 30), rng.normal(0, 0.3, (30, 25, 4)).astype(np.float32))
+               for _ in range(3)]
+    reference = None
+    for backend in ('numpy', 'torch'):
+        classifier = VisionClassifier.load(path, backend)
+        z = classifier.embeddings(windows)
+        assert z.shape == (3, model.config['latent']) and z.dtype == np.float32
+        logits = classifier.logits_from_embeddings(z)
+        np.testing.assert_allclose(np.exp(logits) / np.exp(logits).sum(1, keepdims=True),
+                                   classifier.probabilities(windows), atol=1e-5)
+        reference = z if reference is None else reference
+        np.testing.assert_allclose(z, reference, atol=1e-4)
+
+
 def edit_json(path, change):
     header = json.loads(config_path(path).read_text())
     change(header)
