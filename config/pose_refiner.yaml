@@ -2,8 +2,8 @@
   ros__parameters:
     # Person selection: 'robust' (detected-joint quality + continuity) or 'thesis' (Algorithm 2).
     selection: robust
-    # Frames N of the smoothing window (Algorithm 3).
-    smoothing_window: 5
+    # Seconds of the smoothing window (Algorithm 3; 5 frames at 30 fps, 3 at 15); 0 = none.
+    smoothing_duration: 0.15
     # Detected joints a skeleton needs to be a candidate ('robust').
     min_joints: 8
     # Body sizes (RMS spread of the detected joints) the tracked person may move between frames.

@@ -62,8 +62,7 @@ def vision_probabilities(args):
     import numpy as np
 
     from avar_ros.core.data.dataset import load_dataset, read_manifest
-    from avar_ros.core.vision.classifier import softmax, VisionClassifier
-    from avar_ros.core.vision.graph import node_features
+    from avar_ros.core.vision.classifier import normalised_features, softmax, VisionClassifier
     from avar_ros.core.vision.train import class_list, clip_windows, SPLITS, split_clips, \
         TrainOptions
     classifier = VisionClassifier.load(args.vision_model)
@@ -83,8 +82,7 @@ def vision_probabilities(args):
     parts = []
     for name in ('val', 'test'):
         part = data.subset(split == SPLITS.index(name))
-        features = ((node_features(part.stamps, part.joints) - model.feature_mean)
-                    / model.feature_std).astype(np.float32)
+        features = normalised_features(model, part.stamps, part.joints)
         logits = np.concatenate([classifier.logits(features[i:i + 256])
                                  for i in range(0, len(features), 256)])
         parts.append((part.labels, softmax(logits)))

@@ -39,7 +39,7 @@ def selection_hits(selection: str, ghost_kind: str, seed: int = 3) -> tuple:
     from avar_ros.core.pose.refiner import PoseRefiner
     rng = np.random.default_rng(seed)
     session = generate_session(seed, duration=40.0, ghosts=0)
-    refiner = PoseRefiner(selection=selection, smoothing_window=1)
+    refiner = PoseRefiner(selection=selection, smoothing_duration=0.0)
     hits = outputs = frames = 0
     for stamp, detections in zip(session.stamps, session.frames):
         if len(detections) != 1:

@@ -58,7 +58,7 @@ def _training_arguments(parser) -> None:
     for f in fields(TrainOptions):
         if f.name == 'augment':
             parser.add_argument('--no-augment', dest='augment', action='store_false',
-                                help='no class-balancing augmentation')
+                                help='no class balancing, on-the-fly augmentation, speed variants')
             continue
         kind = float if f.name == 'dropout' else type(getattr(defaults, f.name))
         parser.add_argument(f'--{names.get(f.name, f.name).replace("_", "-")}', dest=f.name,
@@ -71,14 +71,17 @@ def _options(args):
     return TrainOptions(**{f.name: getattr(args, f.name) for f in fields(TrainOptions)})
 
 
-def _load(data_dir: str, options):
-    """Dataset -> (classes, windows, data info)."""
+def _load(data_dir: str, options, speeds=(1.0,)):
+    """Dataset -> (classes, windows, data info); fills the timing options derived from the data."""
     from avar_ros.core.data.dataset import load_dataset, read_manifest
-    from avar_ros.core.vision.train import class_list, clip_windows
+    from avar_ros.core.vision.train import class_list, clip_windows, derive_timing
     manifest = read_manifest(data_dir)
     sequences = load_dataset(data_dir)
     classes = class_list([e['label'] for e in manifest['files']])
-    data = clip_windows(sequences, classes, options)
+    timed = derive_timing(sequences, options)
+    for name in ('window_duration', 'train_hop', 'min_frames'):
+        setattr(options, name, getattr(timed, name))
+    data = clip_windows(sequences, classes, options, speeds)
     info = {'root': str(data_dir), 'clips': len(sequences),
             'synthetic': bool(manifest.get('synthetic'))}
     return classes, data, info
@@ -97,10 +100,10 @@ def train_vision(args) -> int:
     """Train, write the model file and the figures, print the test-split figures."""
     from avar_ros.core.vision.figures import write_figures
     from avar_ros.core.vision.model_file import save_model
-    from avar_ros.core.vision.train import train
+    from avar_ros.core.vision.train import speed_variants, train
     options = _options(args)
     start = time.perf_counter()
-    classes, data, info = _load(args.data, options)
+    classes, data, info = _load(args.data, options, speed_variants(options))
     result = train(data, classes, options, info)
     result.model.info['total_seconds'] = round(time.perf_counter() - start, 1)
     save_model(args.out, result.model)
@@ -133,10 +136,9 @@ def evaluate_vision(args) -> int:
     if args.split != 'all':
         split = split_clips(data.clip_labels, options.seed)[data.clips]
         data = data.subset(split == SPLITS.index(args.split))
-    from avar_ros.core.vision.classifier import softmax
-    from avar_ros.core.vision.graph import node_features
-    features = (node_features(data.stamps, data.joints) - model.feature_mean) / model.feature_std
-    logits = np.concatenate([classifier.logits(features[i:i + 256].astype(np.float32))
+    from avar_ros.core.vision.classifier import normalised_features, softmax
+    features = normalised_features(model, data.stamps, data.joints)
+    logits = np.concatenate([classifier.logits(features[i:i + 256])
                              for i in range(0, len(features), 256)])
     result = metrics(softmax(logits), data.labels, len(classes))
     kind = 'SYNTHETIC ' if info['synthetic'] else ''
@@ -146,7 +148,7 @@ def evaluate_vision(args) -> int:
 
 def search_vision(args) -> int:
     """Train every grid point for a few epochs; write results.md and results.csv."""
-    from avar_ros.core.vision.train import train
+    from avar_ros.core.vision.train import speed_variants, train
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     base = _options(args)
@@ -158,8 +160,10 @@ def search_vision(args) -> int:
         options = _options(args)
         options.conf, options.steps, options.n_frames = conf, steps, n_frames
         if n_frames not in cache:
-            cache[n_frames] = _load(args.data, options)
-        classes, data, info = cache[n_frames]
+            cache[n_frames] = _load(args.data, options, speed_variants(options)), options
+        (classes, data, info), timed = cache[n_frames]
+        for name in ('window_duration', 'train_hop', 'min_frames'):
+            setattr(options, name, getattr(timed, name))
         result = train(data, classes, options, info, progress=False)
         rows.append({'conf': conf, 'steps': steps, 'n_frames': n_frames,
                      'epochs': result.model.info['epochs_run'],
@@ -172,7 +176,7 @@ def search_vision(args) -> int:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    kind = 'SYNTHETIC' if cache[next(iter(cache))][2]['synthetic'] else 'given'
+    kind = 'SYNTHETIC' if cache[next(iter(cache))][0][2]['synthetic'] else 'given'
     header = (f'Vision hyperparameter search on {kind} data ({args.data}), '
               f'{base.epochs} epochs max, lr {base.lr}, seed {base.seed}; '
               'ranked by validation accuracy.\n\n')

@@ -14,7 +14,8 @@ NODE_NAME = 'pose_refiner'
 PARAMETERS = (
     Param('selection', 'robust', "person selection: 'robust' (detected-joint quality + "
           "continuity) or 'thesis' (highest minimum joint confidence)", one_of(SELECTIONS)),
-    Param('smoothing_window', 5, 'frames N of the smoothing window (Algorithm 3)', at_least(1)),
+    Param('smoothing_duration', 0.15, 'seconds of the smoothing window (Algorithm 3); 0 = none',
+          at_least(0.0)),
     Param('min_joints', 8, "detected joints a skeleton needs to be a candidate ('robust')",
           in_range(1, 25)),
     Param('continuity_radius', 1.0, 'body sizes (RMS spread of the detected joints) the tracked '

@@ -111,12 +111,12 @@ def test_refiner_node_selects_smooths_and_survives_bad_frames(domain_id):
 
 
 def test_invalid_parameter_is_refused_with_a_reason(domain_id):
-    ros_args = PARAMS + ['-p', 'smoothing_window:=0']
+    ros_args = PARAMS + ['-p', 'smoothing_duration:=-1.0']
     with NodeProcess('pose_refiner_node', domain_id, ros_args) as node, \
             RosProbe(domain_id) as probe:
         client = probe.node.create_client(SetParameters, '/pose_refiner/set_parameters')
         assert probe.spin_until(client.service_is_ready, 15.0), node.output()
-        assert 'invalid parameter smoothing_window=0: must be >= 1' in node.output()
+        assert 'invalid parameter smoothing_duration=-1.0: must be >= 0.0' in node.output()
 
         request = SetParameters.Request(parameters=[Parameter(
             name='selection', value=ParameterValue(type=ParameterType.PARAMETER_STRING,

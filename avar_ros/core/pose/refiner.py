@@ -20,14 +20,15 @@ class PoseRefiner:
     `last_repairs` counts what `sanitise_detections` repaired or dropped in it.
     """
 
-    def __init__(self, selection: str = 'robust', smoothing_window: int = 5, min_joints: int = 8,
+    def __init__(self, selection: str = 'robust', smoothing_duration: float = 0.15,
+                 min_joints: int = 8,
                  continuity_radius: float = 1.0, continuity_margin: float = 0.5,
                  max_skeletons: int = 64, max_gap: float = 1.0):
         """Configure the refiner.
 
         Args:
             selection: 'robust' (default) or 'thesis' (highest minimum confidence, Algorithm 2).
-            smoothing_window: N frames of the smoothing window (Algorithm 3).
+            smoothing_duration: seconds of the smoothing window (Algorithm 3).
             min_joints: detected joints a skeleton needs to be a candidate ('robust').
             continuity_radius: in body sizes (RMS joint spread): how far the tracked person's
                 centre may move per frame.
@@ -44,7 +45,7 @@ class PoseRefiner:
         self.continuity_margin = continuity_margin
         self.max_skeletons = max_skeletons
         self.max_gap = max_gap
-        self.smoother = SkeletonSmoother(smoothing_window)
+        self.smoother = SkeletonSmoother(smoothing_duration)
         self.counters = Counter()
         self.last_rejection: Optional[str] = None
         self.last_repairs = Counter()
@@ -92,7 +93,7 @@ class PoseRefiner:
         self._previous, self._previous_id = skeletons[index], int(ids[index])
         self.last_person_id = self._previous_id
         self.counters['frames_out'] += 1
-        return self.smoother.push(self._previous)
+        return self.smoother.push(stamp, self._previous)
 
     def refine_sequence(self, sequence: SkeletonSequence) -> Tuple[np.ndarray, np.ndarray]:
         """Refine a whole recording, as the pose_refiner node does frame by frame.

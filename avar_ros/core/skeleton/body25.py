@@ -27,6 +27,14 @@ class SkeletonLayout:
         """Map joint name -> index."""
         return {name: i for i, name in enumerate(self.joints)}
 
+    @property
+    def mirror_index(self) -> Tuple[int, ...]:
+        """Joint index of each joint's mirror image: the R/L name prefix swapped, others fixed."""
+        swap = {'R': 'L', 'L': 'R'}
+        index = self.joint_index
+        return tuple(index.get(swap.get(n[0], '') + n[1:], i) if n[:1] in swap and n[1:2].isupper()
+                     else i for i, n in enumerate(self.joints))
+
     def bone_array(self) -> np.ndarray:
         """Bones as an int array of shape (num_bones, 2)."""
         return np.asarray(self.bones, dtype=np.int64)

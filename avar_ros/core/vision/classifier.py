@@ -4,9 +4,8 @@ from typing import Sequence
 import numpy as np
 
 from avar_ros.core.activities import Prediction
-from avar_ros.core.vision.graph import node_features
+from avar_ros.core.vision.features import node_features, resample
 from avar_ros.core.vision.model_file import VisionModel, load_model
-from avar_ros.core.vision.window import resample
 
 BACKENDS = ('numpy', 'torch')
 
@@ -19,7 +18,7 @@ def softmax(logits: np.ndarray) -> np.ndarray:
 
 
 def window_features(model: VisionModel, windows: Sequence[tuple]) -> np.ndarray:
-    """Resample windows to the model's n_frames and return their normalised node features.
+    """Resample windows to the model's n_frames and return their normalised body-frame features.
 
     Args:
         model: gives n_frames and the normalisation.
@@ -29,7 +28,19 @@ def window_features(model: VisionModel, windows: Sequence[tuple]) -> np.ndarray:
         (B, n_frames * 25, 9) float32.
     """
     pairs = [resample(stamps, joints, model.n_frames) for stamps, joints in windows]
-    features = node_features(np.stack([p[0] for p in pairs]), np.stack([p[1] for p in pairs]))
+    return normalised_features(model, np.stack([p[0] for p in pairs]),
+                               np.stack([p[1] for p in pairs]))
+
+
+def normalised_features(model: VisionModel, stamps: np.ndarray, joints: np.ndarray) -> np.ndarray:
+    """Return the model's normalised node features (B, N, 9) of resampled windows.
+
+    Args:
+        model: gives is_3d and the normalisation.
+        stamps: (B, n_frames) seconds.
+        joints: (B, n_frames, 25, 4) resampled windows.
+    """
+    features = node_features(stamps, joints, model.is_3d)
     return ((features - model.feature_mean) / model.feature_std).astype(np.float32)
 
 

@@ -13,6 +13,7 @@ from a base through `_base_` (the mmaction2 pattern) and differ only in the opti
 import copy
 from typing import Dict, Mapping, Optional, Tuple
 
+from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.vision.graph import NUM_EDGE_TYPES, NUM_NODE_FEATURES
 
 BLOCKS = ('nmlp', 'tabcnn')
@@ -24,10 +25,11 @@ CONFIGS: Dict[str, dict] = {
         'steps': 2,              # message-passing steps (thesis best: 2)
         'aggregation': 'avg',
         'encoder': 'nmlp', 'core': 'nmlp', 'decoder': 'nmlp',
-        'nmlp': {'hidden': 64, 'layers': 1, 'dropout': 0.1},
+        'nmlp': {'hidden': 64, 'layers': 1, 'dropout': 0.0},
         # TabCNN: dense to a side x side matrix, 3 convolutions 3x3 with `channels`, two 2x2
-        # max-pools, dense `hidden`, dense to the output size.
-        'tabcnn': {'side': 4, 'channels': 4, 'hidden': 32, 'dropout': 0.05},
+        # max-pools, dense `hidden`, dense to the output size. Neither the side^2 expansion nor
+        # the channels * (side / 4)^2 pooled map may be narrower than `latent`.
+        'tabcnn': {'side': 8, 'channels': 8, 'hidden': 64, 'dropout': 0.05},
     },
     'conf1': {'_base_': 'base'},
     'conf2': {'_base_': 'conf1', 'aggregation': 'sum'},
@@ -96,6 +98,10 @@ def validate_config(config: Mapping) -> None:
     side = (config.get('tabcnn') or {}).get('side')
     need(isinstance(side, int) and side >= 4 and side % 4 == 0, 'tabcnn.side',
          'must be a multiple of 4 (two 2x2 poolings)')
+    tab, latent = config['tabcnn'], config['latent']
+    need(side ** 2 >= latent and tab['channels'] * (side // 4) ** 2 >= latent, 'tabcnn.side',
+         f'with tabcnn.channels={tab["channels"]} gives an expansion (side^2) or pooled map '
+         f'(channels * (side/4)^2) narrower than latent={latent}: a bottleneck, not a TabCNN')
     for key in ('nmlp', 'tabcnn'):
         dropout = config[key].get('dropout')
         need(isinstance(dropout, (int, float)) and 0.0 <= dropout < 1.0, f'{key}.dropout',
@@ -107,11 +113,12 @@ def block_sizes(latent: int, num_classes: int) -> Dict[str, Tuple[str, int, int]
 
     The role ('encoder' | 'core' | 'decoder') selects the block type in a configuration; role
     'linear' is a plain linear map: the global encoder, whose input is always zeros, so it is a
-    learned constant (a BatchNorm on that constant batch has zero variance, and its running
-    statistics then turned the constant into a large offset in eval mode). The core
+    learned constant. The core
     sees concat(encoder output, previous core output), so its states have 2d entries; a message
     sees (sender state, edge type); a node update (own state, aggregate, global); the global
-    update (aggregated nodes, global).
+    update (nodes aggregated over time per joint, 25 x d, and the global): nodes carry no joint
+    identity, and one mean over all 25 x T nodes drowned the two moving wrists in the still
+    joints (the network barely learnt).
     """
     d = latent
     return {
@@ -119,13 +126,14 @@ def block_sizes(latent: int, num_classes: int) -> Dict[str, Tuple[str, int, int]
         'encoder_global': ('linear', num_classes, d),
         'core_edge': ('core', 2 * d + NUM_EDGE_TYPES, d),
         'core_node': ('core', 2 * d + d + 2 * d, d),
-        'core_global': ('core', d + 2 * d, d),
+        'core_global': ('core', NUM_JOINTS * d + 2 * d, d),
         'decoder': ('decoder', d, num_classes),
     }
 
 
 def _norm_shapes(prefix: str, size: int) -> Dict[str, tuple]:
-    return {f'{prefix}.{n}': (size,) for n in ('weight', 'bias', 'running_mean', 'running_var')}
+    """Return the affine parameters of a LayerNorm / GroupNorm (no running statistics)."""
+    return {f'{prefix}.{n}': (size,) for n in ('weight', 'bias')}
 
 
 def block_parameter_shapes(prefix: str, kind: str, size_in: int, size_out: int,

@@ -4,7 +4,7 @@ Nodes are the 25 joints x n_frames time steps, numbered `t * 25 + j`. Edges neve
 edges are the 24 BODY_25 bones in both directions inside each frame, temporal edges link every
 joint to itself in the previous and next step. Edge feature = one-hot type, temporal (1, 0),
 spatial (0, 1). Input globals are zeros: the thesis fed the one-hot label there, which leaks the
-answer.
+answer. The node features are in `features.py`.
 """
 from dataclasses import dataclass
 from functools import lru_cache
@@ -89,65 +89,3 @@ def topology(n_frames: int) -> GraphTopology:
     for array in arrays:
         array.setflags(write=False)
     return GraphTopology(n_frames, *arrays)
-
-
-def body_centre(joints: np.ndarray) -> np.ndarray:
-    """Return the body's central axis point per frame: mean of the detected Neck and MidHip.
-
-    Falls back to the mean of all detected joints of the frame, then to the origin.
-
-    Args:
-        joints: (..., 25, 4) x, y, z, confidence.
-
-    Returns:
-        (..., 3) positions.
-    """
-    detected = (joints[..., 3] > 0.0).astype(np.float32)
-    centre_mask = np.zeros(NUM_JOINTS, np.float32)
-    centre_mask[list(BODY_25.centre)] = 1.0
-    out = np.zeros(joints.shape[:-2] + (3,), np.float32)
-    for mask in (detected, detected * centre_mask):  # the centre joints, where seen, win
-        weight = mask.sum(-1, keepdims=True)
-        mean = (joints[..., :3] * mask[..., None]).sum(-2) / np.maximum(weight, 1.0)
-        out = np.where(weight > 0, mean, out)
-    return out
-
-
-def time_derivative(values: np.ndarray, stamps: np.ndarray) -> np.ndarray:
-    """Return d values / dt: central differences inside, one-sided at both ends.
-
-    Args:
-        values: (..., T, K, 3).
-        stamps: (..., T) seconds, strictly increasing.
-
-    Returns:
-        (..., T, K, 3) per second.
-    """
-    steps = np.arange(values.shape[-3])
-    low, high = np.maximum(steps - 1, 0), np.minimum(steps + 1, len(steps) - 1)
-    dt = (stamps[..., high] - stamps[..., low])[..., None, None]
-    return (values[..., high, :, :] - values[..., low, :, :]) / dt
-
-
-def node_features(stamps: np.ndarray, joints: np.ndarray) -> np.ndarray:
-    """Return the 9 node features of resampled windows.
-
-    Velocities are finite differences over the stamps (central inside, one-sided at the ends), in
-    units per second. An undetected joint (confidence 0) sits at the body centre of its frame, so
-    it moves with the body and has no joint velocity of its own.
-
-    Args:
-        stamps: (..., T) seconds, strictly increasing along the last axis, T >= 2.
-        joints: (..., T, 25, 4) x, y, z, confidence.
-
-    Returns:
-        (..., T * 25, 9) float32: position, body velocity, joint velocity; node t * 25 + j.
-    """
-    stamps = np.asarray(stamps, np.float64)
-    joints = np.asarray(joints, np.float32)
-    centre = body_centre(joints)[..., None, :]
-    position = np.where(joints[..., 3:] > 0.0, joints[..., :3], centre)
-    body_velocity = np.broadcast_to(time_derivative(centre, stamps), position.shape)
-    velocity = time_derivative(position, stamps)
-    features = np.concatenate([position, body_velocity, velocity - body_velocity], -1)
-    return features.reshape(joints.shape[:-3] + (-1, NUM_NODE_FEATURES)).astype(np.float32)

@@ -58,7 +58,10 @@ class EncodeProcessDecode(nn.Module):
         return self._topologies[num_nodes]
 
     def _aggregate_nodes(self, nodes: torch.Tensor) -> torch.Tensor:
-        return nodes.mean(1) if self.aggregation == 'avg' else nodes.sum(1)
+        """Pool (B, T * 25, d) node states over time per joint -> (B, 25 * d)."""
+        per_joint = nodes.reshape(len(nodes), -1, NUM_JOINTS, nodes.shape[-1])
+        pooled = per_joint.mean(1) if self.aggregation == 'avg' else per_joint.sum(1)
+        return pooled.flatten(1)
 
     def _core(self, nodes: torch.Tensor, globals_: torch.Tensor, topo: dict):
         batch, num_nodes, width = nodes.shape

@@ -1,9 +1,8 @@
 """The graph network in numpy (inference only): the same weights as the torch model, without torch.
 
 Importing torch costs a node ~190 MB of resident memory; this path keeps vision_node lean.
-BatchNorm (eval mode, running statistics) is folded into the preceding linear or convolution,
-dropout is the identity, and the 3x3 convolutions of the tiny TabCNN images are unrolled into dense
-matrices.
+Normalisation uses per-row statistics (LayerNorm, one-group GroupNorm), dropout is the identity,
+and the 3x3 convolutions of the tiny TabCNN images are unrolled into dense matrices.
 """
 from typing import Dict, List, Mapping
 
@@ -13,17 +12,7 @@ from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.vision.config import AGGREGATIONS, block_sizes
 from avar_ros.core.vision.graph import NUM_EDGE_TYPES, topology
 
-BATCH_NORM_EPS = 1e-5  # torch.nn.BatchNorm default
-
-
-def _folded(weights: Mapping[str, np.ndarray], layer: str, norm: str):
-    """Return (W, b) of `layer` with the BatchNorm `norm` after it folded in."""
-    w = weights[f'{layer}.weight'].astype(np.float64)
-    b = weights[f'{layer}.bias'].astype(np.float64)
-    scale = weights[f'{norm}.weight'] / np.sqrt(weights[f'{norm}.running_var'] + BATCH_NORM_EPS)
-    w = w * scale.reshape((-1,) + (1,) * (w.ndim - 1))
-    b = (b - weights[f'{norm}.running_mean']) * scale + weights[f'{norm}.bias']
-    return w.astype(np.float32), b.astype(np.float32)
+NORM_EPS = 1e-5  # torch.nn.LayerNorm / GroupNorm default
 
 
 def _linear(weights: Mapping[str, np.ndarray], layer: str):
@@ -32,21 +21,30 @@ def _linear(weights: Mapping[str, np.ndarray], layer: str):
             weights[f'{layer}.bias'].astype(np.float32))
 
 
+def _normalise(x: np.ndarray) -> np.ndarray:
+    """Zero mean, unit variance per row (LayerNorm / one-group GroupNorm without affine)."""
+    mean = x.mean(-1, keepdims=True)
+    centred = x - mean
+    return centred / np.sqrt((centred * centred).mean(-1, keepdims=True) + NORM_EPS)
+
+
 class NumpyNMLP:
-    """NMLP block in eval mode: (M, size_in) -> (M, size_out)."""
+    """NMLP block: (M, size_in) -> (M, size_out)."""
 
     def __init__(self, weights: Mapping[str, np.ndarray], prefix: str, layers: int):
-        """Fold the weights of block `prefix`."""
+        """Collect the weights of block `prefix`."""
         self.layers = []
         for i in range(layers):
-            w, b = _folded(weights, f'{prefix}.layers.{i}.linear', f'{prefix}.layers.{i}.norm')
-            self.layers.append((np.ascontiguousarray(w.T), b))
+            w, b = _linear(weights, f'{prefix}.layers.{i}.linear')
+            norm = f'{prefix}.layers.{i}.norm'
+            self.layers.append((w, b, weights[f'{norm}.weight'].astype(np.float32),
+                                weights[f'{norm}.bias'].astype(np.float32)))
         self.out = _linear(weights, f'{prefix}.out')
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """Apply the block."""
-        for w, b in self.layers:
-            x = np.maximum(x @ w + b, 0.0)
+        for w, b, gain, shift in self.layers:
+            x = np.maximum(_normalise(x @ w + b) * gain + shift, 0.0)
         return x @ self.out[0] + self.out[1]
 
 
@@ -88,12 +86,16 @@ class NumpyTabCNN:
     """
 
     def __init__(self, weights: Mapping[str, np.ndarray], prefix: str, side: int):
-        """Fold the weights of block `prefix` and unroll its convolutions."""
+        """Collect the weights of block `prefix` and unroll its convolutions."""
         self.expand = _linear(weights, f'{prefix}.expand')
         self.convs = []
         for k, size in enumerate((side, side, side // 2)):
-            w, b = _folded(weights, f'{prefix}.convs.{k}.conv', f'{prefix}.convs.{k}.norm')
-            self.convs.append((conv_matrix(w, size), np.tile(b, size * size), size, len(b)))
+            conv, norm = f'{prefix}.convs.{k}.conv', f'{prefix}.convs.{k}.norm'
+            w = weights[f'{conv}.weight']
+            self.convs.append((conv_matrix(w, size),
+                               np.tile(weights[f'{conv}.bias'], size * size).astype(np.float32),
+                               np.tile(weights[f'{norm}.weight'], size * size),
+                               np.tile(weights[f'{norm}.bias'], size * size), size, len(w)))
         self.hidden_w, self.hidden_b = _linear(weights, f'{prefix}.hidden')
         self.out = _linear(weights, f'{prefix}.out')
 
@@ -108,8 +110,8 @@ class NumpyTabCNN:
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """Apply the block."""
         x = np.maximum(x @ self.expand[0] + self.expand[1], 0.0)
-        for k, (matrix, bias, side, channels) in enumerate(self.convs):
-            x = np.maximum(x @ matrix + bias, 0.0)
+        for k, (matrix, bias, gain, shift, side, channels) in enumerate(self.convs):
+            x = np.maximum(_normalise(x @ matrix + bias) * gain + shift, 0.0)
             if k > 0:
                 x = self._pool(x, side, channels)
         x = np.maximum(x @ self.hidden_w + self.hidden_b, 0.0)
@@ -153,7 +155,9 @@ class NumpyGraphNetwork:
             np.broadcast_to(globals_[:, None], (batch, num_nodes, globals_.shape[-1]))], -1)
         nodes = self.blocks['core_node'](node_in.reshape(batch * num_nodes, -1)).reshape(
             batch, num_nodes, -1)
-        pooled = nodes.mean(1) if self.aggregation == 'avg' else nodes.sum(1)
+        per_joint = nodes.reshape(batch, -1, NUM_JOINTS, nodes.shape[-1])  # pooled over time
+        pooled = (per_joint.mean(1) if self.aggregation == 'avg' else per_joint.sum(1)).reshape(
+            batch, -1)
         globals_ = self.blocks['core_global'](np.concatenate([pooled, globals_], -1))
         return nodes, globals_
 

@@ -2,16 +2,17 @@
 
 Raw clips are refined exactly as the pose_refiner node does (`PoseRefiner.refine_sequence`), cut
 into windows by the same `SlidingWindows` the vision node uses, labelled by the majority of their
-frames, resampled to n_frames and turned into window graphs. Clips (not windows: windows of one
-clip overlap) are split 70/20/10, stratified by label, with a seed. Training windows get the
-class-balancing augmentation, then Adam on cross-entropy averaged over the message-passing steps
-plus L2, early stopping on validation loss, and the best epoch's weights are kept.
+frames, resampled to n_frames and turned into body-frame window graphs. Clips (not windows: windows
+of one clip overlap) are split 70/20/10, stratified by label, with a seed. Training windows get
+the class-balancing augmentation, speed variants, and fresh on-the-fly augmentation every epoch
+(`augment.py`); then Adam on cross-entropy averaged over the message-passing steps plus L2, early
+stopping on validation loss, and the best epoch's weights are kept.
 """
 import copy
 import time
 from collections import Counter
 from dataclasses import asdict, dataclass, field
-from typing import Dict, List, Optional, Sequence
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import torch
@@ -20,13 +21,14 @@ from avar_ros.core.activities import load_activities
 from avar_ros.core.data.sequence import NO_LABEL, SkeletonSequence
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.skeleton.body25 import JOINT_INDEX
+from avar_ros.core.vision.augment import augment
 from avar_ros.core.vision.classifier import softmax
 from avar_ros.core.vision.config import resolve_config
-from avar_ros.core.vision.graph import node_features
+from avar_ros.core.vision.features import node_features, resample
 from avar_ros.core.vision.graph_network import build_network
 from avar_ros.core.vision.model_file import VisionModel
 from avar_ros.core.vision.torch_backend import network_arrays
-from avar_ros.core.vision.window import resample, SlidingWindows
+from avar_ros.core.vision.window import SlidingWindows
 
 SPLITS = ('train', 'val', 'test')
 NOSE = JOINT_INDEX['Nose']
@@ -34,26 +36,56 @@ NOSE = JOINT_INDEX['Nose']
 
 @dataclass
 class TrainOptions:
-    """Everything a training run depends on (recorded in the model file)."""
+    """Everything a training run depends on (recorded in the model file).
 
-    conf: str = 'conf4'
+    window_duration, train_hop and min_frames of 0 are derived from the data (`derive_timing`);
+    the model file records the values used.
+    """
+
+    conf: str = 'conf1'
     steps: int = 2
     n_frames: int = 10
-    window_duration: float = 2.0   # s
-    train_hop: float = 0.5         # s between training windows of a clip
-    min_frames: int = 8
+    window_duration: float = 0.0   # s; 0 = from the clip durations (<= 2 s)
+    train_hop: float = 0.0         # s between training windows of a clip; 0 = a quarter window
+    min_frames: int = 0            # fewest frames of a window; 0 = from the frame rate (<= 8)
     max_missing_fraction: float = 0.7
-    epochs: int = 60
-    patience: int = 10             # epochs without a better validation loss before stopping
+    epochs: int = 45
+    patience: int = 8              # epochs without a better validation loss before stopping
     batch_size: int = 32
-    lr: float = 1e-3
+    lr: float = 2e-3
     beta1: float = 0.9
     beta2: float = 0.99
     l2: float = 1e-4               # weight of the sum of squared weights in the loss
     dropout: Optional[float] = None  # overrides the configuration's block dropouts
-    augment: bool = True
+    augment: bool = True           # class balancing, on-the-fly augmentation, speed variants
+    speed: float = 0.2             # speed variants at 1 / (1 + speed) and 1 + speed
+    epoch_windows: int = 1000      # training windows drawn per epoch (all when fewer)
     seed: int = 0
-    threads: int = 2               # torch threads; results are reproducible for a fixed count
+    threads: int = 1               # torch threads; reproducible for a fixed count
+
+
+def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) -> TrainOptions:
+    """Fill window_duration, train_hop and min_frames that are 0 from the data.
+
+    The window is 2 s, or half the duration of the shorter clips (20th percentile) when that is
+    less (short real clips must still give several windows), at least 0.5 s. min_frames is half
+    the frames such a window holds at the lower frame rates (10th percentile), between 3 and 8.
+    """
+    out = copy.copy(options)
+    durations = np.array([s.duration for s in sequences if len(s) > 1])
+    rates = np.array([(len(s) - 1) / s.duration for s in sequences
+                      if len(s) > 1 and s.duration > 0])
+    if not len(durations):
+        raise ValueError('no clip with two or more frames')
+    if not out.window_duration:
+        out.window_duration = float(np.clip(0.5 * np.percentile(durations, 20), 0.5, 2.0))
+        out.window_duration = round(out.window_duration, 2)
+    if not out.train_hop:
+        out.train_hop = round(out.window_duration / 4, 3)
+    if not out.min_frames:
+        frames = 0.5 * out.window_duration * np.percentile(rates, 10)
+        out.min_frames = int(np.clip(np.floor(frames), 3, 8))
+    return out
 
 
 @dataclass
@@ -66,6 +98,7 @@ class WindowData:
         labels: (W,) int class index.
         clips: (W,) int index of the clip each window came from.
         clip_labels: (num_clips,) int class index of each clip.
+        speeds: (W,) playback speed of each window (1 = as recorded).
         is_3d: whether the skeletons are metric 3D.
         skipped: count of windows skipped per reason.
     """
@@ -75,13 +108,15 @@ class WindowData:
     labels: np.ndarray
     clips: np.ndarray
     clip_labels: np.ndarray
+    speeds: np.ndarray
     is_3d: bool = True
     skipped: Dict[str, int] = field(default_factory=dict)
 
     def subset(self, mask: np.ndarray) -> 'WindowData':
         """Return the windows where `mask` is true."""
         return WindowData(self.stamps[mask], self.joints[mask], self.labels[mask],
-                          self.clips[mask], self.clip_labels, self.is_3d, dict(self.skipped))
+                          self.clips[mask], self.clip_labels, self.speeds[mask], self.is_3d,
+                          dict(self.skipped))
 
 
 def class_list(labels: Sequence[str]) -> List[str]:
@@ -92,41 +127,48 @@ def class_list(labels: Sequence[str]) -> List[str]:
 
 
 def clip_windows(sequences: Sequence[SkeletonSequence], classes: Sequence[str],
-                 options: TrainOptions) -> WindowData:
-    """Refine, window, label and resample every clip.
+                 options: TrainOptions, speeds: Sequence[float] = (1.0,)) -> WindowData:
+    """Refine, window, label and resample every clip; timing options must be set.
+
+    For a speed s != 1 the windows span s x window_duration seconds and their stamps are divided
+    by s: the motion played back s times faster (training augmentation).
 
     Raises:
         ValueError: no window survived.
     """
     index = {c: i for i, c in enumerate(classes)}
-    out = {k: [] for k in ('stamps', 'joints', 'labels', 'clips')}
+    out = {k: [] for k in ('stamps', 'joints', 'labels', 'clips', 'speeds')}
     clip_labels, skipped = [], Counter()
     for clip, sequence in enumerate(sequences):
         stamps, joints = PoseRefiner().refine_sequence(sequence)
         frame_labels = sequence.labels[np.searchsorted(sequence.stamps, stamps)]
-        windower = SlidingWindows(options.window_duration, options.train_hop,
-                                  options.min_frames, options.max_missing_fraction)
         clip_label = Counter(frame_labels[frame_labels != NO_LABEL]).most_common(1)
         clip_labels.append(index.get(clip_label[0][0], -1) if clip_label else -1)
-        for window in windower.windows(stamps, joints):
-            labels = frame_labels[np.isin(stamps, window.stamps)]
-            labels = labels[labels != NO_LABEL]
-            if window.skip_reason or not len(labels):
-                skipped[window.skip_reason or 'no_label'] += 1
-                continue
-            label = Counter(labels).most_common(1)[0][0]
-            if label not in index:
-                skipped['unknown_label'] += 1
-                continue
-            times, resampled = resample(window.stamps, window.joints, options.n_frames)
-            for key, value in (('stamps', times), ('joints', resampled),
-                               ('labels', index[label]), ('clips', clip)):
-                out[key].append(value)
+        for speed in speeds:
+            windower = SlidingWindows(options.window_duration * speed, options.train_hop * speed,
+                                      options.min_frames, options.max_missing_fraction)
+            for window in windower.windows(stamps, joints):
+                labels = frame_labels[np.isin(stamps, window.stamps)]
+                labels = labels[labels != NO_LABEL]
+                if window.skip_reason or not len(labels):
+                    if speed == 1.0:
+                        skipped[window.skip_reason or 'no_label'] += 1
+                    continue
+                label = Counter(labels).most_common(1)[0][0]
+                if label not in index:
+                    skipped['unknown_label'] += speed == 1.0
+                    continue
+                times, resampled = resample(window.stamps, window.joints, options.n_frames)
+                for key, value in (('stamps', times / speed), ('joints', resampled),
+                                   ('labels', index[label]), ('clips', clip),
+                                   ('speeds', speed)):
+                    out[key].append(value)
     if not out['labels']:
         raise ValueError(f'no usable window in {len(sequences)} clips (skipped: {dict(skipped)})')
     return WindowData(np.stack(out['stamps']), np.stack(out['joints']).astype(np.float32),
                       np.asarray(out['labels']), np.asarray(out['clips']),
-                      np.asarray(clip_labels), all(s.is_3d for s in sequences), dict(skipped))
+                      np.asarray(clip_labels), np.asarray(out['speeds'], np.float64),
+                      all(s.is_3d for s in sequences), dict(skipped))
 
 
 def split_clips(clip_labels: np.ndarray, seed: int,
@@ -185,7 +227,8 @@ def balance_augment(data: WindowData, rng: np.random.Generator) -> WindowData:
                       np.concatenate([data.joints, np.stack([j for _, j in copies])]),
                       np.concatenate([data.labels, data.labels[index]]),
                       np.concatenate([data.clips, data.clips[index]]),
-                      data.clip_labels, data.is_3d, dict(data.skipped))
+                      data.clip_labels, np.concatenate([data.speeds, data.speeds[index]]),
+                      data.is_3d, dict(data.skipped))
 
 
 def metrics(probabilities: np.ndarray, labels: np.ndarray, num_classes: int) -> dict:
@@ -234,33 +277,32 @@ class Trainer:
         return float(self._loss(outputs, labels)), float(
             (outputs[-1].argmax(1) == labels).float().mean())
 
-    def fit(self, train_x: np.ndarray, train_y: np.ndarray, val_x: np.ndarray,
-            val_y: np.ndarray, progress: bool = True) -> None:
+    def fit(self, epoch_data: Callable[[int], Tuple[np.ndarray, np.ndarray]],
+            val_x: np.ndarray, val_y: np.ndarray, progress: bool = True) -> None:
         """Train with early stopping on validation loss; keep the best epoch's weights.
 
         Args:
-            train_x: (W, N, 9) normalised node features of the training windows.
-            train_y: (W,) their class indices.
+            epoch_data: epoch -> ((W, N, 9) normalised node features, (W,) class indices) of
+                that epoch's (freshly augmented) training windows.
             val_x: (V, N, 9) features of the validation windows.
             val_y: (V,) their class indices.
             progress: show a tqdm bar over epochs.
         """
         from tqdm import tqdm
         opts = self.options
-        x, y = torch.from_numpy(train_x), torch.from_numpy(train_y)
         vx, vy = torch.from_numpy(val_x), torch.from_numpy(val_y)
         generator = torch.Generator().manual_seed(opts.seed)
         best, best_state, waited = float('inf'), None, 0
         bar = tqdm(range(opts.epochs), desc=f'train {self.config["name"]}', disable=not progress,
                    unit='epoch')
         for epoch in bar:
+            train_x, train_y = epoch_data(epoch)
+            x, y = torch.from_numpy(train_x), torch.from_numpy(train_y)
             self.network.train()
             order = torch.randperm(len(x), generator=generator)
             losses, correct = [], 0
             for start in range(0, len(x), opts.batch_size):
                 batch = order[start:start + opts.batch_size]
-                if len(batch) < 2:  # BatchNorm needs two samples
-                    continue
                 outputs = self.network(x[batch], torch.zeros(len(batch), len(self.classes)))
                 loss = self._loss(outputs, y[batch])
                 self.optimiser.zero_grad()
@@ -312,24 +354,46 @@ def normalisation(features: np.ndarray):
     return flat.mean(0).astype(np.float32), np.maximum(flat.std(0), 1e-6).astype(np.float32)
 
 
+def speed_variants(options: TrainOptions) -> Tuple[float, ...]:
+    """Playback speeds of the training windows (1 only without augmentation)."""
+    if not options.augment or options.speed <= 0:
+        return (1.0,)
+    return (1.0 / (1.0 + options.speed), 1.0, 1.0 + options.speed)
+
+
 def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
           data_info: Optional[dict] = None, progress: bool = True) -> TrainResult:
-    """Split, augment, normalise, train and evaluate; return the model and its figures."""
+    """Split, augment, normalise, train and evaluate; return the model and its figures.
+
+    `data` holds the windows of every speed variant; validation and test use speed 1 only.
+    """
     start = time.perf_counter()
     split = split_clips(data.clip_labels, options.seed)[data.clips]
-    parts = {name: data.subset(split == i) for i, name in enumerate(SPLITS)}
+    recorded = data.speeds == 1.0
+    parts = {name: data.subset((split == i) & (recorded | (i == 0)))
+             for i, name in enumerate(SPLITS)}
     if any(len(parts[name].labels) == 0 for name in SPLITS):
         raise ValueError(f'a split is empty ({ {k: len(v.labels) for k, v in parts.items()} }): '
                          'give at least 3 clips per class')
     rng = np.random.default_rng(options.seed)
     train_part = balance_augment(parts['train'], rng) if options.augment else parts['train']
-    raw = {name: node_features(p.stamps, p.joints)
-           for name, p in (('train', train_part), ('val', parts['val']),
-                           ('test', parts['test']))}
-    mean, std = normalisation(raw['train'])
+    is_3d = data.is_3d
+    raw = {name: node_features(p.stamps, p.joints, is_3d)
+           for name, p in (('val', parts['val']), ('test', parts['test']))}
+    mean, std = normalisation(node_features(train_part.stamps, train_part.joints, is_3d))
     feats = {k: ((v - mean) / std).astype(np.float32) for k, v in raw.items()}
+
+    def epoch_data(epoch: int):
+        count = min(len(train_part.labels), options.epoch_windows)
+        pick = rng.choice(len(train_part.labels), count, replace=False)
+        joints = train_part.joints[pick]
+        if options.augment:
+            joints = augment(joints, is_3d, rng)
+        x = (node_features(train_part.stamps[pick], joints, is_3d) - mean) / std
+        return x.astype(np.float32), train_part.labels[pick]
+
     trainer = Trainer(classes, options)
-    trainer.fit(feats['train'], train_part.labels, feats['val'], parts['val'].labels, progress)
+    trainer.fit(epoch_data, feats['val'], parts['val'].labels, progress)
     seconds = time.perf_counter() - start
     test = metrics(softmax(trainer.step_outputs(feats['test'])[-1]), parts['test'].labels,
                    len(classes))
@@ -348,6 +412,6 @@ def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
     }
     model = VisionModel(config=trainer.config, classes=list(classes), n_frames=options.n_frames,
                         window_duration=options.window_duration, hop=options.window_duration,
-                        is_3d=data.is_3d, feature_mean=mean, feature_std=std,
+                        is_3d=is_3d, feature_mean=mean, feature_std=std,
                         weights=network_arrays(trainer.network), info=info)
     return TrainResult(model, trainer, test, val, feats['test'], parts['test'].labels, seconds)

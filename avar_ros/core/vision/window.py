@@ -1,4 +1,4 @@
-"""Windows of refined skeletons: a ring buffer, hop scheduling, resampling and skip rules.
+"""Windows of refined skeletons: a ring buffer, hop scheduling and skip rules.
 
 The thesis recorded D_v seconds, stopped, classified and started again, losing the frames that
 arrived during inference. Here every frame goes into a ring buffer, and a window over the last
@@ -56,36 +56,6 @@ def skip_reason(stamps: np.ndarray, joints: np.ndarray, min_frames: int,
     if float(np.mean(joints[..., 3] <= 0.0)) > max_missing_fraction:
         return 'too_many_missing_joints'
     return None
-
-
-def resample(stamps: np.ndarray, joints: np.ndarray, n_frames: int):
-    """Resample a window to `n_frames` evenly spaced time steps from its first to its last stamp.
-
-    Positions of a joint are interpolated linearly over the frames where it was detected (so an
-    undetected joint never drags a position towards the origin), and held constant beyond them; the
-    confidence is interpolated over all frames. A joint never detected stays at 0 with confidence
-    0.
-
-    Args:
-        stamps: (F,) strictly increasing seconds, F >= 2.
-        joints: (F, 25, 4) x, y, z, confidence.
-        n_frames: time steps of the result.
-
-    Returns:
-        (n_frames,) float64 stamps and (n_frames, 25, 4) float32 joints.
-    """
-    stamps = np.asarray(stamps, np.float64)
-    joints = np.asarray(joints, np.float32)
-    times = np.linspace(stamps[0], stamps[-1], n_frames)
-    out = np.zeros((n_frames, joints.shape[1], 4), np.float32)
-    detected = joints[..., 3] > 0.0
-    for j in range(joints.shape[1]):
-        seen = detected[:, j]
-        if seen.any():
-            for axis in range(3):
-                out[:, j, axis] = np.interp(times, stamps[seen], joints[seen, j, axis])
-        out[:, j, 3] = np.interp(times, stamps, joints[:, j, 3])
-    return times, out
 
 
 class SlidingWindows:

@@ -32,27 +32,38 @@ def ghost(rng, unsure_joint=5, unsure=0.02):
 def test_smoothing_keeps_constant_stream():
     rng = np.random.default_rng(1)
     s = person(rng, feet_missing=False)
-    smoother = SkeletonSmoother(5)
-    for _ in range(12):
-        out = smoother.push(s)
+    smoother = SkeletonSmoother(5 / 30)
+    for i in range(12):
+        out = smoother.push(i / 30, s)
         np.testing.assert_allclose(out, s, rtol=1e-6)
 
 
 def test_smoothing_matches_algorithm_3_by_hand():
-    smoother = SkeletonSmoother(3)
+    smoother = SkeletonSmoother(0.2)
     frames = np.zeros((3, 25, 4), np.float32)
     frames[:, 0] = [[1, 2, 3, 0.9], [3, 4, 5, 0.6], [0, 0, 0, 0.0]]  # joint 0 missing in frame 3
     frames[:, 1] = [[1, 1, 1, 0.5], [2, 2, 2, 0.5], [3, 3, 3, 0.5]]
-    for f in frames:
-        out = smoother.push(f)
+    smoother.push(0.0, frames[2] + 7)  # older than 0.2 s at the end: left out
+    for i, f in enumerate(frames):
+        out = smoother.push(0.1 * (i + 1) + 0.1, f)
     np.testing.assert_allclose(out[0], [2, 3, 4, 0.5], rtol=1e-6)
     np.testing.assert_allclose(out[1], [2, 2, 2, 0.5], rtol=1e-6)
     np.testing.assert_allclose(out[2], [0, 0, 0, 0], atol=0)  # missing in all frames
 
 
-def test_smoothing_window_must_be_positive():
-    with pytest.raises(ValueError, match='>= 1'):
-        SkeletonSmoother(0)
+def test_smoothing_covers_the_same_seconds_at_15_and_30_fps():
+    for fps, frames in ((30, 5), (15, 3), (5, 1)):
+        smoother = SkeletonSmoother(0.15)
+        for i in range(10):
+            skeleton = np.zeros((25, 4), np.float32)
+            skeleton[:, 0], skeleton[:, 3] = i, 1.0
+            out = smoother.push(i / fps, skeleton)
+        assert out[0, 0] == pytest.approx(np.mean(np.arange(10 - frames, 10))), fps
+
+
+def test_smoothing_duration_must_not_be_negative():
+    with pytest.raises(ValueError, match='>= 0 s'):
+        SkeletonSmoother(-0.1)
 
 
 def test_thesis_rule_picks_highest_minimum_and_breaks_ties_deterministically():
@@ -114,7 +125,7 @@ def test_sanitise_keeps_good_joints_and_drops_malformed_skeletons():
 def test_refiner_rejects_bad_frames_without_losing_good_ones():
     rng = np.random.default_rng(6)
     real = person(rng)
-    refiner = PoseRefiner(smoothing_window=1)
+    refiner = PoseRefiner(smoothing_duration=0.0)
     assert refiner.process(1.0, [real, ghost(rng)]) is not None
     assert refiner.process(0.5, [real]) is None
     assert refiner.last_rejection == 'stamp_not_increasing'
@@ -145,7 +156,7 @@ def test_robust_selection_wins_on_frames_with_ghosts():
     rng = np.random.default_rng(8)
     hits = {'thesis': 0, 'robust': 0}
     for selection in hits:
-        refiner = PoseRefiner(selection=selection, smoothing_window=1)
+        refiner = PoseRefiner(selection=selection, smoothing_duration=0.0)
         for t in range(100):
             real = person(rng, centre=(0.01 * t, 0, 2))
             frame = [ghost(rng, unsure=float(rng.uniform(0.02, 0.2))), real]
@@ -163,7 +174,7 @@ def test_layout_table_has_24_bones_over_25_joints():
 
 def test_weak_ghost_does_not_take_over_when_the_person_is_missed_for_a_frame():
     rng = np.random.default_rng(9)
-    refiner = PoseRefiner(smoothing_window=1)
+    refiner = PoseRefiner(smoothing_duration=0.0)
     weak = ghost(rng, unsure_joint=12)
     weak[:10] = 0.0  # a ghost of 15 joints, one of them very unsure
     real = person(rng)

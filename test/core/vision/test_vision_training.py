@@ -3,8 +3,9 @@ import numpy as np
 import pytest
 
 from avar_ros.core.data.synthetic import generate_clip
-from avar_ros.core.vision.train import (balance_augment, clip_windows, metrics, split_clips,
-                                        train, TrainOptions, WindowData, window_nose)
+from avar_ros.core.vision.train import (balance_augment, clip_windows, derive_timing, metrics,
+                                        speed_variants, split_clips, train, TrainOptions,
+                                        WindowData, window_nose)
 
 CLASSES = ['sweep', 'cut', 'roll']
 
@@ -14,10 +15,23 @@ def windows():
     """Synthetic clips of three activities, refined and windowed as for training."""
     clips = [generate_clip(label, seed=10 * i + k, duration=4.0)
              for i in range(12) for k, label in enumerate(CLASSES)]
-    return clip_windows(clips, CLASSES, TrainOptions(n_frames=10, train_hop=0.5))
+    options = TrainOptions(n_frames=10, window_duration=2.0, train_hop=0.5, min_frames=8)
+    return clip_windows(clips, CLASSES, options, speed_variants(options))
+
+
+def test_timing_follows_the_clips_when_they_are_short():
+    long_clips = [generate_clip('cut', seed=s, duration=6.0, fps=30.0) for s in range(5)]
+    short = [generate_clip('cut', seed=s, duration=1.6, fps=5.0) for s in range(5)]
+    assert derive_timing(long_clips, TrainOptions()).window_duration == 2.0
+    timed = derive_timing(short, TrainOptions())
+    assert timed.window_duration == pytest.approx(0.5 * 1.6, abs=0.21)
+    assert timed.min_frames == 3 and timed.train_hop == pytest.approx(timed.window_duration / 4)
+    assert derive_timing(short, TrainOptions(window_duration=1.0)).window_duration == 1.0
 
 
 def test_clips_become_labelled_windows_of_the_window_duration(windows):
+    assert sorted(set(windows.speeds)) == pytest.approx([1 / 1.2, 1.0, 1.2])
+    windows = windows.subset(windows.speeds == 1.0)
     assert windows.joints.shape[1:] == (10, 25, 4)
     assert set(windows.labels) == {0, 1, 2}
     span = windows.stamps[:, -1] - windows.stamps[:, 0]  # dropped frames shorten some windows
@@ -41,7 +55,7 @@ def test_augmentation_copies_minority_classes_translated_by_a_nose_offset():
     joints[..., 3] = 1.0
     labels = np.array([0] * 50 + [1] * 10)
     data = WindowData(np.tile(np.linspace(0, 1, 4), (60, 1)), joints, labels, np.arange(60),
-                      labels)
+                      labels, np.ones(60))
     out = balance_augment(data, np.random.default_rng(1))
     added = out.labels[60:]
     assert np.sum(added == 0) == 0  # the largest class has threshold 1: never copied
@@ -62,7 +76,8 @@ def test_metrics_count_accuracy_top3_and_confusion():
 
 def test_short_training_run_learns_above_chance(windows):
     options = TrainOptions(conf='conf1', epochs=20, patience=20, batch_size=16, lr=3e-3,
-                           threads=1)
+                           threads=1, window_duration=2.0, train_hop=0.5, min_frames=8,
+                           epoch_windows=300)
     result = train(windows, CLASSES, options, progress=False)
     held_out = [result.val_metrics, result.test_metrics]  # clips never trained on
     correct = sum(m['accuracy'] * m['windows'] for m in held_out)
@@ -71,7 +86,8 @@ def test_short_training_run_learns_above_chance(windows):
 
 
 def test_training_is_deterministic_given_a_seed(windows):
-    options = TrainOptions(conf='conf3', epochs=2, patience=2, threads=1)
+    options = TrainOptions(conf='conf3', epochs=2, patience=2, threads=1, window_duration=2.0,
+                           train_hop=0.5, min_frames=8, epoch_windows=100)
     first = train(windows, CLASSES, options, progress=False).model.weights
     second = train(windows, CLASSES, options, progress=False).model.weights
     assert all(np.array_equal(first[k], second[k]) for k in first)

@@ -1,8 +1,8 @@
-"""Ring buffer, hop scheduling, resampling and skip rules of vision windows."""
+"""Ring buffer, hop scheduling and skip rules of vision windows."""
 import numpy as np
 import pytest
 
-from avar_ros.core.vision.window import resample, skip_reason, SlidingWindows
+from avar_ros.core.vision.window import skip_reason, SlidingWindows
 
 
 def linear_stream(fps: float, seconds: float, speed=(1.0, 0.5, 0.0)):
@@ -13,33 +13,6 @@ def linear_stream(fps: float, seconds: float, speed=(1.0, 0.5, 0.0)):
     joints[..., :3] += stamps[:, None, None] * np.asarray(speed)
     joints[..., 3] = 0.9
     return stamps, joints
-
-
-@pytest.mark.parametrize('fps', [15.0, 30.0], ids=['15fps', '30fps'])
-def test_resampling_a_linear_motion_is_exact_at_any_rate(fps):
-    stamps, joints = linear_stream(fps, 2.0)
-    times, out = resample(stamps, joints, 10)
-    assert times.shape == (10,) and out.shape == (10, 25, 4)
-    np.testing.assert_allclose(times, np.linspace(0, 2.0, 10))
-    np.testing.assert_allclose(out[:, 3, 0], 3 + times, atol=1e-5)
-    np.testing.assert_allclose(out[:, 3, 1], 0.5 * times, atol=1e-5)
-    np.testing.assert_allclose(out[..., 3], 0.9, atol=1e-6)
-
-
-def test_resampling_bridges_an_undetected_joint_instead_of_pulling_it_to_zero():
-    stamps, joints = linear_stream(10.0, 1.0)
-    joints[3:8, 4] = 0.0  # RWrist lost for half a second: OpenPose writes zeros
-    times, out = resample(stamps, joints, 11)
-    np.testing.assert_allclose(out[:, 4, 0], 4 + times, atol=1e-5)
-    assert out[5, 4, 3] == pytest.approx(0.0, abs=1e-6)
-    assert out[0, 4, 3] == pytest.approx(0.9)
-
-
-def test_joint_never_detected_stays_at_zero_with_zero_confidence():
-    stamps, joints = linear_stream(30.0, 1.0)
-    joints[:, 21] = 0.0
-    _, out = resample(stamps, joints, 10)
-    assert np.all(out[:, 21] == 0.0)
 
 
 def test_windows_come_every_hop_of_stamp_time_and_hold_the_window_duration():

@@ -1,0 +1,153 @@
+"""Anti-aliased resampling, the body frame and the node features, against hand-computed values."""
+import numpy as np
+import pytest
+
+from avar_ros.core.data.synthetic import generate_clip
+from avar_ros.core.pose.refiner import PoseRefiner
+from avar_ros.core.skeleton.body25 import BODY_25, JOINT_INDEX
+from avar_ros.core.vision.augment import augment
+from avar_ros.core.vision.features import body_frame, node_features, resample
+
+WRIST, NECK, MID_HIP = JOINT_INDEX['RWrist'], JOINT_INDEX['Neck'], JOINT_INDEX['MidHip']
+
+
+def linear_stream(fps: float, seconds: float, speed=(1.0, 0.5, 0.0)):
+    """Skeleton whose joints all move at `speed` units/s from x = joint index."""
+    stamps = np.arange(0.0, seconds + 1e-9, 1.0 / fps)
+    joints = np.zeros((len(stamps), 25, 4), np.float32)
+    joints[..., 0] = np.arange(25)
+    joints[..., :3] += stamps[:, None, None] * np.asarray(speed)
+    joints[..., 3] = 0.9
+    return stamps, joints
+
+
+def window(seed: int = 0, fps: float = 30.0):
+    """Two seconds of a refined synthetic (3D) cut clip."""
+    stamps, joints = PoseRefiner().refine_sequence(generate_clip('cut', seed, fps=fps))
+    keep = stamps <= stamps[0] + 2.0
+    return stamps[keep], joints[keep]
+
+
+@pytest.mark.parametrize('fps', [15.0, 30.0], ids=['15fps', '30fps'])
+def test_resampling_a_linear_motion_is_exact_inside_the_window(fps):
+    stamps, joints = linear_stream(fps, 2.0)
+    times, out = resample(stamps, joints, 10)
+    assert times.shape == (10,) and out.shape == (10, 25, 4)
+    np.testing.assert_allclose(times, np.linspace(0, 2.0, 10))
+    np.testing.assert_allclose(out[2:-2, 3, 0], 3 + times[2:-2], atol=1e-4)
+    np.testing.assert_allclose(out[2:-2, 3, 1], 0.5 * times[2:-2], atol=1e-4)
+    np.testing.assert_allclose(out[..., 3], 0.9, atol=1e-6)
+
+
+def test_resampling_low_passes_motion_faster_than_the_output_rate():
+    stamps = np.arange(0.0, 2.0 + 1e-9, 1 / 30)
+    joints = np.zeros((len(stamps), 25, 4), np.float32)
+    joints[..., 3] = 1.0
+    joints[:, WRIST, 1] = np.sin(2 * np.pi * 4.0 * stamps)  # 4 Hz; 10 steps in 2 s = 4.5 Hz
+    _, out = resample(stamps, joints, 10)
+    point_sampled = np.sin(2 * np.pi * 4.0 * np.linspace(0, 2, 10))
+    assert np.abs(point_sampled).max() > 0.6  # point sampling aliases it into a slow motion
+    assert np.abs(out[:, WRIST, 1]).max() < 0.3
+
+
+def test_features_are_the_same_at_15_and_30_fps():
+    f30 = node_features(*resample(*window(3, 30.0), 10), True)
+    f15 = node_features(*resample(*window(3, 15.0), 10), True)
+    assert np.abs(f30[..., :3] - f15[..., :3]).mean() < 0.05 * np.abs(f30[..., :3]).mean()
+
+
+def test_integer_nanosecond_stamps_give_the_float_second_result():
+    stamps, joints = linear_stream(30.0, 2.0)
+    nanoseconds = (10 ** 18 + np.round(stamps * 1e9)).astype(np.int64)
+    np.testing.assert_allclose(resample(nanoseconds, joints, 10)[1], resample(stamps, joints,
+                                                                              10)[1], atol=1e-5)
+
+
+def test_resampling_bridges_an_undetected_joint_instead_of_pulling_it_to_zero():
+    stamps, joints = linear_stream(10.0, 1.0)
+    joints[3:8, 4] = 0.0  # RWrist lost for half a second: OpenPose writes zeros
+    times, out = resample(stamps, joints, 11)
+    np.testing.assert_allclose(out[3:-3, 4, 0], 4 + times[3:-3], atol=1e-4)
+    assert out[5, 4, 3] < 0.2 and out[0, 4, 3] > 0.7
+
+
+def test_joint_never_detected_stays_at_zero_with_zero_confidence():
+    stamps, joints = linear_stream(30.0, 1.0)
+    joints[:, 21] = 0.0
+    _, out = resample(stamps, joints, 10)
+    assert np.all(out[:, 21] == 0.0)
+
+
+def rotate_about_vertical(joints, angle):
+    """Turn 3D camera-frame joints about the camera's y axis (down) through the body centre."""
+    out = joints.copy()
+    centre = joints[..., [NECK, MID_HIP], :3].mean((0, 1))
+    x, z = joints[..., 0] - centre[0], joints[..., 2] - centre[2]
+    out[..., 0] = centre[0] + np.cos(angle) * x - np.sin(angle) * z
+    out[..., 2] = centre[2] + np.sin(angle) * x + np.cos(angle) * z
+    return out
+
+
+def test_body_frame_ignores_where_the_body_stands_its_size_and_its_facing():
+    _, joints = resample(*window(1), 10)
+    moved = joints.copy()
+    moved[..., :3] = moved[..., :3] * 1.3 + np.array([0.4, -0.2, 1.0], np.float32)
+    moved = rotate_about_vertical(moved, 0.7)
+    a, b = body_frame(joints, True)[0], body_frame(moved, True)[0]
+    np.testing.assert_allclose(a, b, atol=1e-4)
+
+
+def test_body_frame_keeps_gravity():
+    _, joints = resample(*window(1), 10)
+    tilted = joints.copy()  # the whole body turned about the camera's x axis: bending forward
+    centre = joints[..., [NECK, MID_HIP], :3].mean((0, 1))
+    y, z = joints[..., 1] - centre[1], joints[..., 2] - centre[2]
+    tilted[..., 1], tilted[..., 2] = centre[1] + 0.8 * y - 0.6 * z, centre[2] + 0.6 * y + 0.8 * z
+    assert np.abs(body_frame(joints, True)[0] - body_frame(tilted, True)[0]).max() > 0.3
+
+
+def test_2d_pixels_need_no_depth():
+    _, joints = resample(*window(2), 10)
+    pixels = joints.copy()
+    pixels[..., :2] = 600 * joints[..., :2] / np.maximum(joints[..., 2:3], 0.1) + 320
+    pixels[..., 2] = 0.0
+    positions, _, _ = body_frame(pixels, False)
+    torso = np.linalg.norm(positions[:, NECK] - positions[:, MID_HIP], axis=-1)
+    np.testing.assert_allclose(torso, 1.0, rtol=0.05)
+    assert np.all(positions[..., 2] == 0.0)
+
+
+def test_centre_does_not_switch_joints_when_mid_hip_is_lost():
+    stamps, joints = window(4)
+    lost = joints.copy()
+    lost[10:20, MID_HIP, 3] = 0.0  # undetected for a third of a second
+    full = node_features(*resample(stamps, joints, 10), True)
+    gaps = node_features(*resample(stamps, lost, 10), True)
+    assert np.abs(full[:, 3:6] - gaps[:, 3:6]).max() < 0.1  # body velocity barely changes
+
+
+def test_velocities_are_finite_differences_of_body_frame_positions():
+    stamps, joints = resample(*window(5), 10)
+    f = node_features(stamps, joints, True).reshape(10, 25, 9)
+    dt = stamps[2] - stamps[0]
+    np.testing.assert_allclose(f[1:-1, WRIST, 6:], (f[2:, WRIST, :3] - f[:-2, WRIST, :3]) / dt,
+                               atol=1e-4)
+
+
+def test_batched_windows_give_the_features_of_each_window():
+    a, b = resample(*window(6), 10), resample(*window(7), 10)
+    batch = node_features(np.stack([a[0], b[0]]), np.stack([a[1], b[1]]), True)
+    np.testing.assert_allclose(batch[0], node_features(*a, True), atol=1e-5)
+    np.testing.assert_allclose(batch[1], node_features(*b, True), atol=1e-5)
+
+
+def test_mirroring_swaps_left_and_right_joints():
+    _, joints = resample(*window(8), 10)
+    rng = np.random.default_rng(0)
+    from avar_ros.core.vision.augment import Augmentation
+    flipped = augment(joints[None], True, rng, Augmentation(1.0, 0.0, 0.0, 0.0, 0.0))[0]
+    index = BODY_25.joint_index
+    np.testing.assert_allclose(flipped[:, index['LWrist'], 0], -joints[:, index['RWrist'], 0],
+                               atol=1e-5)
+    np.testing.assert_allclose(flipped[:, index['LWrist'], 1:], joints[:, index['RWrist'], 1:],
+                               atol=1e-5)
