@@ -25,7 +25,7 @@ def random_vision_model(path, data_root):
     for name in weights:
         if name.endswith(('running_var', 'weight')) and weights[name].ndim == 1:
             weights[name] = np.abs(weights[name]) + 1.0
-    options = TrainOptions(conf='conf1', train_hop=1.0)
+    options = TrainOptions(conf='conf1', window_duration=2.0, train_hop=1.0, min_frames=8)
     save_model(path, VisionModel(config, LABELS, options.n_frames, options.window_duration,
                                  options.window_duration, True, np.zeros(9, np.float32),
                                  np.ones(9, np.float32), weights,
