@@ -25,8 +25,8 @@ PARAMETERS = (
           at_least(0.0)),
     Param('hop', 0.0, 'seconds of stamp time between windows; 0 = from the model file',
           at_least(0.0)),
-    Param('min_frames', 8, 'fewest frames a window needs; fewer: skipped and counted',
-          at_least(2)),
+    Param('min_frames', 0, 'fewest frames a window needs (0 = what the model was trained with); '
+          'fewer: skipped and counted', at_least(0)),
     Param('max_missing_fraction', 0.7, 'largest share of undetected joint entries in a window '
           '(legs behind a table alone are 0.4); more: skipped and counted', in_range(0.0, 1.0)),
     Param('reject_threshold', 0.0, "answer 'unknown' when the best probability is below this",
@@ -60,7 +60,9 @@ class VisionNode(Node):
     def _windows(self) -> SlidingWindows:
         p = self.params
         return SlidingWindows(p['window_duration'] or self.model.window_duration,
-                              p['hop'] or self.model.hop, p['min_frames'],
+                              p['hop'] or self.model.hop,
+                              p['min_frames'] or self.model.info.get('options', {}).get(
+                                  'min_frames') or 8,
                               p['max_missing_fraction'])
 
     def skeleton_callback(self, msg: SkeletonStamped) -> None:
