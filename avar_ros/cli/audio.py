@@ -68,7 +68,7 @@ def config_defaults() -> dict:
     import yaml
     from avar_ros.core.share import share_path
     path = share_path('config', 'audio_classifier.yaml')
-    return yaml.safe_load(path.read_text())['/audio_classifier']['ros__parameters']
+    return yaml.safe_load(path.read_text())['/**/audio_classifier']['ros__parameters']
 
 
 def build_fasttext(args) -> int:

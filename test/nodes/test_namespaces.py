@@ -36,7 +36,7 @@ def test_two_namespaced_pipelines_on_one_domain_answer_only_their_own_stream(
                 'right': generate_session(22, duration=12.0)}
     custom = tmp_path / 'pose_refiner.yaml'  # a customised copy reaches the namespaced node
     custom.write_text((INSTALLED / 'pose_refiner.yaml').read_text().replace(
-        'smoothing_window: 5', 'smoothing_window: 3'))
+        'smoothing_duration: 0.15', 'smoothing_duration: 0.1'))
     left = [NodeProcess(exe, domain_id, ['-r', '__ns:=/left', '--params-file', str(
         custom if exe == 'pose_refiner_node' else INSTALLED / yaml)]) for exe, yaml in PIPELINE]
     right = [NodeProcess('avar_all_node', domain_id, ['-r', '__ns:=/right'] + [
@@ -59,8 +59,8 @@ def test_two_namespaced_pipelines_on_one_domain_answer_only_their_own_stream(
                     f'/{side}/{topics.ACTIVITY}') and probe.node.count_subscribers(
                     f'/{side}/{topics.SPEECH_TRANSCRIPT}'), 90.0), [
                         p.output() for p in processes]
-            assert _parameter(probe, '/left/pose_refiner', 'smoothing_window') == 3
-            assert _parameter(probe, '/right/pose_refiner', 'smoothing_window') == 5
+            assert _parameter(probe, '/left/pose_refiner', 'smoothing_duration') == 0.1
+            assert _parameter(probe, '/right/pose_refiner', 'smoothing_duration') == 0.15
             exe, yaml = SIMULATOR
             for side, session in sessions.items():
                 session.save(tmp_path / f'{side}.npz')

@@ -70,12 +70,12 @@ def test_refiner_takes_a_new_window_and_refuses_a_bool_for_a_float_for_ten_secon
 
         refused = set_parameter(probe, 'pose_refiner', 'continuity_radius', True)
         assert not refused.successful and 'must be of type float' in refused.reason
-        assert set_parameter(probe, 'pose_refiner', 'smoothing_window', 1).successful
+        assert set_parameter(probe, 'pose_refiner', 'smoothing_duration', 0.0).successful
         refused_at = probe.node.get_clock().now().nanoseconds * 1e-9
         moving = []
         for i in range(4):
             frame = person.copy()
-            frame[:, 0] += 0.01 * i  # with a window of 1 the output is the input itself
+            frame[:, 0] += 0.01 * i  # with no smoothing the output is the input itself
             moving.append(frame)
             msg = SkeletonArray(model='BODY_25', is_3d=True,
                                 skeletons=[array_to_skeleton(frame, 0)])

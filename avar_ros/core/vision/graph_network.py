@@ -58,7 +58,10 @@ class EncodeProcessDecode(nn.Module):
         return self._topologies[num_nodes]
 
     def _aggregate_nodes(self, nodes: torch.Tensor) -> torch.Tensor:
-        return nodes.mean(1) if self.aggregation == 'avg' else nodes.sum(1)
+        """Pool (B, T * 25, d) node states over time per joint -> (B, 25 * d)."""
+        per_joint = nodes.reshape(len(nodes), -1, NUM_JOINTS, nodes.shape[-1])
+        pooled = per_joint.mean(1) if self.aggregation == 'avg' else per_joint.sum(1)
+        return pooled.flatten(1)
 
     def _core(self, nodes: torch.Tensor, globals_: torch.Tensor, topo: dict):
         batch, num_nodes, width = nodes.shape
@@ -87,6 +90,10 @@ class EncodeProcessDecode(nn.Module):
         Returns:
             `steps` tensors (B, num_classes): the decoded logits after each step (answer = last).
         """
+        return [self.decoder(z) for z in self.latent_globals(nodes, globals_)]
+
+    def latent_globals(self, nodes: torch.Tensor, globals_: torch.Tensor) -> List[torch.Tensor]:
+        """Return the (B, d) latent global after each message-passing step (decoder inputs)."""
         batch, num_nodes, _ = nodes.shape
         topo = self._topology(num_nodes)
         encoded_nodes = self.encoder_node(nodes.reshape(batch * num_nodes, -1)).reshape(
@@ -98,7 +105,7 @@ class EncodeProcessDecode(nn.Module):
             latent_nodes, latent_globals = self._core(
                 torch.cat([encoded_nodes, latent_nodes], -1),
                 torch.cat([encoded_globals, latent_globals], -1), topo)
-            outputs.append(self.decoder(latent_globals))
+            outputs.append(latent_globals)
         return outputs
 
 

@@ -125,6 +125,6 @@ def test_no_config_copies_the_audio_temperature():
     import yaml
     from avar_ros.core.share import share_path
     config = yaml.safe_load(share_path('config', 'audio_classifier.yaml').read_text())
-    assert 'temperature' not in config['/audio_classifier']['ros__parameters']
+    assert 'temperature' not in config['/**/audio_classifier']['ros__parameters']
     installed = share_path('models', 'fusion_default.npz')
     assert read_audio_temperature(installed) == FusionModel.load(installed).audio_temperature
