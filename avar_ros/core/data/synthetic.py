@@ -274,17 +274,176 @@ MOTIONS: Dict[str, Callable[[np.ndarray, _Context, np.random.Generator], Tracks]
 }
 
 
+# Motions that are none of the kitchen activities (open-set rejection, enrolment of new classes).
+# The person stands in the same scene; the hands leave the table or the whole body moves.
+
+
+def _hanging(t, c: _Context, rng, side: float) -> np.ndarray:
+    """Return (T, 3): the hand of `side` (+1 right, -1 left) hanging beside the hip."""
+    return _hold(t, (side * rng.uniform(0.18, 0.23), 0.5 * c.height, rng.uniform(0.0, 0.08)),
+                 rng, 0.008)
+
+
+def _still(t, value) -> np.ndarray:
+    return np.full_like(t, value)
+
+
+def _visits(t, rng, rate: float, hold: Tuple[float, float]) -> np.ndarray:
+    """Return (T,) in [0, 1]: smooth excursions (go, hold, return) started at random times."""
+    out = np.zeros_like(t)
+    start = t[0] + rng.uniform(0.0, 0.6)
+    while start < t[-1]:
+        go, stay = rng.uniform(0.4, 0.8), rng.uniform(*hold)
+        w = np.clip(np.minimum((t - start) / go, (start + 2 * go + stay - t) / go), 0.0, 1.0)
+        out = np.maximum(out, w * w * (3 - 2 * w))
+        start += 2 * go + stay + rng.exponential(1.0 / rate)
+    return out
+
+
+def _idle(t, c: _Context, rng) -> Tracks:
+    """Standing still, hands hanging or arms crossed, looking around."""
+    if rng.random() < 0.35:  # arms crossed in front of the chest
+        chest = 0.7 * c.height
+        dominant = _hold(t, (-c.s * 0.08, chest, 0.14), rng, 0.004)
+        other = _hold(t, (c.s * 0.08, chest - 0.03, 0.12), rng, 0.004)
+    else:
+        dominant, other = _hanging(t, c, rng, c.s), _hanging(t, c, rng, -c.s)
+    look = 0.3 * np.sin(2 * np.pi * rng.uniform(0.05, 0.2) * t + rng.uniform(0, 2 * np.pi))
+    return Tracks(dominant, other, _still(t, rng.uniform(-0.03, 0.06)), look,
+                  _still(t, rng.uniform(0.0, 0.3)), np.zeros((len(t), 3)))
+
+
+def _walk_past(t, c: _Context, rng) -> Tracks:
+    """Walking along the table past the camera, arms swinging in counter-phase."""
+    speed = rng.choice([-1.0, 1.0]) * rng.uniform(0.4, 0.9) * c.tempo
+    phi = _phase(t, rng.uniform(0.8, 1.0) * abs(speed) / 0.7, rng)
+    swing = c.amplitude * rng.uniform(0.1, 0.2) * np.sin(phi)
+    dominant = _stack(c.s * 0.2, 0.5 * c.height + 0.3 * np.abs(swing), swing)
+    other = _stack(-c.s * 0.2, 0.5 * c.height + 0.3 * np.abs(swing), -swing)
+    x = speed * (t - t.mean())
+    root = _stack(x, 0.015 * np.cos(2 * phi), np.zeros_like(t))
+    return Tracks(dominant + _wobble(t, rng, 0.01), other + _wobble(t, rng, 0.01),
+                  _still(t, rng.uniform(0.0, 0.08)), 0.08 * np.sin(phi), _still(t, 0.1), root)
+
+
+def _reach_shelf(t, c: _Context, rng) -> Tracks:
+    """Reaching up to a shelf above the table, taking or putting something, and back."""
+    shelf = np.array((c.s * rng.uniform(0.1, 0.35), c.height * rng.uniform(1.0, 1.15),
+                      rng.uniform(0.2, 0.4)))
+    w = _visits(t, rng, 0.5, (0.3, 1.2))[:, None]
+    rest = np.array((c.s * 0.2, 0.5 * c.height, 0.05))
+    dominant = (1 - w) * rest + w * shelf + _wobble(t, rng, 0.006)
+    return Tracks(dominant, _hanging(t, c, rng, -c.s), -0.1 * w[:, 0], 0.15 * c.s * w[:, 0],
+                  -0.4 * w[:, 0], np.zeros((len(t), 3)))
+
+
+def _drink(t, c: _Context, rng) -> Tracks:
+    """Lifting a cup from the table to the mouth, head tilted back, and putting it down."""
+    cup = np.array((c.s * rng.uniform(0.1, 0.25), c.table + 0.1, c.reach + 0.1))
+    mouth = np.array((c.s * 0.03, 0.9 * c.height, 0.12))
+    w = _visits(t, rng, 0.4, (0.8, 2.0))[:, None]
+    dominant = (1 - w) * cup + w * mouth + _wobble(t, rng, 0.004)
+    return Tracks(dominant, _other_hand_idle(t, c, rng), _still(t, 0.05), np.zeros_like(t),
+                  0.3 - 0.6 * w[:, 0], np.zeros((len(t), 3)))
+
+
+def _wave(t, c: _Context, rng) -> Tracks:
+    """Waving to someone: the hand raised beside the head, swinging from side to side."""
+    phi = _phase(t, c.tempo * rng.uniform(1.5, 3.0), rng)
+    raised = np.array((c.s * rng.uniform(0.25, 0.35), c.height * rng.uniform(0.9, 1.05),
+                       rng.uniform(0.05, 0.2)))
+    hand = raised + _stack(c.s * c.amplitude * rng.uniform(0.07, 0.14) * np.sin(phi),
+                           0.02 * np.cos(2 * phi), np.zeros_like(t))
+    return Tracks(hand, _hanging(t, c, rng, -c.s), _still(t, 0.0), np.zeros_like(t),
+                  _still(t, -0.1), np.zeros((len(t), 3)))
+
+
+def _gesture(t, c: _Context, rng) -> Tracks:
+    """Gesturing while talking: both hands in front of the chest moving irregularly."""
+    hands = []
+    for side in (c.s, -c.s):
+        base = np.array((side * rng.uniform(0.1, 0.2), c.height * rng.uniform(0.6, 0.7),
+                         rng.uniform(0.2, 0.3)))
+        hands.append(base + c.amplitude * rng.uniform(2.0, 4.0) * _wobble(t * 3.0, rng, 0.02))
+    nod = 0.1 * np.sin(2 * np.pi * rng.uniform(0.3, 0.8) * t)
+    return Tracks(hands[0], hands[1], _still(t, rng.uniform(0.0, 0.1)),
+                  0.1 * np.sin(2 * np.pi * 0.2 * t), 0.1 + nod, np.zeros((len(t), 3)))
+
+
+def _crouch(t, c: _Context, rng) -> Tracks:
+    """Crouching down behind the table (picking something up) and standing up again."""
+    w = _visits(t, rng, 0.4, (0.5, 1.5))
+    depth = rng.uniform(0.3, 0.5) * c.height
+    root = _stack(np.zeros_like(t), -depth * w, np.zeros_like(t))
+    low = np.array((c.s * 0.2, 0.3 * c.height, 0.3))
+    rest = np.array((c.s * 0.2, 0.5 * c.height, 0.05))
+    dominant = (1 - w[:, None]) * rest + w[:, None] * low + _wobble(t, rng, 0.006)
+    return Tracks(dominant, _hanging(t, c, rng, -c.s) - root * 0.3, 0.5 * w, np.zeros_like(t),
+                  0.3 + 0.3 * w, root)
+
+
+def _phone(t, c: _Context, rng) -> Tracks:
+    """Talking on the phone: one hand held at the ear, the other hanging or gesturing."""
+    ear = np.array((c.s * 0.09, 0.92 * c.height, rng.uniform(-0.02, 0.04)))
+    return Tracks(_hold(t, ear, rng, 0.004), _hanging(t, c, rng, -c.s), _still(t, 0.02),
+                  0.2 * np.sin(2 * np.pi * rng.uniform(0.05, 0.15) * t), _still(t, 0.2),
+                  np.zeros((len(t), 3)))
+
+
+def _clap(t, c: _Context, rng) -> Tracks:
+    """Clapping: both hands meet in front of the chest at a steady beat."""
+    phi = _phase(t, c.tempo * rng.uniform(1.5, 3.0), rng)
+    centre = np.array((0.0, c.height * rng.uniform(0.62, 0.72), rng.uniform(0.25, 0.35)))
+    apart = 0.02 + c.amplitude * rng.uniform(0.08, 0.14) * (1 + np.cos(phi)) / 2
+    return Tracks(centre + _stack(c.s * apart, 0, 0), centre + _stack(-c.s * apart, 0, 0),
+                  _still(t, 0.0), np.zeros_like(t), _still(t, 0.1), np.zeros((len(t), 3)))
+
+
+def _stretch(t, c: _Context, rng) -> Tracks:
+    """Stretching: both arms raised slowly above the head, held, lowered."""
+    w = _visits(t, rng, 0.3, (0.5, 1.5))[:, None]
+    hands = []
+    for side in (c.s, -c.s):
+        up = np.array((side * rng.uniform(0.1, 0.25), 1.2 * c.height, rng.uniform(0.0, 0.1)))
+        down = np.array((side * 0.2, 0.5 * c.height, 0.05))
+        hands.append((1 - w) * down + w * up + _wobble(t, rng, 0.005))
+    return Tracks(hands[0], hands[1], -0.1 * w[:, 0], np.zeros_like(t), -0.3 * w[:, 0],
+                  np.zeros((len(t), 3)))
+
+
+def _point(t, c: _Context, rng) -> Tracks:
+    """Pointing at something across the room with an outstretched arm."""
+    target = np.array((c.s * rng.uniform(0.2, 0.5), c.height * rng.uniform(0.75, 0.9),
+                       rng.uniform(0.35, 0.5)))
+    w = _visits(t, rng, 0.4, (1.0, 2.5))[:, None]
+    rest = np.array((c.s * 0.2, 0.5 * c.height, 0.05))
+    return Tracks((1 - w) * rest + w * target + _wobble(t, rng, 0.005),
+                  _hanging(t, c, rng, -c.s), _still(t, 0.0), 0.2 * c.s * w[:, 0],
+                  _still(t, 0.0), np.zeros((len(t), 3)))
+
+
+OTHER_MOTIONS: Dict[str, Callable[[np.ndarray, _Context, np.random.Generator], Tracks]] = {
+    'idle': _idle, 'walk_past': _walk_past, 'reach_shelf': _reach_shelf, 'drink': _drink,
+    'wave': _wave, 'gesture': _gesture, 'crouch': _crouch, 'phone': _phone, 'clap': _clap,
+    'stretch': _stretch, 'point': _point,
+}
+# Non-kitchen types that calibrate the open-set threshold; the others are held out to test it.
+UNKNOWN_FIT_TYPES = ('idle', 'reach_shelf', 'wave', 'phone', 'clap')
+UNKNOWN_TEST_TYPES = ('walk_past', 'drink', 'gesture', 'crouch', 'stretch', 'point')
+
+
 def _motion(label: str, t: np.ndarray, performer: Performer, rng: np.random.Generator,
             tempo: Optional[float] = None, amplitude: Optional[float] = None) -> Tracks:
-    if label not in MOTIONS:
+    models = {**MOTIONS, **OTHER_MOTIONS}
+    if label not in models:
         raise ValueError(f'no synthetic motion model for activity {label!r}; '
-                         f'known: {sorted(MOTIONS)}')
+                         f'known: {sorted(models)}')
     context = _Context(
         s=performer.side, height=performer.height, table=performer.table_height,
         reach=performer.table_distance,
         tempo=float(tempo if tempo else rng.uniform(0.8, 1.25)),
         amplitude=float(amplitude if amplitude else rng.uniform(0.75, 1.3)))
-    return MOTIONS[label](t, context, rng)
+    return models[label](t, context, rng)
 
 
 def _rest_tracks(t: np.ndarray, performer: Performer, rng: np.random.Generator) -> Tracks:
@@ -471,7 +630,7 @@ def generate_clip(label: str, seed: int, fps: float = 30.0, duration: float = 4.
     """Generate one synthetic clip of `label` as raw 3D BODY_25 pose-estimator output.
 
     Args:
-        label: activity label (one of MOTIONS).
+        label: activity label (one of MOTIONS), or a non-kitchen motion (one of OTHER_MOTIONS).
         seed: seed of `np.random.default_rng`; the same arguments give the same clip.
         fps: camera frame rate (frames are then dropped at random).
         duration: seconds.
