@@ -783,3 +783,12 @@ def _line(rng, activity, classes, labels, speech_rate, contradiction_rate, neutr
     begin = rng.uniform(first, last)
     return Utterance(start=float(begin), end=float(min(begin + length, end)), text=text,
                      label=named, confidence=float(rng.uniform(0.7, 1.0)))
+
+
+def generate_clips(labels: Sequence[str], clips_per_label: int, seed: int,
+                   duration: float = 4.0) -> List[SkeletonSequence]:
+    """Generate `clips_per_label` clips of each label, alternately at 30 and 15 fps, seeded."""
+    rng = np.random.default_rng(seed)
+    return [generate_clip(label, int(rng.integers(2 ** 31)), fps=30.0 if i % 2 == 0 else 15.0,
+                          duration=duration)
+            for label in labels for i in range(clips_per_label)]

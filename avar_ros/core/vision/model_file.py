@@ -34,6 +34,8 @@ class VisionModel:
         feature_mean, feature_std: (9,) normalisation of the node features.
         weights: name -> float32 array.
         info: training record (seed, data, metrics, times); free-form JSON.
+        open_set: open-set head (prototypes, score, threshold, enrolled classes) as written by
+            `openset.OpenSetHead.to_json`; empty when none was fitted. Optional in the file.
     """
 
     config: dict
@@ -46,6 +48,7 @@ class VisionModel:
     feature_std: np.ndarray
     weights: Dict[str, np.ndarray]
     info: dict = field(default_factory=dict)
+    open_set: dict = field(default_factory=dict)
 
 
 def config_path(path) -> Path:
@@ -74,6 +77,8 @@ def save_model(path, model: VisionModel) -> None:
         'weights': {'file': path.name, 'sha256': _sha256(path)},
         'info': model.info,
     }
+    if model.open_set:
+        header['open_set'] = model.open_set
     config_path(path).write_text(json.dumps(header, indent=1) + '\n')
 
 
@@ -151,4 +156,4 @@ def load_model(path) -> VisionModel:
         window_duration=float(header['window_duration']), hop=float(header['hop']),
         is_3d=header['is_3d'], feature_mean=np.asarray(norm['mean'], np.float32),
         feature_std=np.asarray(norm['std'], np.float32), weights=weights,
-        info=header.get('info', {}))
+        info=header.get('info', {}), open_set=header.get('open_set') or {})

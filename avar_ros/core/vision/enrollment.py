@@ -1,0 +1,213 @@
+"""A vision model with its open-set head: 'unknown' answers and classes enrolled from examples."""
+from dataclasses import replace
+from pathlib import Path
+from typing import List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from avar_ros.core.activities import Prediction, UNKNOWN
+from avar_ros.core.data.sequence import SkeletonSequence
+from avar_ros.core.pose.refiner import PoseRefiner
+from avar_ros.core.vision.classifier import softmax, VisionClassifier
+from avar_ros.core.vision.model_file import save_model
+from avar_ros.core.vision.openset import enrol, OpenSetHead
+
+# Examples are cut with a quarter of the window as hop: more (overlapping) windows per clip.
+EXAMPLE_HOP_FRACTION = 0.25
+BATCH = 256  # windows per forward pass when embedding many
+
+
+def reject_rule(reject_threshold: float) -> str:
+    """Describe what `reject_threshold` means (the vision_classifier parameter's semantics)."""
+    if reject_threshold < 0:
+        return 'never reject'
+    if reject_threshold == 0:
+        return "the model file's fitted open-set threshold"
+    return f'best probability below {reject_threshold:g}'
+
+
+class OpenWorldClassifier:
+    """Classifies windows over the base and enrolled classes; rejects with the fitted score."""
+
+    def __init__(self, classifier: VisionClassifier):
+        """Read the open-set head of the classifier's model file (none: never 'unknown').
+
+        Raises:
+            ValueError: the model file's open_set entry is malformed.
+        """
+        self.classifier = classifier
+        self.model = classifier.model
+        self.head: Optional[OpenSetHead] = None
+        if self.model.open_set:
+            dimension = embed(classifier, _probe_window(self.model))[0].shape[-1]
+            self.head = OpenSetHead.from_json(self.model.open_set, self.model.classes, dimension)
+
+    @classmethod
+    def load(cls, path, backend: str = 'numpy') -> 'OpenWorldClassifier':
+        """Load a model file and its open-set head."""
+        return cls(VisionClassifier.load(path, backend))
+
+    @property
+    def labels(self) -> List[str]:
+        """Base classes, then enrolled ones."""
+        return self.head.labels if self.head else list(self.model.classes)
+
+    def verbs(self) -> List[Tuple[str, str, Tuple[str, ...]]]:
+        """Return (label, verb, synonyms) of the enrolled classes."""
+        return [(e.label, e.verb, e.synonyms) for e in self.head.enrolled] if self.head else []
+
+    def embeddings(self, windows: Sequence[tuple]) -> Tuple[np.ndarray, np.ndarray]:
+        """Return (B, D) embeddings and (B, C) base logits of (stamps, joints) windows."""
+        return embed(self.classifier, windows)
+
+    def outputs(self, windows: Sequence[tuple]):
+        """Return (B, C + K) logits, (B,) open-set scores (None without a head), (B, D) embeddings."""
+        embeddings, base = self.embeddings(windows)
+        if self.head is None:
+            return np.asarray(base, np.float64), None, embeddings
+        logits = self.head.logits(base, embeddings)
+        return logits, self.head.scores(logits, embeddings), embeddings
+
+    def probabilities(self, windows: Sequence[tuple]) -> np.ndarray:
+        """Return (B, C + K) probabilities."""
+        return softmax(self.outputs(windows)[0])
+
+    def decide(self, logits: np.ndarray, scores: Optional[np.ndarray],
+               reject_threshold: float = 0.0) -> Tuple[np.ndarray, np.ndarray]:
+        """Return (B, C + K) probabilities and (B,) bool rejected, under `reject_rule`."""
+        p = softmax(logits)
+        if reject_threshold < 0:
+            return p, np.zeros(len(p), bool)
+        if reject_threshold > 0:
+            return p, p.max(-1) < reject_threshold
+        if scores is None:
+            return p, np.zeros(len(p), bool)
+        return p, scores < self.head.threshold
+
+    def predict(self, stamps: np.ndarray, joints: np.ndarray,
+                reject_threshold: float = 0.0) -> Prediction:
+        """Classify one window; 'unknown' when rejected (see `reject_rule`)."""
+        logits, scores, _ = self.outputs([(stamps, joints)])
+        p, rejected = self.decide(logits, scores, reject_threshold)
+        best = int(np.argmax(p[0]))
+        return Prediction(tuple(self.labels), p[0],
+                          UNKNOWN if rejected[0] else self.labels[best], float(p[0, best]))
+
+    def enrolled(self, label: str, verb: str, windows: Sequence[tuple],
+                 provenance: Sequence[str], synonyms: Sequence[str] = (),
+                 min_windows: int = 1) -> 'OpenWorldClassifier':
+        """Return a new classifier with class `label` added from example windows.
+
+        Raises:
+            ValueError: no open-set head (fit one first: `avar train openset`), or see
+            `openset.enrol`.
+        """
+        if self.head is None:
+            raise ValueError('the model has no open-set head (prototypes); fit one first with '
+                             '`avar train openset`')
+        if len(windows) < max(min_windows, 1):
+            raise ValueError(f'{len(windows)} example windows, need at least '
+                             f'{max(min_windows, 1)}')
+        head = enrol(self.head, label, verb, self.embeddings(windows)[0], provenance, synonyms,
+                     min_windows)
+        return OpenWorldClassifier.with_head(self.classifier, head)
+
+    @classmethod
+    def with_head(cls, classifier: VisionClassifier, head: OpenSetHead) -> 'OpenWorldClassifier':
+        """Return the classifier of `classifier`'s network with `head` (model file updated)."""
+        model = replace(classifier.model, open_set=head.to_json())
+        out = cls.__new__(cls)
+        out.classifier = VisionClassifier(model, classifier.backend)
+        out.model, out.head = model, head
+        return out
+
+    def save(self, path) -> Path:
+        """Write the model file pair with the current head; return `path`."""
+        save_model(path, self.model)
+        return Path(path)
+
+
+def embed(classifier: VisionClassifier, windows: Sequence[tuple]):
+    """Return (B, D) embeddings and (B, C) base logits of (stamps, joints) windows, batched."""
+    parts = []
+    for i in range(0, len(windows), BATCH):
+        e = classifier.embeddings(windows[i:i + BATCH])
+        parts.append((e, classifier.logits_from_embeddings(e)))
+    return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
+
+
+def _probe_window(model) -> List[tuple]:
+    """One still window of the model's duration (to read the embedding size)."""
+    stamps = np.linspace(0.0, model.window_duration, 10)
+    joints = np.zeros((10, 25, 4), np.float32)
+    joints[..., 3] = 1.0
+    joints[..., 1] = np.linspace(0.0, 1.0, 25)[None]
+    return [(stamps, joints)]
+
+
+def example_windows(sequence: SkeletonSequence, window_duration: float, hop: float,
+                    min_frames: int = 8, max_missing_fraction: float = 0.7,
+                    refined: bool = False) -> List[tuple]:
+    """Return the (stamps, joints) windows of a recording, refined as the pose_refiner does.
+
+    Args:
+        sequence: raw pose-estimator output (`refined` False) or refined skeletons (one per frame).
+        window_duration, hop: seconds.
+        min_frames, max_missing_fraction: the vision node's skip rules.
+    """
+    from avar_ros.core.vision.window import SlidingWindows
+    if refined:
+        stamps = np.asarray(sequence.stamps, np.float64)
+        joints = np.stack([f[0] for f in sequence.frames]).astype(np.float32)
+    else:
+        stamps, joints = PoseRefiner().refine_sequence(sequence)
+    windows = SlidingWindows(window_duration, hop, min_frames, max_missing_fraction)
+    return [(w.stamps, w.joints) for w in windows.windows(stamps, joints) if not w.skip_reason]
+
+
+def labelled_windows(model, sequences: Sequence[SkeletonSequence], hop: Optional[float] = None):
+    """Cut every clip into windows of the model's duration, every `hop` s (default: a quarter).
+
+    Returns:
+        windows: list of (stamps, joints); labels: (W,) str, the clip's label; clips: (W,) int.
+    """
+    from avar_ros.core.data.dataset import sequence_label
+    windows, labels, clips = [], [], []
+    for index, sequence in enumerate(sequences):
+        cut = example_windows(sequence, model.window_duration,
+                              hop or EXAMPLE_HOP_FRACTION * model.window_duration)
+        windows += cut
+        labels += [sequence_label(sequence)] * len(cut)
+        clips += [index] * len(cut)
+    return windows, np.asarray(labels), np.asarray(clips, np.int64)
+
+
+def calibrate(classifier: VisionClassifier, known: Sequence[SkeletonSequence],
+              unknown: Sequence[SkeletonSequence] = (), tpr: Optional[float] = None,
+              score: Optional[str] = None, info: Optional[dict] = None) -> OpenWorldClassifier:
+    """Fit the open-set head of `classifier` on clips of its classes and of other motions.
+
+    Every other clip of a class (by order) builds the prototypes, the rest fit temperature and
+    threshold, so no window is judged by a prototype it helped build.
+
+    Raises:
+        ValueError: a class of the model has fewer than 2 clips, or a clip's label is no class.
+    """
+    from avar_ros.core.vision.openset import DEFAULT_TPR, fit_open_set
+    model = classifier.model
+    windows, labels, clips = labelled_windows(model, known)
+    strange = sorted(set(labels) - set(model.classes))
+    if strange:
+        raise ValueError(f'known clips labelled {strange}, which are no class of the model')
+    index = np.array([model.classes.index(label) for label in labels])
+    order = {}
+    rank = np.array([order.setdefault(labels[i], {}).setdefault(c, len(order[labels[i]]))
+                     for i, c in enumerate(clips)])
+    embeddings, logits = embed(classifier, windows)
+    unknown_windows = labelled_windows(model, unknown)[0] if unknown else []
+    u_embeddings, u_logits = embed(classifier, unknown_windows) if unknown_windows else (None,
+                                                                                          None)
+    head = fit_open_set(logits, embeddings, index, model.classes, rank % 2 == 0, u_logits,
+                        u_embeddings, tpr or DEFAULT_TPR, score)
+    head.fit.update(info or {})
+    return OpenWorldClassifier.with_head(classifier, head)

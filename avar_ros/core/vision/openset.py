@@ -1,0 +1,321 @@
+"""Open set: an 'unknown' answer for what is none of the classes, and classes enrolled later.
+
+Everything works on the vision model's embedding (the global latent its decoder reads, `VisionClassifier.
+embeddings`) and its base logits. Per class a prototype (mean of unit-normalised training
+embeddings) with a radius (median cosine distance of the class's windows to it); distances are in
+radii, so a tight class and a spread one are judged alike.
+
+Scores (higher = more like a known class), chosen on validation data by `fit_open_set`:
+- 'msp': maximum softmax probability after temperature scaling (T fitted by NLL);
+- 'energy': T * logsumexp(logits / T);
+- 'prototype': minus the distance (in radii) to the nearest prototype;
+- 'combined': the sum of the 'msp' and 'prototype' scores, each standardised on known windows.
+
+Enrolled classes (no gradient training): class j gets a prototype from its examples and the
+logit  logsumexp(z) + sharpness * (d_base - d_j), with d_base the distance to the nearest base
+prototype and z the base logits. The base logits and their ratios are untouched, so old classes
+keep their decisions except where a window lies nearer the new prototype than every old one.
+"""
+from dataclasses import dataclass, field, replace
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+SCORES = ('msp', 'energy', 'prototype', 'combined')
+# Target share of known validation windows accepted by the fitted threshold: rejecting 1.5 % of
+# known windows, most of them misclassified ones, keeps the known-accuracy drop within 2 points.
+DEFAULT_TPR = 0.985
+# Logit gain per radius of distance advantage of an enrolled prototype over the nearest base one.
+DEFAULT_SHARPNESS = 4.0
+
+
+def _logsumexp(z: np.ndarray) -> np.ndarray:
+    m = z.max(-1, keepdims=True)
+    return (m + np.log(np.exp(z - m).sum(-1, keepdims=True)))[..., 0]
+
+
+def _softmax(z: np.ndarray) -> np.ndarray:
+    z = np.exp(z - z.max(-1, keepdims=True))
+    return z / z.sum(-1, keepdims=True)
+
+
+def unit(embeddings: np.ndarray) -> np.ndarray:
+    """Return (B, D) embeddings scaled to unit length (zero rows stay zero)."""
+    e = np.asarray(embeddings, np.float64)
+    return e / np.maximum(np.linalg.norm(e, axis=-1, keepdims=True), 1e-12)
+
+
+def prototype(embeddings: np.ndarray) -> np.ndarray:
+    """Return the (D,) unit-length mean direction of (N, D) embeddings."""
+    return unit(unit(embeddings).mean(0, keepdims=True))[0]
+
+
+def class_prototypes(embeddings: np.ndarray, labels: np.ndarray,
+                     num_classes: int) -> Tuple[np.ndarray, np.ndarray]:
+    """Return (C, D) prototypes and (C,) radii (median cosine distance to the own prototype).
+
+    Raises:
+        ValueError: a class has no window.
+    """
+    labels = np.asarray(labels)
+    missing = [k for k in range(num_classes) if not np.any(labels == k)]
+    if missing:
+        raise ValueError(f'no window of class index {missing} to build its prototype from')
+    protos = np.stack([prototype(embeddings[labels == k]) for k in range(num_classes)])
+    distance = 1.0 - np.sum(unit(embeddings) * protos[labels], -1)
+    radii = np.array([max(np.median(distance[labels == k]), 1e-3) for k in range(num_classes)])
+    return protos, radii
+
+
+def fit_temperature(logits: np.ndarray, labels: np.ndarray) -> float:
+    """Return the softmax temperature (0.05-20) minimising the NLL of `labels` (temperature scaling)."""
+    grid = np.exp(np.linspace(np.log(0.05), np.log(20.0), 121))
+    z = np.asarray(logits, np.float64)
+    nll = [np.mean(_logsumexp(z / t) - (z / t)[np.arange(len(z)), labels]) for t in grid]
+    return float(grid[int(np.argmin(nll))])
+
+
+def auroc(known: np.ndarray, unknown: np.ndarray) -> float:
+    """Return the probability that a known window scores above an unknown one (ties count half)."""
+    known, unknown = np.asarray(known, np.float64), np.asarray(unknown, np.float64)
+    both = np.concatenate([known, unknown])
+    order = np.argsort(both, kind='mergesort')
+    ranks = np.empty(len(both))
+    ranks[order] = np.arange(1, len(both) + 1)
+    for value in np.unique(both):  # average ranks of ties
+        tied = both == value
+        ranks[tied] = ranks[tied].mean()
+    return float((ranks[:len(known)].sum() - len(known) * (len(known) + 1) / 2)
+                 / (len(known) * len(unknown)))
+
+
+def fpr_at_tpr(known: np.ndarray, unknown: np.ndarray, tpr: float = 0.95) -> float:
+    """Return the share of unknown windows accepted at the threshold that accepts `tpr` of known."""
+    threshold = np.quantile(np.asarray(known, np.float64), 1.0 - tpr)
+    return float(np.mean(np.asarray(unknown) >= threshold))
+
+
+@dataclass
+class Enrolled:
+    """A class added from examples: its prototype and where the examples came from."""
+
+    label: str
+    verb: str
+    synonyms: Tuple[str, ...]
+    prototype: np.ndarray   # (D,) unit length
+    windows: int
+    provenance: List[str]
+
+
+@dataclass
+class OpenSetHead:
+    """Prototypes, score and threshold over a vision model's embedding; enrolled classes.
+
+    Attributes:
+        base_classes: the vision model's classes (order of its logits).
+        prototypes, radii: (C, D) and (C,) of the base classes.
+        temperature: softmax temperature of the 'msp' and 'energy' scores.
+        score: one of SCORES.
+        threshold: windows scoring below it are 'unknown'.
+        standardise: score name -> (mean, std) on known windows (for 'combined').
+        sharpness: logit gain per radius for enrolled classes.
+        enrolled: classes added by `enrol`, in order.
+        fit: how the head was fitted (data, figures); free-form JSON.
+    """
+
+    base_classes: List[str]
+    prototypes: np.ndarray
+    radii: np.ndarray
+    temperature: float = 1.0
+    score: str = 'combined'
+    threshold: float = float('-inf')
+    standardise: Dict[str, Tuple[float, float]] = field(default_factory=dict)
+    sharpness: float = DEFAULT_SHARPNESS
+    enrolled: List[Enrolled] = field(default_factory=list)
+    fit: dict = field(default_factory=dict)
+
+    @property
+    def labels(self) -> List[str]:
+        """Every class: the base ones, then the enrolled ones."""
+        return list(self.base_classes) + [e.label for e in self.enrolled]
+
+    def distances(self, embeddings: np.ndarray) -> np.ndarray:
+        """Return (B, C + K) cosine distances in radii to every prototype (enrolled: mean radius)."""
+        protos = [self.prototypes] + [e.prototype[None] for e in self.enrolled]
+        radii = np.concatenate([self.radii, np.full(len(self.enrolled), np.median(self.radii))])
+        return (1.0 - unit(embeddings) @ np.concatenate(protos).T) / radii
+
+    def logits(self, base_logits: np.ndarray, embeddings: np.ndarray) -> np.ndarray:
+        """Return (B, C + K) logits: the base logits, then one per enrolled class."""
+        z = np.asarray(base_logits, np.float64)
+        if not self.enrolled:
+            return z
+        d = self.distances(embeddings)
+        c = len(self.base_classes)
+        extra = _logsumexp(z)[:, None] + self.sharpness * (d[:, :c].min(1, keepdims=True)
+                                                           - d[:, c:])
+        return np.concatenate([z, extra], -1)
+
+    def raw_scores(self, logits: np.ndarray, embeddings: np.ndarray) -> Dict[str, np.ndarray]:
+        """Return every score but 'combined' for (B, C + K) logits and (B, D) embeddings."""
+        z = np.asarray(logits, np.float64) / self.temperature
+        return {'msp': _softmax(z).max(-1), 'energy': self.temperature * _logsumexp(z),
+                'prototype': -self.distances(embeddings).min(-1)}
+
+    def scores(self, logits: np.ndarray, embeddings: np.ndarray, name: Optional[str] = None):
+        """Return the (B,) open-set score `name` (default: the head's); higher = more known."""
+        name = name or self.score
+        if name not in SCORES:
+            raise ValueError(f'score must be one of {list(SCORES)}, got {name!r}')
+        raw = self.raw_scores(logits, embeddings)
+        if name != 'combined':
+            return raw[name]
+        return sum((raw[k] - self.standardise[k][0]) / self.standardise[k][1]
+                   for k in ('msp', 'prototype'))
+
+    def accepted(self, logits: np.ndarray, embeddings: np.ndarray) -> np.ndarray:
+        """Return (B,) bool: the window scores at or above the fitted threshold."""
+        return self.scores(logits, embeddings) >= self.threshold
+
+    def to_json(self) -> dict:
+        """Return the head as JSON-ready values (stored in the model file's `open_set`)."""
+        return {
+            'base_classes': list(self.base_classes), 'score': self.score,
+            'threshold': float(self.threshold), 'temperature': float(self.temperature),
+            'sharpness': float(self.sharpness),
+            'standardise': {k: [float(v) for v in mv] for k, mv in self.standardise.items()},
+            'prototypes': np.round(self.prototypes, 6).tolist(),
+            'radii': np.round(self.radii, 6).tolist(),
+            'enrolled': [{'label': e.label, 'verb': e.verb, 'synonyms': list(e.synonyms),
+                          'prototype': np.round(e.prototype, 6).tolist(), 'windows': e.windows,
+                          'provenance': list(e.provenance)} for e in self.enrolled],
+            'fit': self.fit}
+
+    @classmethod
+    def from_json(cls, data: dict, classes: Sequence[str], dimension: int) -> 'OpenSetHead':
+        """Read a head written by `to_json`, checked against the model's classes and embedding.
+
+        Raises:
+            ValueError: naming the first missing or inconsistent entry.
+        """
+        try:
+            protos = np.asarray(data['prototypes'], np.float64)
+            radii = np.asarray(data['radii'], np.float64)
+            head = cls(list(data['base_classes']), protos, radii, float(data['temperature']),
+                       str(data['score']), float(data['threshold']),
+                       {k: (float(v[0]), float(v[1])) for k, v in data['standardise'].items()},
+                       float(data['sharpness']), [], dict(data.get('fit', {})))
+            head.enrolled = [Enrolled(str(e['label']), str(e['verb']),
+                                      tuple(str(s) for s in e.get('synonyms', ())),
+                                      np.asarray(e['prototype'], np.float64), int(e['windows']),
+                                      [str(p) for p in e.get('provenance', ())])
+                             for e in data.get('enrolled', ())]
+        except (KeyError, TypeError, ValueError, IndexError) as err:
+            raise ValueError(f'open_set: malformed ({err!r})') from None
+        if head.base_classes != list(classes):
+            raise ValueError(f'open_set: base classes {head.base_classes} differ from the '
+                             f'model classes {list(classes)}')
+        if protos.shape != (len(classes), dimension) or radii.shape != (len(classes),):
+            raise ValueError(f'open_set: prototypes {protos.shape} / radii {radii.shape} do not '
+                             f'fit {len(classes)} classes of a {dimension}-d embedding')
+        if any(e.prototype.shape != (dimension,) for e in head.enrolled):
+            raise ValueError(f'open_set: an enrolled prototype is not {dimension}-d')
+        if head.score not in SCORES or (head.score == 'combined' and not {
+                'msp', 'prototype'} <= set(head.standardise)):
+            raise ValueError(f'open_set: score {head.score!r} is unknown or lacks its '
+                             'standardisation')
+        if len(set(head.labels)) != len(head.labels):
+            raise ValueError(f'open_set: labels repeat: {head.labels}')
+        return head
+
+
+def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
+                 classes: Sequence[str], prototype_mask: np.ndarray,
+                 unknown_logits: Optional[np.ndarray] = None,
+                 unknown_embeddings: Optional[np.ndarray] = None,
+                 tpr: float = DEFAULT_TPR, score: Optional[str] = None) -> OpenSetHead:
+    """Fit prototypes, temperature, the score and its threshold on validation windows.
+
+    Args:
+        logits, embeddings, labels: (N, C), (N, D), (N,) known windows.
+        classes: the model's classes.
+        prototype_mask: (N,) bool: windows that build the prototypes; the others (at least one
+            per class is not needed) fit temperature, standardisation and threshold.
+        unknown_logits, unknown_embeddings: windows of motions that are none of the classes;
+            when given (and `score` is None) the score with the highest AUROC on them is chosen.
+        tpr: share of known fitting windows the threshold accepts.
+        score: force one of SCORES.
+
+    Returns:
+        The fitted head; `fit` records the AUROC of every score and the windows used.
+    """
+    prototype_mask = np.asarray(prototype_mask, bool)
+    held = ~prototype_mask
+    if not held.any():
+        raise ValueError('no known window left to fit the threshold on (all build prototypes)')
+    protos, radii = class_prototypes(embeddings[prototype_mask], labels[prototype_mask],
+                                     len(classes))
+    head = OpenSetHead(list(classes), protos, radii,
+                       fit_temperature(logits[held], labels[held]))
+    raw = head.raw_scores(logits[held], embeddings[held])
+    head.standardise = {k: (float(v.mean()), float(max(v.std(), 1e-9))) for k, v in raw.items()}
+    known = {k: head.scores(logits[held], embeddings[held], k) for k in SCORES}
+    fit = {'known_windows': int(held.sum()), 'prototype_windows': int(prototype_mask.sum()),
+           'tpr': tpr}
+    if unknown_logits is not None and len(unknown_logits):
+        unknown = {k: head.scores(unknown_logits, unknown_embeddings, k) for k in SCORES}
+        fit['unknown_windows'] = int(len(unknown_logits))
+        fit['auroc'] = {k: round(auroc(known[k], unknown[k]), 4) for k in SCORES}
+        score = score or max(SCORES, key=lambda k: fit['auroc'][k])
+    head.score = score or 'combined'
+    head.threshold = float(np.quantile(known[head.score], 1.0 - tpr))
+    head.fit = fit
+    return head
+
+
+def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
+          provenance: Sequence[str], synonyms: Sequence[str] = (),
+          min_windows: int = 1) -> OpenSetHead:
+    """Return a copy of `head` with class `label` added from (N, D) example embeddings.
+
+    Raises:
+        ValueError: empty or existing label, empty verb, fewer than `min_windows` examples.
+    """
+    label, verb = label.strip(), verb.strip()
+    if not label:
+        raise ValueError('label is empty')
+    if label in head.labels or label == 'unknown':
+        raise ValueError(f'label {label!r} already exists (classes: {head.labels})')
+    if not verb:
+        raise ValueError('verb is empty')
+    if len(embeddings) < max(min_windows, 1):
+        raise ValueError(f'{len(embeddings)} example windows, need at least {max(min_windows, 1)}')
+    added = Enrolled(label, verb, tuple(s.strip() for s in synonyms if s.strip()),
+                     prototype(embeddings), int(len(embeddings)), list(provenance))
+    return replace(head, enrolled=list(head.enrolled) + [added])
+
+
+def open_set_metrics(known_scores: np.ndarray, known_correct: np.ndarray,
+                     unknown_scores: np.ndarray, threshold: float) -> dict:
+    """Return the open-set figures of one evaluation.
+
+    Args:
+        known_scores, known_correct: (N,) scores and whether the class answer is right, known
+            windows.
+        unknown_scores: (M,) scores of windows of motions that are none of the classes.
+        threshold: windows scoring below it are rejected.
+
+    Returns:
+        auroc, fpr_at_95_tpr, unknown_rejected (share), known_rejected (share),
+        known_accuracy_open (right and not rejected, of all known) and known_accuracy_closed.
+    """
+    known_scores = np.asarray(known_scores, np.float64)
+    known_correct = np.asarray(known_correct, bool)
+    accepted = known_scores >= threshold
+    return {'auroc': auroc(known_scores, unknown_scores),
+            'fpr_at_95_tpr': fpr_at_tpr(known_scores, unknown_scores, 0.95),
+            'unknown_rejected': float(np.mean(np.asarray(unknown_scores) < threshold)),
+            'known_rejected': float(np.mean(~accepted)),
+            'known_accuracy_closed': float(np.mean(known_correct)),
+            'known_accuracy_open': float(np.mean(known_correct & accepted)),
+            'known_windows': int(len(known_scores)), 'unknown_windows': int(len(unknown_scores))}
