@@ -12,5 +12,11 @@
     min_frames: 8
     # Largest share of undetected joint entries in a window (legs behind a table alone are 0.4).
     max_missing_fraction: 0.7
-    # Answer 'unknown' when the best probability is below this.
+    # When to answer 'unknown': 0 = the model file's fitted open-set score and threshold
+    # (docs/openset.md); > 0 = when the best probability is below this; -1 = never.
     reject_threshold: 0.0
+    # Seconds of refined skeletons kept for /avar/enroll.
+    enroll_buffer_duration: 30.0
+    # Where /avar/enroll saves the model with the new class; loaded at start-up when it exists
+    # and has the network of model_path. Empty = $ROS_HOME/avar_ros/vision_enrolled.npz.
+    enrolled_model_path: ''

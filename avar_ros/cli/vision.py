@@ -40,6 +40,8 @@ def register(commands, bench) -> None:
                         help="clips to use; test/val/train recompute the training run's split "
                              'from the seed in the model file (same dataset only)')
     parser.add_argument('--backend', choices=('numpy', 'torch'), default='numpy')
+    parser.add_argument('--unknown', default='', help='dataset of motions that are none of the '
+                        'classes: adds the open-set figures (AUROC, FPR@95%%TPR, rejection)')
     parser.set_defaults(handler=evaluate_vision)
 
     parser = bench.add_parser('vision', help='per-window latency, FLOPs, memory vs ST-GCN')
@@ -141,6 +143,9 @@ def evaluate_vision(args) -> int:
     result = metrics(softmax(logits), data.labels, len(classes))
     kind = 'SYNTHETIC ' if info['synthetic'] else ''
     print(f'{args.model} on {kind}{args.data}, split {args.split}: ' + _report(result, classes))
+    if args.unknown:
+        from avar_ros.cli.enroll import open_set_report
+        print(open_set_report(args.model, args.data, args.unknown, args.split))
     return 0
 
 

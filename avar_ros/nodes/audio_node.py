@@ -5,8 +5,8 @@ import sys
 from rclpy.node import Node
 from std_msgs.msg import String
 
-from avar_msgs.msg import ActivityProbabilities, Transcript
-from avar_ros.core.activities import UNKNOWN, load_activities
+from avar_msgs.msg import ActivityProbabilities, ActivitySet, Transcript
+from avar_ros.core.activities import ActivityClass, UNKNOWN, load_activities
 from avar_ros.core.audio.classifier import AudioClassifier
 from avar_ros.core.audio.vectors import FastTextVectors
 from avar_ros.ros import qos, topics
@@ -55,6 +55,8 @@ class AudioNode(Node):
                                  qos.RESULTS)
         if self.params['text_topic_enabled']:
             self.create_subscription(String, topics.SPEECH_TEXT, self.text_callback, qos.RESULTS)
+        self.create_subscription(ActivitySet, topics.ACTIVITIES, self.activities_callback,
+                                 qos.LATCHED)
         self.get_logger().info(f'classifying {self.classifier.labels} with {model}')
 
     def parameters_changed(self, changed) -> None:
@@ -65,6 +67,25 @@ class AudioNode(Node):
         c.max_chars = changed.get('max_chars', c.max_chars)
         c.extractor.resolve_light_verbs = changed.get(
             'light_verb_resolution', c.extractor.resolve_light_verbs)
+
+    def activities_callback(self, msg: ActivitySet) -> None:
+        """Follow the pipeline's class set (a class enrolled on vision_node): name its verb too."""
+        if tuple(msg.labels) == self.classifier.labels:
+            return
+        if not (len(msg.labels) == len(msg.verbs) == len(msg.synonyms)):
+            self.get_logger().error(f'class set dropped: {len(msg.labels)} labels, '
+                                    f'{len(msg.verbs)} verbs, {len(msg.synonyms)} synonyms')
+            return
+        old = self.classifier
+        activities = [ActivityClass(label, verb or label,
+                                    tuple(w.strip() for w in synonyms.split(',') if w.strip()))
+                      for label, verb, synonyms in zip(msg.labels, msg.verbs, msg.synonyms)]
+        self.classifier = AudioClassifier(old.vectors, activities, old.temperature,
+                                          old.min_similarity, old.max_chars,
+                                          extractor=old.extractor)
+        self.diagnostics.counters['class_set_updates'] += 1
+        self.get_logger().info(f'classes now {list(self.classifier.labels)} (from '
+                               f'{topics.ACTIVITIES})')
 
     def transcript_callback(self, msg: Transcript) -> None:
         """Classify one recognised utterance; stamp = its end, window_start = its start."""

@@ -3,10 +3,11 @@
 import numpy as np
 from rclpy.node import Node
 
-from avar_msgs.msg import Activity, ActivityProbabilities
+from avar_msgs.msg import Activity, ActivityProbabilities, ActivitySet
 from avar_ros.core.activities import load_activities, UNKNOWN
 from avar_ros.core.fusion.matching import AudioBuffer
 from avar_ros.core.fusion.model import FusionModel, probability_problem
+from avar_ros.core.fusion.open_set import follow_classes, open_set_answer
 from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import stamp_to_sec
@@ -45,6 +46,8 @@ class FusionNode(Node):
                                  self.vision_callback, qos.RESULTS)
         self.create_subscription(ActivityProbabilities, topics.AUDIO_PROBABILITIES,
                                  self.audio_callback, qos.RESULTS)
+        self.create_subscription(ActivitySet, topics.ACTIVITIES, self.activities_callback,
+                                 qos.LATCHED)
 
     def load_model(self):
         """Return (model, problem): the model file, or unit weights and why it could not load."""
@@ -77,6 +80,16 @@ class FusionNode(Node):
             return False
         return True
 
+    def activities_callback(self, msg: ActivitySet) -> None:
+        """Follow the pipeline's class set: a new class starts with fusion weights 1."""
+        if tuple(msg.labels) == self.model.labels:
+            return
+        self.model = follow_classes(self.model, msg.labels)
+        self.reported_mismatches.clear()
+        self.diagnostics.counters['class_set_updates'] += 1
+        self.get_logger().info(f'classes now {list(self.model.labels)} (new ones with unit '
+                               'weights until the fusion is retrained)')
+
     def audio_callback(self, msg: ActivityProbabilities) -> None:
         """Buffer a speech result; rejected ones ('unknown') name no activity: p_a stays 0."""
         self.diagnostics.counters['audio_in'] += 1
@@ -95,8 +108,9 @@ class FusionNode(Node):
             audio = self.audio.latest(start, stamp_to_sec(msg.header.stamp), memory)
             self.audio.drop_before(start - memory)
             p_audio = None if audio is None else np.asarray(audio.probabilities)
-            fused = self.model.predict(np.asarray(msg.probabilities), p_audio,
-                                       self.params['reject_threshold'])
+            fused = open_set_answer(self.model.predict(np.asarray(msg.probabilities), p_audio,
+                                                       self.params['reject_threshold']),
+                                    msg.label, audio is not None)
             out = Activity(header=msg.header, label=fused.label, confidence=fused.confidence,
                            labels=list(fused.labels), used_audio=audio is not None, vision=msg,
                            audio=audio or ActivityProbabilities())

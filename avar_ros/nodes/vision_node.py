@@ -1,18 +1,28 @@
-"""vision_classifier: classifies windows of refined skeletons with the graph-network model."""
+"""vision_classifier: classifies windows of refined skeletons with the graph-network model.
+
+Also serves /avar/enroll (a new class from a span of the buffered skeletons) and publishes the
+class set, latched, on /avar/activities at start-up and after every enrolment.
+"""
+import os
 from pathlib import Path
 
 import numpy as np
 from ament_index_python.packages import get_package_share_directory
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
-from avar_msgs.msg import ActivityProbabilities, SkeletonStamped
+from avar_msgs.msg import ActivityProbabilities, ActivitySet, SkeletonStamped
+from avar_msgs.srv import Enroll
+from avar_ros.core.activities import load_activities, UNKNOWN
 from avar_ros.core.skeleton.body25 import NUM_JOINTS
-from avar_ros.core.vision.classifier import BACKENDS, VisionClassifier
+from avar_ros.core.vision.classifier import BACKENDS
+from avar_ros.core.vision.enrollment import (enrol_span, OpenWorldClassifier, reject_rule,
+                                             same_network, SkeletonBuffer)
 from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import probabilities_message, skeleton_to_array, stamp_to_sec
 from avar_ros.ros.diagnostics import NodeDiagnostics, OK, ReasonLogger, WARN
-from avar_ros.ros.params import at_least, in_range, NodeParameters, one_of, Param
+from avar_ros.ros.params import at_least, greater_than, in_range, NodeParameters, one_of, Param
 from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'vision_classifier'
@@ -29,8 +39,15 @@ PARAMETERS = (
           at_least(2)),
     Param('max_missing_fraction', 0.7, 'largest share of undetected joint entries in a window '
           '(legs behind a table alone are 0.4); more: skipped and counted', in_range(0.0, 1.0)),
-    Param('reject_threshold', 0.0, "answer 'unknown' when the best probability is below this",
-          in_range(0.0, 1.0)),
+    Param('reject_threshold', 0.0, "when to answer 'unknown': 0 = the model file's fitted "
+          'open-set score and threshold; > 0 = the best probability is below this; -1 = never',
+          in_range(-1.0, 1.0)),
+    Param('enroll_buffer_duration', 30.0, 'seconds of refined skeletons kept for /avar/enroll',
+          greater_than(0.0), read_only=True),
+    Param('enrolled_model_path', '', 'where /avar/enroll saves the model with the new class, '
+          'and what is loaded at start-up when it exists (and has the same network as '
+          'model_path); empty = $ROS_HOME/avar_ros/vision_enrolled.npz (ROS_HOME: ~/.ros)',
+          read_only=True),
 )
 
 
@@ -43,7 +60,7 @@ class VisionNode(Node):
         self.params = NodeParameters(self, PARAMETERS, on_change=self.parameters_changed)
         path = self.params['model_path'] or str(
             Path(get_package_share_directory('avar_ros')) / 'models' / 'vision_default.npz')
-        self.classifier = VisionClassifier.load(path, self.params['backend'])
+        self.classifier = self.load_classifier(path)
         self.model = self.classifier.model
         self.windows = self._windows()
         self.diagnostics = NodeDiagnostics(self, self.health)
@@ -52,10 +69,17 @@ class VisionNode(Node):
                                                qos.RESULTS)
         self.create_subscription(SkeletonStamped, topics.REFINED_SKELETON,
                                  self.skeleton_callback, qos.SENSOR)
+        self.buffer = SkeletonBuffer(self.params['enroll_buffer_duration'])
+        self.class_set_publisher = self.create_publisher(ActivitySet, topics.ACTIVITIES,
+                                                         qos.LATCHED)
+        self.create_service(Enroll, topics.ENROLL, self.enroll_callback,
+                            callback_group=MutuallyExclusiveCallbackGroup())
+        self.publish_class_set()
         self.get_logger().info(
-            f'{path}: {self.model.config["name"]}, {len(self.model.classes)} classes, '
+            f'{path}: {self.model.config["name"]}, classes {self.classifier.labels}, '
             f'{self.windows.window_duration} s windows every {self.windows.hop} s, '
-            f'{self.params["backend"]} backend')
+            f'{self.params["backend"]} backend, unknown: '
+            f'{reject_rule(self.params["reject_threshold"])}')
 
     def _windows(self) -> SlidingWindows:
         p = self.params
@@ -77,10 +101,12 @@ class VisionNode(Node):
         if len(self.windows) and stamp < self.windows.newest - self.windows.window_duration:
             counters['time_jumped_back'] += 1  # a replay restarted: start over
             self.windows.reset()
+            self.buffer.reset()
         try:
             window = self.windows.push(stamp, joints)
         except ValueError as err:
             return self._bad('stamp_not_increasing', str(err))
+        self.buffer.push(stamp, joints)
         if window is None:
             return
         if window.skip_reason:
@@ -89,6 +115,7 @@ class VisionNode(Node):
         with self.diagnostics.timer:
             prediction = self.classifier.predict(window.stamps, window.joints,
                                                  self.params['reject_threshold'])
+        counters['windows_unknown'] += prediction.label == UNKNOWN
         self.publisher.publish(probabilities_message(prediction, window.end, window.start,
                                                      'vision', msg.header.frame_id))
         counters['windows_classified'] += 1
@@ -96,6 +123,62 @@ class VisionNode(Node):
     def _bad(self, reason: str, detail: str) -> None:
         self.diagnostics.counters[f'bad_{reason}'] += 1
         self.warnings.warning(reason, f'skeleton dropped ({reason}): {detail}')
+
+    def load_classifier(self, path: str) -> OpenWorldClassifier:
+        """Load `path`, or the enrolled model file when it exists and has the same network."""
+        classifier = OpenWorldClassifier.load(path, self.params['backend'])
+        enrolled = self.enrolled_path()
+        if not enrolled.is_file():
+            return classifier
+        try:
+            candidate = OpenWorldClassifier.load(enrolled, self.params['backend'])
+        except ValueError as err:
+            self.get_logger().error(f'ignoring the enrolled model: {err}')
+            return classifier
+        if not same_network(candidate.model, classifier.model):
+            self.get_logger().warning(f'ignoring {enrolled}: its network is not that of {path}')
+            return classifier
+        self.get_logger().info(f'enrolled classes from {enrolled}: {candidate.verbs()}')
+        return candidate
+
+    def enrolled_path(self) -> Path:
+        """The file /avar/enroll writes and start-up reads."""
+        home = os.environ.get('ROS_HOME') or str(Path.home() / '.ros')
+        return Path(self.params['enrolled_model_path']
+                    or Path(home) / 'avar_ros' / 'vision_enrolled.npz')
+
+    def enroll_callback(self, request, response):
+        """Add a class from the buffered span; refuse with the reason and change nothing."""
+        start, end = stamp_to_sec(request.start), stamp_to_sec(request.end)
+        try:
+            classifier, windows = enrol_span(
+                self.classifier, self.buffer, request.label, request.verb, start, end,
+                self.params['min_frames'], self.params['max_missing_fraction'])
+            classifier.save(self.enrolled_path())
+        except (ValueError, OSError) as err:
+            self.diagnostics.counters['enroll_refused'] += 1
+            self.get_logger().warning(f'enrolment of {request.label!r} refused: {err}')
+            response.success, response.message = False, str(err)
+            return response
+        self.classifier = classifier
+        self.diagnostics.counters['enrolled'] += 1
+        self.publish_class_set()
+        response.success, response.windows = True, windows
+        response.message = (f'added {request.label.strip()!r} from {windows} windows; classes '
+                            f'{classifier.labels}; saved to {self.enrolled_path()}')
+        self.get_logger().info(response.message)
+        return response
+
+    def publish_class_set(self) -> None:
+        """Publish the class labels with their verbs and synonyms (latched)."""
+        named = {a.label: (a.verb, a.synonyms) for a in load_activities()}
+        named.update({label: (verb, synonyms) for label, verb, synonyms in
+                      self.classifier.verbs()})
+        msg = ActivitySet(labels=self.classifier.labels)
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.verbs = [named.get(label, (label, ()))[0] for label in msg.labels]
+        msg.synonyms = [','.join(named.get(label, (label, ()))[1]) for label in msg.labels]
+        self.class_set_publisher.publish(msg)
 
     def parameters_changed(self, changed) -> None:
         """Restart the windows with the new durations or skip rules."""
@@ -108,13 +191,14 @@ class VisionNode(Node):
         level = WARN if bad or self.params.invalid_count else OK
         return level, f'{counters["windows_classified"]} windows classified, {bad} bad inputs', {
             'model': self.model.config['name'], 'backend': self.params['backend'],
+            'classes': ','.join(self.classifier.labels), 'buffered_frames': str(len(self.buffer)),
             'window_duration_s': str(self.windows.window_duration),
             'hop_s': str(self.windows.hop), 'invalid_parameters': str(self.params.invalid_count)}
 
 
 def main(args=None):
     """Run the vision_classifier node; exit 1 with a message when the model cannot be loaded."""
-    run_node(VisionNode, NODE_NAME, args)
+    run_node(VisionNode, NODE_NAME, args, threads=2)
 
 
 if __name__ == '__main__':

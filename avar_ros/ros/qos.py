@@ -10,3 +10,8 @@ SENSOR = QoSProfile(
 RESULTS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
     history=HistoryPolicy.KEEP_LAST, depth=50)
+
+# Latched state (the class set on /avar/activities): late joiners get the last message.
+LATCHED = QoSProfile(
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    history=HistoryPolicy.KEEP_LAST, depth=1)

@@ -2,11 +2,14 @@
 import sys
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 
 
-def run_node(node_class, name: str, args=None, until=None) -> None:
+def run_node(node_class, name: str, args=None, until=None, threads: int = 1) -> None:
     """Run `node_class()` until Ctrl-C, an external shutdown, or the Future `until(node)` is done.
+
+    `threads` > 1 spins a MultiThreadedExecutor, so callbacks in separate callback groups (a
+    service that takes a while) run beside the topic callbacks.
 
     A node that cannot start (ValueError or FileNotFoundError: a missing or corrupt model, an
     unreadable recording) logs why, and the process exits with status 1.
@@ -19,10 +22,11 @@ def run_node(node_class, name: str, args=None, until=None) -> None:
         rclpy.try_shutdown()
         sys.exit(1)
     try:
+        executor = MultiThreadedExecutor(threads) if threads > 1 else None
         if until is None:
-            rclpy.spin(node)
+            rclpy.spin(node, executor)
         else:
-            rclpy.spin_until_future_complete(node, until(node))
+            rclpy.spin_until_future_complete(node, until(node), executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -7,5 +7,7 @@ REFINED_SKELETON = '/avar/skeleton'
 VISION_PROBABILITIES = '/avar/vision/probabilities'
 AUDIO_PROBABILITIES = '/avar/audio/probabilities'
 ACTIVITY = '/avar/activity'
+ACTIVITIES = '/avar/activities'  # latched class set (avar_msgs/ActivitySet)
+ENROLL = '/avar/enroll'  # service avar_msgs/srv/Enroll on vision_node
 GROUND_TRUTH = '/avar/ground_truth'
 DIAGNOSTICS = '/diagnostics'

@@ -1,4 +1,6 @@
 """A vision model with its open-set head: 'unknown' answers and classes enrolled from examples."""
+import threading
+from collections import deque
 from dataclasses import replace
 from pathlib import Path
 from typing import List, Optional, Sequence, Tuple
@@ -8,6 +10,7 @@ import numpy as np
 from avar_ros.core.activities import Prediction, UNKNOWN
 from avar_ros.core.data.sequence import SkeletonSequence
 from avar_ros.core.pose.refiner import PoseRefiner
+from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.vision.classifier import softmax, VisionClassifier
 from avar_ros.core.vision.model_file import save_model
 from avar_ros.core.vision.openset import enrol, OpenSetHead
@@ -15,6 +18,7 @@ from avar_ros.core.vision.openset import enrol, OpenSetHead
 # Examples are cut with a quarter of the window as hop: more (overlapping) windows per clip.
 EXAMPLE_HOP_FRACTION = 0.25
 BATCH = 256  # windows per forward pass when embedding many
+STAMP_SLACK = 0.05  # s: a span may reach this far past the buffered frames (one frame at 20 fps)
 
 
 def reject_rule(reject_threshold: float) -> str:
@@ -127,6 +131,13 @@ class OpenWorldClassifier:
         return Path(path)
 
 
+def same_network(a, b) -> bool:
+    """Return whether two VisionModels have the same configuration, classes and weights."""
+    return (a.config == b.config and list(a.classes) == list(b.classes)
+            and set(a.weights) == set(b.weights)
+            and all(np.array_equal(a.weights[k], b.weights[k]) for k in a.weights))
+
+
 def embed(classifier: VisionClassifier, windows: Sequence[tuple]):
     """Return (B, D) embeddings and (B, C) base logits of (stamps, joints) windows, batched."""
     parts = []
@@ -211,3 +222,97 @@ def calibrate(classifier: VisionClassifier, known: Sequence[SkeletonSequence],
                         u_embeddings, tpr or DEFAULT_TPR, score)
     head.fit.update(info or {})
     return OpenWorldClassifier.with_head(classifier, head)
+
+
+class SkeletonBuffer:
+    """The refined skeletons of the last `seconds` of stamp time (what enrolment may use)."""
+
+    def __init__(self, seconds: float):
+        """Keep frames whose stamp lies within `seconds` of the newest."""
+        if seconds <= 0:
+            raise ValueError(f'the buffer must keep > 0 s, got {seconds}')
+        self.seconds = float(seconds)
+        self._frames = deque()
+        self._lock = threading.Lock()
+
+    def __len__(self) -> int:
+        """Return the number of buffered frames."""
+        return len(self._frames)
+
+    def push(self, stamp: float, joints: np.ndarray) -> None:
+        """Add one frame; drop the frames older than `seconds` before it."""
+        with self._lock:
+            self._frames.append((float(stamp), joints))
+            while self._frames[0][0] < stamp - self.seconds:
+                self._frames.popleft()
+
+    def reset(self) -> None:
+        """Forget every frame (the stream restarted)."""
+        with self._lock:
+            self._frames.clear()
+
+    def span(self, start: float, end: float) -> Tuple[np.ndarray, np.ndarray]:
+        """Return (F,) stamps and (F, 25, 4) joints of the frames in [start, end].
+
+        Raises:
+            ValueError: end before start, or the span is not inside the buffered time.
+        """
+        if end < start:
+            raise ValueError(f'end {end:.3f} s is before start {start:.3f} s')
+        with self._lock:
+            frames = list(self._frames)
+        if not frames:
+            raise ValueError('no skeletons buffered yet')
+        first, last = frames[0][0], frames[-1][0]
+        if start < first - STAMP_SLACK or end > last + STAMP_SLACK:
+            raise ValueError(f'span [{start:.3f}, {end:.3f}] s lies outside the buffer '
+                             f'[{first:.3f}, {last:.3f}] s (it keeps {self.seconds:g} s)')
+        inside = [(t, j) for t, j in frames if start <= t <= end]
+        return (np.array([t for t, _ in inside], np.float64),
+                np.array([j for _, j in inside], np.float32).reshape(-1, NUM_JOINTS, 4))
+
+
+def span_windows(stamps: np.ndarray, joints: np.ndarray, window_duration: float,
+                 min_frames: int, max_missing_fraction: float) -> List[tuple]:
+    """Cut a span into example windows (hop: a quarter window); a short span is one window.
+
+    Raises:
+        ValueError: too few frames, or no window passes the skip rules.
+    """
+    from avar_ros.core.vision.window import skip_reason, SlidingWindows
+    if len(stamps) < max(min_frames, 2):
+        raise ValueError(f'{len(stamps)} frames in the span, need at least {max(min_frames, 2)}')
+    if stamps[-1] - stamps[0] < window_duration:
+        windows = [(stamps, joints)]
+    else:
+        cut = SlidingWindows(window_duration, EXAMPLE_HOP_FRACTION * window_duration,
+                             min_frames, max_missing_fraction).windows(stamps, joints)
+        windows = [(w.stamps, w.joints) for w in cut if not w.skip_reason]
+    windows = [w for w in windows
+               if not skip_reason(w[0], w[1], min_frames, max_missing_fraction)]
+    if not windows:
+        raise ValueError(f'no usable window in the span ({len(stamps)} frames, too many '
+                         'undetected joints)')
+    return windows
+
+
+def enrol_span(classifier: OpenWorldClassifier, buffer: SkeletonBuffer, label: str, verb: str,
+               start: float, end: float, min_frames: int = 8,
+               max_missing_fraction: float = 0.7) -> Tuple[OpenWorldClassifier, int]:
+    """Return a classifier with `label` added from the buffered span [start, end] s, and the
+    number of example windows; `classifier` itself is unchanged.
+
+    Raises:
+        ValueError: the reason the request is refused (label empty or existing, end before
+        start, span outside the buffer, too few frames, no open-set head).
+    """
+    label = label.strip()
+    if not label:
+        raise ValueError('label is empty')
+    if label in classifier.labels or label == UNKNOWN:
+        raise ValueError(f'label {label!r} already exists (classes: {classifier.labels})')
+    stamps, joints = buffer.span(start, end)
+    windows = span_windows(stamps, joints, classifier.model.window_duration, min_frames,
+                           max_missing_fraction)
+    provenance = [f'vision_node buffer [{start:.3f}, {end:.3f}] s, {len(stamps)} frames']
+    return classifier.enrolled(label, verb.strip() or label, windows, provenance), len(windows)
