@@ -1,5 +1,7 @@
-"""`avar enroll`, `avar train openset`, `avar evaluate enroll` and the open-set part of
-`avar evaluate vision` (docs/openset.md)."""
+"""`avar enroll`, `avar train openset`, `avar evaluate enroll`; open set in `avar evaluate vision`.
+
+See docs/openset.md.
+"""
 import time
 from pathlib import Path
 

@@ -1,5 +1,8 @@
-"""/avar/enroll and /avar/activities over real DDS: vision_node, fusion_node and audio_node learn a
-class from a span of streamed skeletons, keep it after a restart, and refuse bad requests."""
+"""/avar/enroll and /avar/activities over real DDS.
+
+vision_node, fusion_node and audio_node learn a class from a span of streamed skeletons, keep it
+after a restart, and refuse bad requests.
+"""
 import os
 
 import pytest
@@ -37,7 +40,7 @@ def stream():
 
 
 def messages(stamps, joints, offset=0.0):
-    """SkeletonStamped messages of a refined stream, shifted by `offset` seconds."""
+    """Return the SkeletonStamped messages of a refined stream, shifted by `offset` seconds."""
     out = []
     for t, j in zip(stamps, joints):
         msg = SkeletonStamped(is_3d=True, skeleton=array_to_skeleton(j))

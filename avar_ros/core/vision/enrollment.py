@@ -65,7 +65,7 @@ class OpenWorldClassifier:
         return embed(self.classifier, windows)
 
     def outputs(self, windows: Sequence[tuple]):
-        """Return (B, C + K) logits, (B,) open-set scores (None without a head), (B, D) embeddings."""
+        """Return (B, C + K) logits, (B,) open-set scores (None: no head), (B, D) embeddings."""
         embeddings, base = self.embeddings(windows)
         if self.head is None:
             return np.asarray(base, np.float64), None, embeddings
@@ -162,9 +162,12 @@ def example_windows(sequence: SkeletonSequence, window_duration: float, hop: flo
     """Return the (stamps, joints) windows of a recording, refined as the pose_refiner does.
 
     Args:
-        sequence: raw pose-estimator output (`refined` False) or refined skeletons (one per frame).
-        window_duration, hop: seconds.
-        min_frames, max_missing_fraction: the vision node's skip rules.
+        sequence: raw pose-estimator output, or refined skeletons (one per frame).
+        window_duration: seconds per window.
+        hop: seconds between windows.
+        min_frames: the vision node's skip rule (fewest frames).
+        max_missing_fraction: the vision node's skip rule (undetected joints).
+        refined: whether `sequence` holds refined skeletons already.
     """
     from avar_ros.core.vision.window import SlidingWindows
     if refined:
@@ -216,8 +219,8 @@ def calibrate(classifier: VisionClassifier, known: Sequence[SkeletonSequence],
                      for i, c in enumerate(clips)])
     embeddings, logits = embed(classifier, windows)
     unknown_windows = labelled_windows(model, unknown)[0] if unknown else []
-    u_embeddings, u_logits = embed(classifier, unknown_windows) if unknown_windows else (None,
-                                                                                          None)
+    u_embeddings, u_logits = (embed(classifier, unknown_windows) if unknown_windows
+                              else (None, None))
     head = fit_open_set(logits, embeddings, index, model.classes, rank % 2 == 0, u_logits,
                         u_embeddings, tpr or DEFAULT_TPR, score)
     head.fit.update(info or {})
@@ -299,8 +302,9 @@ def span_windows(stamps: np.ndarray, joints: np.ndarray, window_duration: float,
 def enrol_span(classifier: OpenWorldClassifier, buffer: SkeletonBuffer, label: str, verb: str,
                start: float, end: float, min_frames: int = 8,
                max_missing_fraction: float = 0.7) -> Tuple[OpenWorldClassifier, int]:
-    """Return a classifier with `label` added from the buffered span [start, end] s, and the
-    number of example windows; `classifier` itself is unchanged.
+    """Return a classifier with `label` added from the span [start, end] s, and its window count.
+
+    `classifier` itself is unchanged.
 
     Raises:
         ValueError: the reason the request is refused (label empty or existing, end before

@@ -1,9 +1,9 @@
 """Open set: an 'unknown' answer for what is none of the classes, and classes enrolled later.
 
-Everything works on the vision model's embedding (the global latent its decoder reads, `VisionClassifier.
-embeddings`) and its base logits. Per class a prototype (mean of unit-normalised training
-embeddings) with a radius (median cosine distance of the class's windows to it); distances are in
-radii, so a tight class and a spread one are judged alike.
+Everything works on the vision model's embedding (the global latent its decoder reads,
+`VisionClassifier.embeddings`) and its base logits. Per class a prototype (mean of unit-normalised
+embeddings of its windows) with a radius (median cosine distance of the class's windows to it);
+distances are in radii, so a tight class and a spread one are judged alike.
 
 Scores (higher = more like a known class), chosen on validation data by `fit_open_set`:
 - 'msp': maximum softmax probability after temperature scaling (T fitted by NLL);
@@ -68,7 +68,7 @@ def class_prototypes(embeddings: np.ndarray, labels: np.ndarray,
 
 
 def fit_temperature(logits: np.ndarray, labels: np.ndarray) -> float:
-    """Return the softmax temperature (0.05-20) minimising the NLL of `labels` (temperature scaling)."""
+    """Return the softmax temperature (0.05-20) that minimises the NLL of `labels`."""
     grid = np.exp(np.linspace(np.log(0.05), np.log(20.0), 121))
     z = np.asarray(logits, np.float64)
     nll = [np.mean(_logsumexp(z / t) - (z / t)[np.arange(len(z)), labels]) for t in grid]
@@ -90,7 +90,7 @@ def auroc(known: np.ndarray, unknown: np.ndarray) -> float:
 
 
 def fpr_at_tpr(known: np.ndarray, unknown: np.ndarray, tpr: float = 0.95) -> float:
-    """Return the share of unknown windows accepted at the threshold that accepts `tpr` of known."""
+    """Return the share of unknown windows accepted where `tpr` of the known ones are."""
     threshold = np.quantile(np.asarray(known, np.float64), 1.0 - tpr)
     return float(np.mean(np.asarray(unknown) >= threshold))
 
@@ -140,7 +140,7 @@ class OpenSetHead:
         return list(self.base_classes) + [e.label for e in self.enrolled]
 
     def distances(self, embeddings: np.ndarray) -> np.ndarray:
-        """Return (B, C + K) cosine distances in radii to every prototype (enrolled: mean radius)."""
+        """Return (B, C + K) cosine distances in radii to every prototype (enrolled: median)."""
         protos = [self.prototypes] + [e.prototype[None] for e in self.enrolled]
         radii = np.concatenate([self.radii, np.full(len(self.enrolled), np.median(self.radii))])
         return (1.0 - unit(embeddings) @ np.concatenate(protos).T) / radii
