@@ -103,6 +103,7 @@ class Enrolled:
     verb: str
     synonyms: Tuple[str, ...]
     prototype: np.ndarray   # (D,) unit length
+    radius: float           # cosine distance that counts as one radius (see `enrol`)
     windows: int
     provenance: List[str]
 
@@ -140,9 +141,9 @@ class OpenSetHead:
         return list(self.base_classes) + [e.label for e in self.enrolled]
 
     def distances(self, embeddings: np.ndarray) -> np.ndarray:
-        """Return (B, C + K) cosine distances in radii to every prototype (enrolled: median)."""
+        """Return (B, C + K) cosine distances in radii to every prototype."""
         protos = [self.prototypes] + [e.prototype[None] for e in self.enrolled]
-        radii = np.concatenate([self.radii, np.full(len(self.enrolled), np.median(self.radii))])
+        radii = np.concatenate([self.radii, [e.radius for e in self.enrolled]])
         return (1.0 - unit(embeddings) @ np.concatenate(protos).T) / radii
 
     def logits(self, base_logits: np.ndarray, embeddings: np.ndarray) -> np.ndarray:
@@ -187,7 +188,8 @@ class OpenSetHead:
             'prototypes': np.round(self.prototypes, 6).tolist(),
             'radii': np.round(self.radii, 6).tolist(),
             'enrolled': [{'label': e.label, 'verb': e.verb, 'synonyms': list(e.synonyms),
-                          'prototype': np.round(e.prototype, 6).tolist(), 'windows': e.windows,
+                          'prototype': np.round(e.prototype, 6).tolist(),
+                          'radius': float(e.radius), 'windows': e.windows,
                           'provenance': list(e.provenance)} for e in self.enrolled],
             'fit': self.fit}
 
@@ -207,7 +209,8 @@ class OpenSetHead:
                        float(data['sharpness']), [], dict(data.get('fit', {})))
             head.enrolled = [Enrolled(str(e['label']), str(e['verb']),
                                       tuple(str(s) for s in e.get('synonyms', ())),
-                                      np.asarray(e['prototype'], np.float64), int(e['windows']),
+                                      np.asarray(e['prototype'], np.float64),
+                                      float(e['radius']), int(e['windows']),
                                       [str(p) for p in e.get('provenance', ())])
                              for e in data.get('enrolled', ())]
         except (KeyError, TypeError, ValueError, IndexError) as err:
@@ -278,6 +281,10 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
           min_windows: int = 1) -> OpenSetHead:
     """Return a copy of `head` with class `label` added from (N, D) example embeddings.
 
+    Its radius is the examples' median distance to their prototype, times N / (N - 1) (the
+    prototype was built from them), never below the tightest base radius; one example: the
+    median base radius.
+
     Raises:
         ValueError: empty or existing label, empty verb, fewer than `min_windows` examples.
     """
@@ -290,8 +297,12 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
         raise ValueError('verb is empty')
     if len(embeddings) < max(min_windows, 1):
         raise ValueError(f'{len(embeddings)} example windows, need at least {max(min_windows, 1)}')
-    added = Enrolled(label, verb, tuple(s.strip() for s in synonyms if s.strip()),
-                     prototype(embeddings), int(len(embeddings)), list(provenance))
+    centre = prototype(embeddings)
+    n = len(embeddings)
+    radius = (max(np.median(1.0 - unit(embeddings) @ centre) * n / (n - 1), head.radii.min())
+              if n > 1 else np.median(head.radii))
+    added = Enrolled(label, verb, tuple(s.strip() for s in synonyms if s.strip()), centre,
+                     float(radius), int(n), list(provenance))
     return replace(head, enrolled=list(head.enrolled) + [added])
 
 

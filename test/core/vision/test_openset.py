@@ -1,0 +1,126 @@
+"""Open-set head: scores, threshold fitting, enrolment of prototypes, JSON round trip."""
+import numpy as np
+import pytest
+
+from avar_ros.core.vision.openset import (auroc, class_prototypes, enrol, fit_open_set,
+                                          fit_temperature, fpr_at_tpr, open_set_metrics,
+                                          OpenSetHead, SCORES)
+
+CLASSES = ['a', 'b', 'c']
+
+
+def clusters(rng, n=60, dimension=16, spread=0.15):
+    """Return embeddings, logits and labels of three tight clusters on orthogonal axes."""
+    labels = np.repeat(np.arange(3), n)
+    centres = np.eye(dimension)[:3] * 3.0
+    embeddings = centres[labels] + spread * rng.normal(size=(len(labels), dimension))
+    logits = embeddings[:, :3] + rng.normal(size=(len(labels), 3))
+    return embeddings, logits, labels
+
+
+def test_auroc_counts_pairs_and_ties():
+    assert auroc([2.0, 3.0], [0.0, 1.0]) == 1.0
+    assert auroc([0.0], [1.0]) == 0.0
+    assert auroc([1.0, 1.0], [1.0]) == 0.5
+    assert auroc([1.0, 3.0], [2.0]) == 0.5
+
+
+def test_fpr_at_tpr_is_the_share_of_unknown_above_the_known_quantile():
+    known = np.arange(100.0)
+    assert fpr_at_tpr(known, [2.0, 50.0, 99.0, -1.0], 0.95) == 0.5
+
+
+def test_temperature_scaling_recovers_a_known_temperature():
+    rng = np.random.default_rng(0)
+    true_logits = rng.normal(size=(4000, 5)) * 2.0
+    p = np.exp(true_logits) / np.exp(true_logits).sum(1, keepdims=True)
+    labels = np.array([rng.choice(5, p=row) for row in p])
+    assert fit_temperature(true_logits * 3.0, labels) == pytest.approx(3.0, rel=0.1)
+
+
+def test_prototypes_are_unit_means_and_radii_medians():
+    e = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 0.0], [1.0, 0.0]])
+    protos, radii = class_prototypes(e, np.array([0, 0, 1, 1]), 2)
+    np.testing.assert_allclose(protos, [[2 ** -0.5, 2 ** -0.5], [1.0, 0.0]])
+    np.testing.assert_allclose(radii, [1 - 2 ** -0.5, 1e-3])
+    with pytest.raises(ValueError, match=r'no window of class index \[2\]'):
+        class_prototypes(e, np.array([0, 0, 1, 1]), 3)
+
+
+@pytest.mark.parametrize('score', SCORES)
+def test_fitted_threshold_accepts_the_target_share_of_known_windows(score):
+    rng = np.random.default_rng(1)
+    e, z, y = clusters(rng)
+    mask = np.arange(len(y)) % 2 == 0
+    head = fit_open_set(z, e, y, CLASSES, mask, tpr=0.9, score=score)
+    accepted = head.accepted(z[~mask], e[~mask])
+    assert head.score == score
+    assert accepted.mean() == pytest.approx(0.9, abs=1 / 90 + 1e-9)
+
+
+def test_the_score_that_separates_unknown_best_is_chosen_and_rejects_it():
+    rng = np.random.default_rng(2)
+    e, z, y = clusters(rng)
+    # unknown: an unseen direction, yet confident logits (max softmax is fooled, distance is not)
+    u = np.eye(16)[5] * 3.0 + 0.15 * rng.normal(size=(50, 16))
+    u[:, 0] += 3.0
+    u_logits = np.tile([8.0, 0.0, 0.0], (50, 1))
+    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, u_logits, u)
+    assert head.fit['auroc']['prototype'] > 0.99 > head.fit['auroc']['msp']
+    assert head.score in ('prototype', 'combined')
+    assert not head.accepted(u_logits, u).any()
+
+
+def test_enrolled_class_wins_near_its_prototype_and_leaves_base_ratios_alone():
+    rng = np.random.default_rng(3)
+    e, z, y = clusters(rng)
+    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='prototype')
+    new = np.eye(16)[7] * 3.0 + 0.15 * rng.normal(size=(20, 16))
+    new_logits = rng.normal(size=(20, 3))
+    added = enrol(head, 'd', 'dance', new[:5], ['test'], ['boogie'])
+    assert added.labels == CLASSES + ['d'] and head.labels == CLASSES
+    logits = added.logits(np.concatenate([z, new_logits]), np.concatenate([e, new]))
+    assert logits.shape == (len(y) + 20, 4)
+    assert (logits[len(y):].argmax(1) == 3).all()
+    assert (logits[:len(y)].argmax(1) == z.argmax(1)).all()
+    np.testing.assert_allclose(logits[:len(y), :3], z)
+    assert added.accepted(logits[len(y):], new).mean() >= 0.8
+
+
+@pytest.mark.parametrize('label, reason', [('', 'label is empty'), (' a ', "'a' already exists"),
+                                           ('unknown', 'already exists')])
+def test_enrol_refuses_bad_labels(label, reason):
+    head = OpenSetHead(CLASSES, np.eye(3, 4), np.ones(3))
+    with pytest.raises(ValueError, match=reason):
+        enrol(head, label, 'verb', np.ones((3, 4)), [])
+
+
+def test_enrol_refuses_too_few_windows():
+    head = OpenSetHead(CLASSES, np.eye(3, 4), np.ones(3))
+    with pytest.raises(ValueError, match='2 example windows, need at least 3'):
+        enrol(head, 'd', 'verb', np.ones((2, 4)), [], min_windows=3)
+
+
+def test_json_round_trip_keeps_the_head_and_checks_it():
+    rng = np.random.default_rng(4)
+    e, z, y = clusters(rng)
+    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0)
+    head = enrol(head, 'd', 'dance', e[:3] + 1.0, ['clip.npz (3 windows)'], ['boogie'])
+    back = OpenSetHead.from_json(head.to_json(), CLASSES, 16)
+    assert back.labels == head.labels and back.score == head.score
+    assert back.enrolled[0].verb == 'dance' and back.enrolled[0].synonyms == ('boogie',)
+    assert back.enrolled[0].provenance == ['clip.npz (3 windows)']
+    np.testing.assert_allclose(back.scores(z, e), head.scores(z, e), atol=1e-3)
+    with pytest.raises(ValueError, match='differ from the model classes'):
+        OpenSetHead.from_json(head.to_json(), ['a', 'b', 'x'], 16)
+    with pytest.raises(ValueError, match='do not fit 3 classes of a 8-d embedding'):
+        OpenSetHead.from_json(head.to_json(), CLASSES, 8)
+    with pytest.raises(ValueError, match='malformed'):
+        OpenSetHead.from_json({'prototypes': []}, CLASSES, 16)
+
+
+def test_open_set_metrics_count_rejections_and_accuracy():
+    m = open_set_metrics([3.0, 2.0, 0.5, 4.0], [True, True, True, False], [0.0, 2.5], 1.0)
+    assert m['unknown_rejected'] == 0.5 and m['known_rejected'] == 0.25
+    assert m['known_accuracy_closed'] == 0.75 and m['known_accuracy_open'] == 0.5
+    assert m['auroc'] == 0.75
