@@ -44,6 +44,7 @@ def register(commands, bench) -> None:
                         help='force a score (default: best AUROC on --unknown)')
     parser.add_argument('--out', default='', help='default: overwrite --model')
     parser.set_defaults(handler=train_openset)
+    register_evaluation(commands)
 
 
 def _recordings(paths):
@@ -146,3 +147,49 @@ def open_set_report(model_path: str, data: str, unknown: str, split: str) -> str
         f'  known windows rejected {m["known_rejected"]:.1%}; known accuracy rejection off '
         f'{m["known_accuracy_closed"]:.1%}, on {m["known_accuracy_open"]:.1%} (drop '
         f'{m["known_accuracy_closed"] - m["known_accuracy_open"]:.1%})'])
+
+
+def register_evaluation(commands) -> None:
+    """Add `avar evaluate enroll`."""
+    evaluate = command_group(commands, 'evaluate', 'evaluate models')
+    parser = evaluate.add_parser('enroll', help='leave-one-class-out enrolment on SYNTHETIC data')
+    parser.add_argument('--shots', default='1,5', help='comma-separated clips per enrolment')
+    parser.add_argument('--classes', default='', help='held-out classes (default: every one)')
+    parser.add_argument('--epochs', type=int, default=15, help='training budget per model')
+    parser.add_argument('--train-clips', type=int, default=30, help='per class')
+    parser.add_argument('--seed', type=int, default=0)
+    parser.set_defaults(handler=evaluate_enroll)
+
+
+def evaluate_enroll(args) -> int:
+    """Print per-class and mean enrolment figures; the last line is the 5-shot (or last) one."""
+    from avar_ros.core.activities import load_activities
+    from avar_ros.core.vision.enroll_evaluation import EnrolBudget, evaluate_enrolment
+    shots = [int(s) for s in args.shots.split(',') if s.strip()]
+    classes = [a.label for a in load_activities()]
+    budget = EnrolBudget(train_clips=args.train_clips, epochs=args.epochs, seed=args.seed)
+    print(f'leave-one-class-out enrolment on SYNTHETIC data; each model trained on '
+          f'{budget.train_clips} clips per class for at most {budget.epochs} epochs (a smaller '
+          f'budget than `avar train vision`); {budget.test_clips} test clips per class of fresh '
+          'performers; accuracy closed-set (rejection off)')
+
+    def show(r):
+        print(f"{r['class']:>8}: old-class accuracy before {r['old_accuracy_before']:.3f} "
+              f"(model trained in {r['train_seconds']:.0f} s); " + '; '.join(
+                  f"{n}-shot recall {s['new_class_recall']:.3f}, old accuracy after "
+                  f"{s['old_accuracy_after']:.3f}, enrolment {s['enrol_seconds'] * 1e3:.0f} ms"
+                  for n, s in r['shots'].items()), flush=True)
+    start = time.perf_counter()
+    result = evaluate_enrolment(classes, shots, budget,
+                                [c for c in args.classes.split(',') if c], show)
+    print(f'total {time.perf_counter() - start:.0f} s')
+    for n in shots:
+        m = result['mean'][n]
+        print(f"mean {n}-shot: new-class recall {m['new_class_recall']:.3f}, old-class accuracy "
+              f"drop {m['old_class_accuracy_drop']:.3f}, enrolment {m['enrol_seconds'] * 1e3:.0f} "
+              'ms')
+    last = 5 if 5 in shots else shots[-1]
+    m = result['mean'][last]
+    print(f"enroll: shots={last} new_class_recall={m['new_class_recall']:.2f} "
+          f"old_class_accuracy_drop={m['old_class_accuracy_drop']:.2f}")
+    return 0

@@ -197,6 +197,9 @@ def run_demo(args) -> int:
     vision = accuracy([m.vision.label for _, m, _, _ in rows], truth)
     print(f'  accuracy vision alone: {vision:.1%}')
     print(f'  accuracy fused:        {accuracy([m.label for _, m, _, _ in rows], truth):.1%}')
+    print(f"  unknown: {sum(m.label == 'unknown' for _, m, _, _ in rows)} fused answers, "
+          f"{sum(m.vision.label == 'unknown' for _, m, _, _ in rows)} vision answers "
+          "(counted as wrong above)")
     print(f"  latency last frame of a window -> /avar/activity: median {latency['median_ms']:.1f} "
           f"ms, p99 {latency['p99_ms']:.1f} ms")
     print('  (synthetic data: these figures are not results on real people)')
