@@ -27,6 +27,8 @@ SCORES = ('msp', 'energy', 'prototype', 'combined')
 DEFAULT_TPR = 0.985
 # Logit gain per radius of distance advantage of an enrolled prototype over the nearest base one.
 DEFAULT_SHARPNESS = 4.0
+# Weight, in example windows, of the median base radius in an enrolled class's radius.
+RADIUS_PRIOR_WINDOWS = 5
 
 
 def _logsumexp(z: np.ndarray) -> np.ndarray:
@@ -281,9 +283,10 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
           min_windows: int = 1) -> OpenSetHead:
     """Return a copy of `head` with class `label` added from (N, D) example embeddings.
 
-    Its radius is the examples' median distance to their prototype, times N / (N - 1) (the
-    prototype was built from them), never below the tightest base radius; one example: the
-    median base radius.
+    Its radius shrinks the examples' own estimate toward the typical class: (N * r_own +
+    RADIUS_PRIOR_WINDOWS * r_base) / (N + RADIUS_PRIOR_WINDOWS), with r_own their median distance
+    to their prototype times N / (N - 1) (the prototype was built from them) and r_base the median
+    base radius. A single clip gives two or three windows, too few to trust their spread alone.
 
     Raises:
         ValueError: empty or existing label, empty verb, fewer than `min_windows` examples.
@@ -299,8 +302,9 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
         raise ValueError(f'{len(embeddings)} example windows, need at least {max(min_windows, 1)}')
     centre = prototype(embeddings)
     n = len(embeddings)
-    radius = (max(np.median(1.0 - unit(embeddings) @ centre) * n / (n - 1), head.radii.min())
-              if n > 1 else np.median(head.radii))
+    own = np.median(1.0 - unit(embeddings) @ centre) * n / (n - 1) if n > 1 else 0.0
+    typical = float(np.median(head.radii))
+    radius = (n * own + RADIUS_PRIOR_WINDOWS * typical) / (n + RADIUS_PRIOR_WINDOWS)
     added = Enrolled(label, verb, tuple(s.strip() for s in synonyms if s.strip()), centre,
                      float(radius), int(n), list(provenance))
     return replace(head, enrolled=list(head.enrolled) + [added])
