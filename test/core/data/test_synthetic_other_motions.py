@@ -1,4 +1,4 @@
-"""The generator's non-kitchen motions (SYNTHETIC): each shows its cue; fit and test types split."""
+"""The generator's non-kitchen motions (SYNTHETIC): each shows its cue; fit and test split."""
 import numpy as np
 import pytest
 
