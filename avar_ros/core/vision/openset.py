@@ -22,6 +22,10 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 SCORES = ('msp', 'energy', 'prototype', 'combined')
+# Scores `fit_open_set` chooses from: those that look at the embedding's geometry. Max softmax and
+# energy read only the logits, which can be confident far from every training window (motion
+# unlike the generator's); they are reported, and may be forced.
+CHOSEN_FROM = ('prototype', 'combined')
 # Target share of known validation windows accepted by the fitted threshold: rejecting 1.5 % of
 # known windows, most of them misclassified ones, keeps the known-accuracy drop within 2 points.
 DEFAULT_TPR = 0.985
@@ -247,7 +251,8 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
         prototype_mask: (N,) bool: windows that build the prototypes; the others (at least one
             per class is not needed) fit temperature, standardisation and threshold.
         unknown_logits, unknown_embeddings: windows of motions that are none of the classes;
-            when given (and `score` is None) the score with the highest AUROC on them is chosen.
+            when given (and `score` is None) the one of CHOSEN_FROM with the highest AUROC on
+            them is chosen.
         tpr: share of known fitting windows the threshold accepts.
         score: force one of SCORES.
 
@@ -271,7 +276,7 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
         unknown = {k: head.scores(unknown_logits, unknown_embeddings, k) for k in SCORES}
         fit['unknown_windows'] = int(len(unknown_logits))
         fit['auroc'] = {k: round(auroc(known[k], unknown[k]), 4) for k in SCORES}
-        score = score or max(SCORES, key=lambda k: fit['auroc'][k])
+        score = score or max(CHOSEN_FROM, key=lambda k: fit['auroc'][k])
     head.score = score or 'combined'
     head.threshold = float(np.quantile(known[head.score], 1.0 - tpr))
     head.fit = fit

@@ -67,7 +67,7 @@ def test_calibration_rejects_part_of_unknown_and_accepts_the_target_of_known(fit
     head = fitted.head
     assert head.fit['tpr'] == 0.985 and head.fit['test'] is True
     assert set(head.fit['auroc']) == {'msp', 'energy', 'prototype', 'combined'}
-    assert head.score == max(head.fit['auroc'], key=head.fit['auroc'].get)
+    assert head.score == max(('prototype', 'combined'), key=head.fit['auroc'].get)
     assert head.prototypes.shape[0] == len(fitted.model.classes)
 
 
