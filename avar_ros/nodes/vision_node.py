@@ -16,8 +16,8 @@ from avar_msgs.srv import Enroll
 from avar_ros.core.activities import load_activities, UNKNOWN
 from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.vision.classifier import BACKENDS
-from avar_ros.core.vision.enrollment import (enrol_span, OpenWorldClassifier, reject_rule,
-                                             same_network, SkeletonBuffer)
+from avar_ros.core.vision.enrollment import (enrol_span, load_with_enrolled, OpenWorldClassifier,
+                                             reject_rule, SkeletonBuffer)
 from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import probabilities_message, skeleton_to_array, stamp_to_sec
@@ -126,20 +126,10 @@ class VisionNode(Node):
 
     def load_classifier(self, path: str) -> OpenWorldClassifier:
         """Load `path`, or the enrolled model file when it exists and has the same network."""
-        classifier = OpenWorldClassifier.load(path, self.params['backend'])
-        enrolled = self.enrolled_path()
-        if not enrolled.is_file():
-            return classifier
-        try:
-            candidate = OpenWorldClassifier.load(enrolled, self.params['backend'])
-        except ValueError as err:
-            self.get_logger().error(f'ignoring the enrolled model: {err}')
-            return classifier
-        if not same_network(candidate.model, classifier.model):
-            self.get_logger().warning(f'ignoring {enrolled}: its network is not that of {path}')
-            return classifier
-        self.get_logger().info(f'enrolled classes from {enrolled}: {candidate.verbs()}')
-        return candidate
+        classifier, note = load_with_enrolled(path, self.enrolled_path(), self.params['backend'])
+        if note:
+            self.get_logger().warning(note)
+        return classifier
 
     def enrolled_path(self) -> Path:
         """The file /avar/enroll writes and start-up reads."""

@@ -138,6 +138,28 @@ def same_network(a, b) -> bool:
             and all(np.array_equal(a.weights[k], b.weights[k]) for k in a.weights))
 
 
+def load_with_enrolled(path, enrolled, backend: str = 'numpy'):
+    """Load model `path`, or `enrolled` instead when that file exists and has the same network.
+
+    Returns:
+        (classifier, note): note says why `enrolled` was passed over, or which classes it added;
+        empty when it does not exist.
+
+    Raises:
+        ValueError: `path` cannot be loaded.
+    """
+    classifier = OpenWorldClassifier.load(path, backend)
+    if not Path(enrolled).is_file():
+        return classifier, ''
+    try:
+        candidate = OpenWorldClassifier.load(enrolled, backend)
+    except ValueError as err:
+        return classifier, f'ignoring the enrolled model: {err}'
+    if not same_network(candidate.model, classifier.model):
+        return classifier, f'ignoring {enrolled}: its network is not that of {path}'
+    return candidate, f'enrolled classes from {enrolled}: {candidate.verbs()}'
+
+
 def embed(classifier: VisionClassifier, windows: Sequence[tuple]):
     """Return (B, D) embeddings and (B, C) base logits of (stamps, joints) windows, batched."""
     parts = []

@@ -1,4 +1,5 @@
 """Enrolment on a real model: skeleton buffer, span checks, calibration, model-file round trip."""
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -8,8 +9,9 @@ from avar_ros.core.activities import UNKNOWN
 from avar_ros.core.data.synthetic import generate_clip, generate_clips, UNKNOWN_FIT_TYPES
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.vision.classifier import VisionClassifier
-from avar_ros.core.vision.enrollment import (calibrate, enrol_span, OpenWorldClassifier,
-                                             same_network, SkeletonBuffer, span_windows)
+from avar_ros.core.vision.enrollment import (calibrate, enrol_span, load_with_enrolled,
+                                             OpenWorldClassifier, same_network, SkeletonBuffer,
+                                             span_windows)
 
 DEFAULT = Path(__file__).resolve().parents[3] / 'models' / 'vision_default.npz'
 # Share of its own example windows the enrolled class must win (the pre-issue-9 default model
@@ -115,3 +117,19 @@ def test_a_model_without_head_never_answers_unknown_and_cannot_enrol(waving):
     assert plain.predict(stamps[:60], joints[:60]).label != UNKNOWN
     with pytest.raises(ValueError, match='no open-set head'):
         plain.enrolled('wave', 'wave', [(stamps[:60], joints[:60])], [])
+
+
+def test_an_enrolled_file_of_another_network_is_passed_over(fitted, waving, tmp_path):
+    stamps, joints = waving
+    enrolled, _ = enrol_span(fitted, filled(stamps, joints), 'wave', 'wave', stamps[0],
+                             stamps[-1])
+    path = enrolled.save(tmp_path / 'enrolled.npz')
+    loaded, note = load_with_enrolled(DEFAULT, path)
+    assert loaded.labels[-1] == 'wave' and note.startswith('enrolled classes from')
+    base = fitted.classifier.model
+    other = replace(base, weights={k: v + 1.0 for k, v in base.weights.items()})
+    changed = OpenWorldClassifier.with_head(VisionClassifier(other), fitted.head)
+    changed_path = changed.save(tmp_path / 'changed.npz')
+    loaded, note = load_with_enrolled(changed_path, path)
+    assert 'wave' not in loaded.labels and 'its network is not that of' in note
+    assert load_with_enrolled(DEFAULT, tmp_path / 'none.npz')[1] == ''
