@@ -12,9 +12,11 @@ Scores (higher = more like a known class), chosen on validation data by `fit_ope
 - 'combined': the sum of the 'msp' and 'prototype' scores, each standardised on known windows.
 
 Enrolled classes (no gradient training): class j gets a prototype from its examples and the
-logit  logsumexp(z) + sharpness * (d_base - d_j), with d_base the distance to the nearest base
-prototype and z the base logits. The base logits and their ratios are untouched, so old classes
-keep their decisions except where a window lies nearer the new prototype than every old one.
+logit  logsumexp(z) + sharpness * (d_base - d_j - offset_j), with d_base the distance to the
+nearest base prototype and z the base logits. The offset is set at enrolment so that only
+ABSORBED of the known windows the head remembers (`memory`, a sample of the calibration windows)
+would switch to the new class. The base logits and their ratios are untouched, so old classes keep
+their decisions except where a window lies that much nearer the new prototype.
 """
 from dataclasses import dataclass, field, replace
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -33,6 +35,9 @@ DEFAULT_TPR = 0.985
 DEFAULT_SHARPNESS = 4.0
 # Weight, in example windows, of the median base radius in an enrolled class's radius.
 RADIUS_PRIOR_WINDOWS = 5
+# Share of the remembered known windows an enrolled class may take over (sets its offset).
+ABSORBED = 0.01
+MEMORY_PER_CLASS = 40  # calibration windows per class the head keeps (for enrolment offsets)
 
 
 def _logsumexp(z: np.ndarray) -> np.ndarray:
@@ -110,6 +115,7 @@ class Enrolled:
     synonyms: Tuple[str, ...]
     prototype: np.ndarray   # (D,) unit length
     radius: float           # cosine distance that counts as one radius (see `enrol`)
+    offset: float           # radii the new prototype must be nearer than the base ones
     windows: int
     provenance: List[str]
 
@@ -127,6 +133,7 @@ class OpenSetHead:
         standardise: score name -> (mean, std) on known windows (for 'combined').
         sharpness: logit gain per radius for enrolled classes.
         enrolled: classes added by `enrol`, in order.
+        memory: (M, D) embeddings of known calibration windows (sets enrolment offsets).
         fit: how the head was fitted (data, figures); free-form JSON.
     """
 
@@ -139,6 +146,7 @@ class OpenSetHead:
     standardise: Dict[str, Tuple[float, float]] = field(default_factory=dict)
     sharpness: float = DEFAULT_SHARPNESS
     enrolled: List[Enrolled] = field(default_factory=list)
+    memory: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     fit: dict = field(default_factory=dict)
 
     @property
@@ -159,8 +167,9 @@ class OpenSetHead:
             return z
         d = self.distances(embeddings)
         c = len(self.base_classes)
+        offsets = np.array([e.offset for e in self.enrolled])
         extra = _logsumexp(z)[:, None] + self.sharpness * (d[:, :c].min(1, keepdims=True)
-                                                           - d[:, c:])
+                                                           - d[:, c:] - offsets)
         return np.concatenate([z, extra], -1)
 
     def raw_scores(self, logits: np.ndarray, embeddings: np.ndarray) -> Dict[str, np.ndarray]:
@@ -195,9 +204,10 @@ class OpenSetHead:
             'radii': np.round(self.radii, 6).tolist(),
             'enrolled': [{'label': e.label, 'verb': e.verb, 'synonyms': list(e.synonyms),
                           'prototype': np.round(e.prototype, 6).tolist(),
-                          'radius': float(e.radius), 'windows': e.windows,
+                          'radius': float(e.radius), 'offset': float(e.offset),
+                          'windows': e.windows,
                           'provenance': list(e.provenance)} for e in self.enrolled],
-            'fit': self.fit}
+            'memory': np.round(self.memory, 4).tolist(), 'fit': self.fit}
 
     @classmethod
     def from_json(cls, data: dict, classes: Sequence[str], dimension: int) -> 'OpenSetHead':
@@ -212,11 +222,14 @@ class OpenSetHead:
             head = cls(list(data['base_classes']), protos, radii, float(data['temperature']),
                        str(data['score']), float(data['threshold']),
                        {k: (float(v[0]), float(v[1])) for k, v in data['standardise'].items()},
-                       float(data['sharpness']), [], dict(data.get('fit', {})))
+                       float(data['sharpness']), [],
+                       np.asarray(data.get('memory', []), np.float64).reshape(-1, dimension),
+                       dict(data.get('fit', {})))
             head.enrolled = [Enrolled(str(e['label']), str(e['verb']),
                                       tuple(str(s) for s in e.get('synonyms', ())),
                                       np.asarray(e['prototype'], np.float64),
-                                      float(e['radius']), int(e['windows']),
+                                      float(e['radius']), float(e.get('offset', 0.0)),
+                                      int(e['windows']),
                                       [str(p) for p in e.get('provenance', ())])
                              for e in data.get('enrolled', ())]
         except (KeyError, TypeError, ValueError, IndexError) as err:
@@ -280,6 +293,10 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
     head.score = score or 'combined'
     head.threshold = float(np.quantile(known[head.score], 1.0 - tpr))
     head.fit = fit
+    rng = np.random.default_rng(0)
+    keep = np.concatenate([rng.permutation(np.flatnonzero(held & (labels == k)))[
+        :MEMORY_PER_CLASS] for k in range(len(classes))])
+    head.memory = unit(embeddings[np.sort(keep)])
     return head
 
 
@@ -292,6 +309,9 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
     RADIUS_PRIOR_WINDOWS * r_base) / (N + RADIUS_PRIOR_WINDOWS), with r_own their median distance
     to their prototype times N / (N - 1) (the prototype was built from them) and r_base the median
     base radius. A single clip gives two or three windows, too few to trust their spread alone.
+    Its offset is the (1 - ABSORBED) quantile, over the remembered known windows, of how much
+    nearer (in radii) they lie to the new prototype than to every base one; at least 0 (the new
+    prototype must always be the nearest).
 
     Raises:
         ValueError: empty or existing label, empty verb, fewer than `min_windows` examples.
@@ -310,8 +330,13 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
     own = np.median(1.0 - unit(embeddings) @ centre) * n / (n - 1) if n > 1 else 0.0
     typical = float(np.median(head.radii))
     radius = (n * own + RADIUS_PRIOR_WINDOWS * typical) / (n + RADIUS_PRIOR_WINDOWS)
+    offset = 0.0
+    if len(head.memory):
+        nearest = head.distances(head.memory)[:, :len(head.base_classes)].min(1)
+        margin = nearest - (1.0 - head.memory @ centre) / radius
+        offset = max(float(np.quantile(margin, 1.0 - ABSORBED)), 0.0)
     added = Enrolled(label, verb, tuple(s.strip() for s in synonyms if s.strip()), centre,
-                     float(radius), int(n), list(provenance))
+                     float(radius), offset, int(n), list(provenance))
     return replace(head, enrolled=list(head.enrolled) + [added])
 
 
