@@ -155,8 +155,8 @@ def register_evaluation(commands) -> None:
     parser = evaluate.add_parser('enroll', help='leave-one-class-out enrolment on SYNTHETIC data')
     parser.add_argument('--shots', default='1,5', help='comma-separated clips per enrolment')
     parser.add_argument('--classes', default='', help='held-out classes (default: every one)')
-    parser.add_argument('--epochs', type=int, default=15, help='training budget per model')
-    parser.add_argument('--train-clips', type=int, default=30, help='per class')
+    parser.add_argument('--epochs', type=int, default=10, help='training budget per model')
+    parser.add_argument('--train-clips', type=int, default=20, help='per class')
     parser.add_argument('--seed', type=int, default=0)
     parser.set_defaults(handler=evaluate_enroll)
 

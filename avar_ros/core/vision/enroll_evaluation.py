@@ -21,11 +21,11 @@ from avar_ros.core.vision.enrollment import (calibrate, example_windows, EXAMPLE
 class EnrolBudget:
     """Data and training budget of one leave-one-class-out run (smaller than `avar train`)."""
 
-    train_clips: int = 30       # per class, to train the model without k
+    train_clips: int = 20       # per class, to train the model without k
     calibration_clips: int = 4  # per old class, for the prototypes
     test_clips: int = 12        # per class, fresh performers
     enrol_clips: int = 5        # clips of k available as shots
-    epochs: int = 15
+    epochs: int = 10
     conf: str = 'conf1'         # the fastest configuration to train
     seed: int = 0
 
