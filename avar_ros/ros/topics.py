@@ -14,6 +14,7 @@ VISION_PROBABILITIES = 'avar/vision/probabilities'
 AUDIO_PROBABILITIES = 'avar/audio/probabilities'
 ACTIVITY = 'avar/activity'
 GROUND_TRUTH = 'avar/ground_truth'
+ENROLL = 'avar/enroll'  # service avar_msgs/srv/Enroll on vision_node
 DIAGNOSTICS = '/diagnostics'
 MARKERS = 'avar/markers'
 ACTIVITIES = 'avar/activities'

@@ -75,7 +75,7 @@ def test_metrics_count_accuracy_top3_and_confusion():
 
 
 def test_short_training_run_learns_above_chance(windows):
-    options = TrainOptions(conf='conf1', epochs=20, patience=20, batch_size=16, lr=3e-3,
+    options = TrainOptions(conf='conf1', epochs=20, patience=20, batch_size=16, lr=1e-3,
                            threads=1, window_duration=2.0, train_hop=0.5, min_frames=8,
                            epoch_windows=300)
     result = train(windows, CLASSES, options, progress=False)
