@@ -32,9 +32,11 @@ class EnrolBudget:
 
 def train_without(sequences, classes: Sequence[str], budget: EnrolBudget) -> VisionClassifier:
     """Train a vision model on `sequences` (their labels among `classes`) with the budget."""
-    from avar_ros.core.vision.train import clip_windows, train, TrainOptions
-    options = TrainOptions(conf=budget.conf, epochs=budget.epochs, patience=5, seed=budget.seed)
-    data = clip_windows(sequences, list(classes), options)
+    from avar_ros.core.vision.train import (clip_windows, derive_timing, speed_variants, train,
+                                            TrainOptions)
+    options = derive_timing(sequences, TrainOptions(conf=budget.conf, epochs=budget.epochs,
+                                                    patience=5, seed=budget.seed))
+    data = clip_windows(sequences, list(classes), options, speed_variants(options))
     return VisionClassifier(train(data, list(classes), options, progress=False).model)
 
 
