@@ -91,10 +91,13 @@ class VisionNode(GuardedNode):
     def _windows(self) -> SlidingWindows:
         p = self.params
         return SlidingWindows(p['window_duration'] or self.model.window_duration,
-                              p['hop'] or self.model.hop,
-                              p['min_frames'] or self.model.info.get('options', {}).get(
-                                  'min_frames') or 8,
+                              p['hop'] or self.model.hop, self._min_frames(),
                               p['max_missing_fraction'], p['max_buffered_frames'])
+
+    def _min_frames(self) -> int:
+        """The min_frames parameter, or (0) what the model was trained with (8 if unrecorded)."""
+        return (self.params['min_frames']
+                or self.model.info.get('options', {}).get('min_frames') or 8)
 
     def skeleton_callback(self, msg: SkeletonStamped) -> None:
         """Buffer one skeleton; classify and publish when it completes a window."""
@@ -153,7 +156,7 @@ class VisionNode(GuardedNode):
         try:
             classifier, windows = enrol_span(
                 self.classifier, self.buffer, request.label, request.verb, start, end,
-                self.params['min_frames'], self.params['max_missing_fraction'])
+                self.windows.min_frames, self.params['max_missing_fraction'])
             classifier.save(self.enrolled_path())
         except (ValueError, OSError) as err:
             self.diagnostics.counters['enroll_refused'] += 1
@@ -185,7 +188,7 @@ class VisionNode(GuardedNode):
         if changed.keys() & {'window_duration', 'hop'}:
             self.windows = self._windows()
             return
-        self.windows.min_frames = self.params['min_frames']
+        self.windows.min_frames = self._min_frames()
         self.windows.max_missing_fraction = self.params['max_missing_fraction']
         self.windows.max_frames = self.params['max_buffered_frames']
 

@@ -15,7 +15,8 @@ from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.vision.classifier import VisionClassifier
 from avar_ros.core.vision.enrollment import calibrate
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import array_to_skeleton, sec_to_stamp
+from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
+from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp
 
 pytestmark = pytest.mark.ros
 PACE = 0.005  # s between published skeletons (the stamps drive the windows)
@@ -34,9 +35,9 @@ def model_path(tmp_path_factory):
 
 @pytest.fixture(scope='module')
 def stream():
-    """Refined SYNTHETIC frames of 8 s of waving, restamped from START."""
+    """Refined SYNTHETIC frames of 8 s of waving, restamped (int ns) from START."""
     stamps, joints = PoseRefiner().refine_sequence(generate_clip(NEW, 21, duration=8.0))
-    return stamps - stamps[0] + START, joints
+    return stamps - stamps[0] + seconds_to_ns(START), joints
 
 
 def messages(stamps, joints, offset=0.0):
@@ -44,15 +45,15 @@ def messages(stamps, joints, offset=0.0):
     out = []
     for t, j in zip(stamps, joints):
         msg = SkeletonStamped(is_3d=True, skeleton=array_to_skeleton(j))
-        msg.header.stamp = sec_to_stamp(t + offset)
+        msg.header.stamp = ns_to_stamp(int(t) + seconds_to_ns(offset))
         out.append(msg)
     return out
 
 
 def call(probe, client, label, start, end, verb='wave'):
     """Call /avar/enroll and return the response."""
-    request = Enroll.Request(label=label, verb=verb, start=sec_to_stamp(start),
-                             end=sec_to_stamp(end))
+    request = Enroll.Request(label=label, verb=verb, start=ns_to_stamp(seconds_to_ns(start)),
+                             end=ns_to_stamp(seconds_to_ns(end)))
     future = client.call_async(request)
     assert probe.spin_until(future.done, 30.0), 'no answer from /avar/enroll'
     return future.result()
@@ -129,7 +130,7 @@ def test_bad_requests_are_refused_with_their_reason_and_change_nothing(
         assert 'no skeletons buffered' in call(probe, client, NEW, START, START + 2).message
         assert probe.wait_for_subscribers(publisher)
         probe.publish_paced(publisher, messages(stamps, joints), PACE)
-        end = float(stamps[-1])
+        end = stamps[-1] / NS_PER_S
         assert probe.spin_until(lambda: 'buffer' in call(probe, client, NEW, end + 5,
                                                          end + 6).message, 10.0)
         cases = {
