@@ -58,6 +58,9 @@ class AudioNode(GuardedNode):
             FastTextVectors(model), activities, temperature, self.params['min_similarity'],
             self.params['max_chars'], self.params['light_verb_resolution'])
         self.start_cues(activities)
+        # The first parse loads spaCy's lazy tables and pages in vectors (~0.3 s): do it now, not
+        # on the first utterance.
+        self.classifier.classify('I will stir the soup now')
         self.publisher = self.create_publisher(
             ActivityProbabilities, topics.AUDIO_PROBABILITIES, qos.RESULTS)
         self.create_subscription(Transcript, topics.SPEECH_TRANSCRIPT, self.transcript_callback,

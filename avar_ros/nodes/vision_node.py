@@ -208,7 +208,7 @@ class VisionNode(GuardedNode):
 
 def main(args=None):
     """Run the vision_classifier node; exit 1 with a message when the model cannot be loaded."""
-    run_node(VisionNode, NODE_NAME, args, threads=2)
+    run_node(VisionNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':

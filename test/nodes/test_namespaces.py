@@ -5,6 +5,7 @@ recording (its own camera frame_id) and must answer only its own stream.
 """
 import numpy as np
 import pytest
+from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.srv import GetParameters
 from ros_harness import NodeProcess, RosProbe
 
@@ -103,4 +104,6 @@ def _parameter(probe, node: str, name: str):
     assert probe.spin_until(client.service_is_ready, 30.0), node
     future = client.call_async(GetParameters.Request(names=[name]))
     assert probe.spin_until(future.done, 10.0)
-    return future.result().values[0].integer_value
+    value = future.result().values[0]
+    return value.double_value if value.type == ParameterType.PARAMETER_DOUBLE else \
+        value.integer_value

@@ -250,8 +250,15 @@ def calibrate(classifier: VisionClassifier, known: Sequence[SkeletonSequence],
     return OpenWorldClassifier.with_head(classifier, head)
 
 
+MAX_BUFFER_RATE = 100  # frames per second of stamp time the enrolment buffer holds at most
+
+
 class SkeletonBuffer:
-    """The refined skeletons of the last `seconds` of stamp time (what enrolment may use)."""
+    """The refined skeletons of the last `seconds` of stamp time (what enrolment may use).
+
+    Also capped at `MAX_BUFFER_RATE` frames per second kept, so that densely stamped input (tiny
+    stamp steps) cannot grow it without bound.
+    """
 
     def __init__(self, seconds: float):
         """Keep frames whose stamp (int ns) lies within `seconds` of the newest."""
@@ -259,7 +266,7 @@ class SkeletonBuffer:
             raise ValueError(f'the buffer must keep > 0 s, got {seconds}')
         self.seconds = float(seconds)
         self._keep_ns = seconds_to_ns(seconds)
-        self._frames = deque()
+        self._frames = deque(maxlen=max(2, int(np.ceil(seconds * MAX_BUFFER_RATE))))
         self._lock = threading.Lock()
 
     def __len__(self) -> int:

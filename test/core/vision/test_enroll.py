@@ -8,6 +8,7 @@ import pytest
 from avar_ros.core.activities import UNKNOWN
 from avar_ros.core.data.synthetic import generate_clip, generate_clips, UNKNOWN_FIT_TYPES
 from avar_ros.core.pose.refiner import PoseRefiner
+from avar_ros.core.stamps import NS_PER_S
 from avar_ros.core.vision.classifier import VisionClassifier
 from avar_ros.core.vision.enrollment import (calibrate, enrol_span, load_with_enrolled,
                                              OpenWorldClassifier, same_network, SkeletonBuffer,
@@ -43,9 +44,9 @@ def filled(stamps, joints, seconds=30.0):
 def test_buffer_keeps_the_last_seconds_and_cuts_spans(waving):
     stamps, joints = waving
     buffer = filled(stamps, joints, 3.0)
-    first = min(t for t in stamps if t >= stamps[-1] - 3.0)
+    first = min(t for t in stamps if t >= stamps[-1] - 3 * NS_PER_S)  # int ns
     span_stamps, span_joints = buffer.span(first, stamps[-1])
-    assert len(buffer) == len(span_stamps) == np.sum(stamps >= stamps[-1] - 3.0)
+    assert len(buffer) == len(span_stamps) == np.sum(stamps >= stamps[-1] - 3 * NS_PER_S)
     assert span_joints.shape == (len(span_stamps), 25, 4)
     with pytest.raises(ValueError, match='lies outside the buffer'):
         buffer.span(stamps[0], stamps[-1])
@@ -59,7 +60,7 @@ def test_buffer_keeps_the_last_seconds_and_cuts_spans(waving):
 def test_span_windows_cut_with_a_quarter_hop_and_refuse_too_few_frames(waving):
     stamps, joints = waving
     windows = span_windows(stamps, joints, 2.0, 8, 0.7)
-    assert len(windows) == pytest.approx((stamps[-1] - stamps[0] - 2.0) / 0.5 + 1, abs=1)
+    assert len(windows) == pytest.approx((stamps[-1] - stamps[0]) / NS_PER_S / 0.5 - 3, abs=1)
     assert len(span_windows(stamps[:20], joints[:20], 2.0, 8, 0.7)) == 1  # short: one window
     with pytest.raises(ValueError, match='5 frames in the span, need at least 8'):
         span_windows(stamps[:5], joints[:5], 2.0, 8, 0.7)
