@@ -58,7 +58,9 @@ def test_looped_replay_on_sim_time_is_answered_in_both_passes(domain_id, tmp_pat
             sim = NodeProcess(exe, domain_id, [
                 '--params-file', str(CONFIG / yaml), '-p', f'recording:={tmp_path}/session.npz',
                 '-p', 'publish_clock:=true', '-p', 'loop:=true', '-p', 'wait_for_subscribers:=1',
-                '-p', 'start_delay:=1.0'])
+                # sensor_sim waits for the skeleton and transcript readers only: give the probe's
+                # ground-truth reader time to match too (a loaded CI run lost its first 20 frames)
+                '-p', 'start_delay:=3.0'])
             nodes.append(sim)
             assert probe.spin_until(lambda: len(stamps['truth']) >= 2 * len(session), 60.0), \
                 (len(stamps['truth']), sim.output())
