@@ -2,6 +2,7 @@
 import sys
 
 import rclpy
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 
 
@@ -29,6 +30,9 @@ def run_node(node_class, name: str, args=None, until=None, threads: int = 1) -> 
             rclpy.spin_until_future_complete(node, until(node), executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RCLError:
+        if rclpy.ok():  # a real middleware failure, not SIGTERM shutting the context mid-wait
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
