@@ -3,25 +3,23 @@
 For robots that want fewer processes: the five nodes talk over the same topics as the separate
 executables. Parameters per node as usual:
 `--ros-args --params-file pose_refiner.yaml --params-file vision_classifier.yaml ...`.
-They spin on a MultiThreadedExecutor; each node's callbacks stay in that node's own (mutually
-exclusive) default callback group, so a long spaCy parse or a vision inference runs beside the
-refiner instead of blocking it. A node that cannot start (the fastText model missing, say) is
-replaced by a stand-in that reports why on /diagnostics at ERROR; the others run on.
+Each node spins its own SingleThreadedExecutor in its own thread, so a long spaCy parse or a
+vision inference runs beside the refiner instead of blocking it, and each executor waits only on
+its own node's entities (one executor over all five nodes fell behind: docs/robustness.md). A node
+that cannot start (the fastText model missing, say) is replaced by a stand-in that reports why on
+/diagnostics at ERROR; the others run on.
 torch is kept out of the process (spaCy would otherwise load it), so the vision node runs its
 numpy backend here.
 """
 import sys
+import threading
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 
 from avar_ros.ros.diagnostics import ERROR, NodeDiagnostics
 from avar_ros.ros.guard import GuardedNode
-
-# Two threads: a long callback (a spaCy parse, an inference) holds one, the other serves the rest.
-# More only contend for the GIL: with 4 on a loaded 2-core machine the all-in-one lost 1-19 of
-# 767 frames per run and its median latency rose to 18-53 ms; with 2 it lost none (15 ms).
-THREADS = 2
+from avar_ros.ros.spin import ending_quietly
 
 
 class NotStarted(GuardedNode):
@@ -62,18 +60,29 @@ def main(args=None):
         rclpy.logging.get_logger('avar_all_node').fatal('no node could start')
         rclpy.try_shutdown()
         sys.exit(1)
-    executor = MultiThreadedExecutor(num_threads=THREADS)
+    executors = []
     for node in nodes:
-        executor.add_node(node)
+        executors.append(SingleThreadedExecutor())
+        executors[-1].add_node(node)
+    threads = [threading.Thread(target=spin, args=(executor,), name=node.get_name(), daemon=True)
+               for executor, node in zip(executors[1:], nodes[1:])]
+    for thread in threads:
+        thread.start()
     try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spin(executors[0])
     finally:
-        executor.shutdown()
-        for node in nodes:
-            node.destroy_node()
         rclpy.try_shutdown()
+        for thread in threads:
+            thread.join(5.0)
+        for executor, node in zip(executors, nodes):
+            executor.shutdown()
+            node.destroy_node()
+
+
+def spin(executor) -> None:
+    """Spin `executor` until Ctrl-C or the context shuts down."""
+    with ending_quietly():
+        executor.spin()
 
 
 if __name__ == '__main__':

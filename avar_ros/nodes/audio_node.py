@@ -21,6 +21,7 @@ from avar_ros.ros.spin import run_node
 
 NODE_NAME = 'audio_classifier'
 SLOW_MS = 50.0  # median processing time per utterance above which diagnostics warn, ms
+SLOW_SAMPLES = 5  # utterances that median needs: one slow parse on a busy machine is no trend
 PARAMETERS = (
     Param('model_path', '', 'fastText .bin model; empty = $AVAR_FASTTEXT_MODEL (built by setup)',
           read_only=True),
@@ -169,9 +170,8 @@ class AudioNode(GuardedNode):
 
     def status(self):
         """Diagnostics level, message and the last answers."""
-        summary = self.diagnostics.timer.summary()
-        slow = summary['processing_ms_median'] != 'n/a' and \
-            float(summary['processing_ms_median']) > SLOW_MS
+        median = self.diagnostics.timer.median_ms(SLOW_SAMPLES)
+        slow = median is not None and median > SLOW_MS
         message = 'slow: median processing above 50 ms' if slow else 'ok'
         problem = self.temperature_problem or (
             f'WordNet cues {self.cues_state}' if self.cues_state.startswith('unavailable')

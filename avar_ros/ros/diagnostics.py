@@ -29,6 +29,10 @@ class ProcessingTimer:
         self._times.append(time.perf_counter() - self._start)
         return False
 
+    def median_ms(self, min_samples: int = 1):
+        """Median processing time in ms, or None with fewer than `min_samples` durations."""
+        return float(np.median(self._times)) * 1e3 if len(self._times) >= min_samples else None
+
     def summary(self) -> Dict[str, str]:
         """Return median and max processing time in milliseconds as key-values."""
         if not self._times:

@@ -1,5 +1,6 @@
 """The main() of every node: init, build the node, spin, end quietly."""
 import sys
+from contextlib import contextmanager
 
 import rclpy
 from rclpy._rclpy_pybind11 import RCLError
@@ -23,16 +24,27 @@ def run_node(node_class, name: str, args=None, until=None, threads: int = 1) -> 
         rclpy.try_shutdown()
         sys.exit(1)
     try:
-        executor = MultiThreadedExecutor(threads) if threads > 1 else None
-        if until is None:
-            rclpy.spin(node, executor)
-        else:
-            rclpy.spin_until_future_complete(node, until(node), executor)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RCLError:
-        if rclpy.ok():  # a real middleware failure, not SIGTERM shutting the context mid-wait
-            raise
+        with ending_quietly():
+            executor = MultiThreadedExecutor(threads) if threads > 1 else None
+            if until is None:
+                rclpy.spin(node, executor)
+            else:
+                rclpy.spin_until_future_complete(node, until(node), executor)
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+@contextmanager
+def ending_quietly():
+    """Swallow what Ctrl-C, an external shutdown or SIGTERM during a wait raise from a spin.
+
+    An RCLError while the context is still up is a real middleware failure and escapes.
+    """
+    try:
+        yield
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except RCLError:
+        if rclpy.ok():
+            raise

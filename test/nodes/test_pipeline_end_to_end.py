@@ -76,8 +76,6 @@ def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_ch
     assert np.median([lat for *_, lat in rows]) < LATENCY_BOUND
 
 
-@pytest.mark.xfail(reason='known regression since the 2026-12-15 merges: avar_all_node falls '
-                          'behind (median latency 0.3 s, bound 0.15 s)', strict=False)
 def test_all_in_one_executable_serves_the_same_topics(domain_id, monkeypatch, tmp_path):
     monkeypatch.setenv('ROS_DOMAIN_ID', str(domain_id))
     recording = tmp_path / 'session.npz'
