@@ -14,6 +14,7 @@ from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE, read_audio_tem
 from avar_ros.core.share import share_path
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import probabilities_message, stamp_to_ns
+from avar_ros.ros.clock import watch_clock_jumps
 from avar_ros.ros.diagnostics import NodeDiagnostics, OK, WARN
 from avar_ros.ros.guard import GuardedNode
 from avar_ros.ros.params import NodeParameters, Param, at_least, in_range
@@ -70,6 +71,7 @@ class AudioNode(GuardedNode):
             self.create_subscription(String, topics.SPEECH_TEXT, self.text_callback, qos.RESULTS)
         self.create_subscription(ActivitySet, topics.ACTIVITIES, self.activities_callback,
                                  qos.LATCHED)
+        self.jump_handle = watch_clock_jumps(self, self.clock_jumped)
         self.get_logger().info(f'classifying {self.classifier.labels} with {model}')
 
     def load_temperature(self):
@@ -147,6 +149,12 @@ class AudioNode(GuardedNode):
         """Classify plain text; it carries no time, so its receive time stamps the output."""
         now = self.get_clock().now().nanoseconds
         self.classify(msg.data, now, now)
+
+    def clock_jumped(self, jump) -> None:
+        """Count a jump of the clock that stamps speech/text (fusion restarts on the stamps)."""
+        self.diagnostics.counters['clock_jumps'] += 1
+        self.get_logger().info(f'clock jumped by {jump.delta.nanoseconds / 1e9:+.3f} s: '
+                               'speech/text results are stamped on the new time')
 
     def classify(self, text: str, end: int, start: int, confidence: float = 1.0) -> None:
         """Classify `text` heard with `confidence` from `start` to `end` (int ns); publish any."""

@@ -10,8 +10,7 @@ With `audio` set it stands in for the microphone alone (AudioChunks on /audio, f
 import time
 from pathlib import Path
 
-from rclpy.clock import Clock, ClockType, JumpThreshold
-from rclpy.duration import Duration
+from rclpy.clock import Clock, ClockType
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 
@@ -26,6 +25,7 @@ from avar_ros.core.speech.replay import AudioChunker, synthesise_track
 from avar_ros.core.speech.synthesis import Voice
 from avar_ros.core.stamps import seconds_to_ns
 from avar_ros.ros import qos, topics
+from avar_ros.ros.clock import watch_clock_jumps
 from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp
 from avar_ros.ros.diagnostics import NodeDiagnostics, OK
 from avar_ros.ros.guard import GuardedNode
@@ -109,10 +109,7 @@ class SensorSimNode(GuardedNode):
                           clock=Clock(clock_type=ClockType.STEADY_TIME) if self.clock else None)
         # A jump of the node clock (sim time restarted or skipped) moves the replay start with
         # it, so the schedule neither stalls nor floods.
-        self.jump_handle = self.get_clock().create_jump_callback(
-            JumpThreshold(min_forward=Duration(seconds=1.0),
-                          min_backward=Duration(seconds=-0.001)),
-            post_callback=self.guard.wrap(self.clock_jumped))
+        self.jump_handle = watch_clock_jumps(self, self.clock_jumped)
 
     def now(self) -> int:
         """Int ns on the replay clock: steady with publish_clock, else the node clock."""
