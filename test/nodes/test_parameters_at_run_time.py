@@ -9,6 +9,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from ros_harness import CONFIG, NodeProcess, RosProbe
+from std_msgs.msg import Bool
+from test_speech_node import chunks, connect, Line, PARAMS as SPEECH_PARAMS, T0
 from visualization_msgs.msg import MarkerArray
 
 from avar_msgs.msg import (Activity, ActivityProbabilities, SkeletonArray, SkeletonStamped,
@@ -17,6 +19,8 @@ from avar_ros.core.activities import load_activities, Prediction
 from avar_ros.core.data.synthetic import generate_clip
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.share import share_path
+from avar_ros.core.speech.audio import NS
+from avar_ros.core.speech.replay import synthesise_track
 from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
 from avar_ros.core.vision.model_file import load_model
 from avar_ros.core.vision.window import SlidingWindows
@@ -200,4 +204,31 @@ def test_markers_joint_diameter_change_applies_to_the_next_marker_array(domain_i
         assert not set_parameter(probe, 'markers', 'joint_diameter', True).successful
         assert set_parameter(probe, 'markers', 'joint_diameter', 0.08).successful
         assert draw(1) == pytest.approx(0.08)
+        assert node.alive()
+
+
+def test_speech_unmuted_at_run_time_hears_the_person_while_the_robot_speaks(domain_id):
+    stir, _ = synthesise_track([Line(0.5, 'stir the soup')], 3.0, 16000, snr_db=20)
+    wipe, _ = synthesise_track([Line(0.5, 'wipe the table')], 3.0, 16000, snr_db=20)
+    second = T0 + 3 * NS
+    with NodeProcess('speech_node', domain_id, SPEECH_PARAMS) as node, \
+            RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        speaking = probe.node.create_publisher(Bool, topics.ROBOT_SPEAKING, qos.RESULTS)
+        assert probe.wait_for_subscribers(speaking, timeout=10.0)
+        speaking.publish(Bool(data=True))
+        probe.spin_for(0.5)
+        probe.publish_paced(pub, chunks(stir, 16000, T0), 0.02)  # muted: the default
+        assert not set_parameter(probe, 'speech_recognizer', 'beam_size', True).successful
+        assert set_parameter(probe, 'speech_recognizer', 'mute_while_robot_speaks',
+                             False).successful
+        probe.publish_paced(pub, chunks(wipe, 16000, second), 0.02)  # the robot still speaks
+        assert probe.spin_until(lambda: len(out) >= 1, 60.0), node.output()
+        probe.spin_for(1.5)
+        assert len(out) == 1 and 'wipe' in out[0].text.lower(), [m.text for m in out]
+        assert out[0].start.sec * NS + out[0].start.nanosec >= second
+        status = last_status(diagnostics, 'speech_recognizer')
+        counts = {kv.key: kv.value for kv in status.values}
+        assert int(counts['muted_chunks']) >= 25 and counts['refused_parameter_sets'] == '1', \
+            counts
         assert node.alive()
