@@ -13,6 +13,12 @@ from pathlib import Path
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
+from avar_msgs.msg import SkeletonStamped
+from avar_ros.core.share import share_path
+from avar_ros.core.vision.model_file import load_model
+from avar_ros.core.vision.window import SlidingWindows
+from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp
+
 ROOT = Path(__file__).resolve().parents[1]
 INSTALL_LIB = ROOT / 'install' / 'avar_ros' / 'lib' / 'avar_ros'
 CONFIG = ROOT / 'config'
@@ -23,6 +29,26 @@ def executable(name: str) -> Path:
     path = INSTALL_LIB / name
     assert path.is_file(), f'{path} missing: run scripts/setup.sh (colcon build) first'
     return path
+
+
+def installed_window_ends(stamps, joints) -> list:
+    """Ends (int ns) of the windows vision_node classifies from refined `stamps`, `joints`.
+
+    Cut by the core with the installed default model's durations; skipped windows left out.
+    """
+    model = load_model(share_path('models', 'vision_default.npz'))
+    windows = SlidingWindows(model.window_duration, model.hop).windows(stamps, joints)
+    return [w.end for w in windows if w.skip_reason is None]
+
+
+def refined_messages(stamps, joints) -> list:
+    """Return 3D SkeletonStamped messages of refined skeletons `joints` at `stamps` (int ns)."""
+    out = []
+    for stamp, skeleton in zip(stamps, joints):
+        msg = SkeletonStamped(is_3d=True, skeleton=array_to_skeleton(skeleton))
+        msg.header.stamp = ns_to_stamp(stamp)
+        out.append(msg)
+    return out
 
 
 class NodeProcess:

@@ -10,15 +10,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from ros_harness import CONFIG, NodeProcess, RosProbe
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from ros_harness import CONFIG, NodeProcess, RosProbe, installed_window_ends
 
 from avar_msgs.msg import Activity, SkeletonArray, SkeletonStamped
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.pose.refiner import PoseRefiner
-from avar_ros.core.share import share_path
 from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
-from avar_ros.core.vision.model_file import config_path, load_model, save_model
-from avar_ros.core.vision.window import SlidingWindows
+from avar_ros.core.vision.model_file import config_path, save_model
 from avar_ros.nodes import PIPELINE
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp, stamp_to_ns
@@ -28,6 +27,7 @@ from vision_helpers import random_model  # noqa: E402
 
 pytestmark = pytest.mark.ros
 PARAMS = [a for _, yaml in PIPELINE for a in ('--params-file', str(CONFIG / yaml))]
+PROBE_QUEUE = QoSProfile(depth=10000, reliability=ReliabilityPolicy.BEST_EFFORT)  # loses nothing
 PACE = 1 / 30  # s between frames: the recorded rate (five nodes share one process and its GIL)
 EPOCH = 1_765_800_000 * NS_PER_S + 123_456_789  # int ns, December 2026, odd nanoseconds
 
@@ -66,11 +66,8 @@ def stream_with_bad_frames(session):
 
 def expected_windows(session, stamps):
     """Window ends the core cuts from the refined session with the installed model's durations."""
-    model = load_model(share_path('models', 'vision_default.npz'))
     refined, joints = PoseRefiner().refine_sequence(session)
-    refined = epoch_stamps(refined, session)
-    windows = SlidingWindows(model.window_duration, model.hop).windows(refined, joints)
-    return [w.end for w in windows if w.skip_reason is None]
+    return installed_window_ends(epoch_stamps(refined, session), joints)
 
 
 def statuses(diagnostics):
@@ -144,8 +141,7 @@ def test_a_raising_vision_model_leaves_the_refiner_and_speech_running(domain_id,
     stamps = epoch_stamps(seconds_to_ns(session.stamps), session)
     with NodeProcess('avar_all_node', domain_id, PARAMS + ['--params-file', str(override)]) \
             as node, RosProbe(domain_id) as probe:
-        refined = probe.collect(SkeletonStamped, topics.REFINED_SKELETON,
-                                qos.SENSOR)
+        refined = probe.collect(SkeletonStamped, topics.REFINED_SKELETON, PROBE_QUEUE)
         diagnostics = probe.collect(DiagnosticArray, topics.DIAGNOSTICS, 50)
         publisher = probe.node.create_publisher(SkeletonArray, topics.OPENPOSE_SKELETONS,
                                                 qos.SENSOR)

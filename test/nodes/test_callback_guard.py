@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from ros_harness import CONFIG, NodeProcess, RosProbe
+from ros_harness import CONFIG, NodeProcess, RosProbe, refined_messages
 
 from avar_msgs.msg import SkeletonStamped
 from avar_ros.core.data.synthetic import generate_clip
@@ -17,7 +17,6 @@ from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.stamps import NS_PER_S
 from avar_ros.core.vision.model_file import config_path, save_model
 from avar_ros.ros import qos, topics
-from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp
 from avar_ros.ros.guard import CallbackGuard
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'core' / 'vision'))
@@ -85,11 +84,7 @@ def test_vision_node_goes_on_when_predict_raises(domain_id, raising_model):
                                                 qos.SENSOR)
         assert probe.wait_for_subscribers(publisher), node.output()
         probe.spin_for(0.3)
-        messages = []
-        for t, j in zip(stamps, joints):
-            msg = SkeletonStamped(is_3d=True, skeleton=array_to_skeleton(j))
-            msg.header.stamp = ns_to_stamp(t)
-            messages.append(msg)
+        messages = refined_messages(stamps, joints)
         probe.publish_paced(publisher, messages, PACE)
 
         def status():

@@ -7,14 +7,12 @@ import numpy as np
 import pytest
 from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.srv import GetParameters
-from ros_harness import NodeProcess, RosProbe
+from ros_harness import NodeProcess, RosProbe, installed_window_ends
 
 from avar_msgs.msg import Activity, ActivityProbabilities, Transcript
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.share import share_path
-from avar_ros.core.vision.model_file import load_model
-from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.nodes import PIPELINE, SIMULATOR
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import stamp_to_ns
@@ -25,10 +23,7 @@ INSTALLED = share_path('config')
 
 def window_count(session):
     """Windows the core cuts from the refined session with the installed model's durations."""
-    model = load_model(share_path('models', 'vision_default.npz'))
-    stamps, joints = PoseRefiner().refine_sequence(session)
-    windows = SlidingWindows(model.window_duration, model.hop).windows(stamps, joints)
-    return sum(w.skip_reason is None for w in windows)
+    return len(installed_window_ends(*PoseRefiner().refine_sequence(session)))
 
 
 def test_two_namespaced_pipelines_on_one_domain_answer_only_their_own_stream(

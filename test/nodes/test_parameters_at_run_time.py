@@ -8,7 +8,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
-from ros_harness import CONFIG, NodeProcess, RosProbe
+from ros_harness import CONFIG, NodeProcess, RosProbe, installed_window_ends, refined_messages
 from std_msgs.msg import Bool
 from test_speech_node import chunks, connect, Line, PARAMS as SPEECH_PARAMS, T0
 from visualization_msgs.msg import MarkerArray
@@ -18,12 +18,9 @@ from avar_msgs.msg import (Activity, ActivityProbabilities, SkeletonArray, Skele
 from avar_ros.core.activities import load_activities, Prediction
 from avar_ros.core.data.synthetic import generate_clip
 from avar_ros.core.pose.refiner import PoseRefiner
-from avar_ros.core.share import share_path
 from avar_ros.core.speech.audio import NS
 from avar_ros.core.speech.replay import synthesise_track
 from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
-from avar_ros.core.vision.model_file import load_model
-from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import array_to_skeleton, ns_to_stamp, probabilities_message
 from avar_ros.ros.conversions import skeleton_to_array, stamp_to_ns
@@ -61,10 +58,16 @@ def last_status(diagnostics, name):
     return found[-1] if found else None
 
 
+def still_person():
+    """One BODY_25 skeleton, every joint detected (confidence 0.9), joints spread over 1 m."""
+    joints = np.zeros((25, 4), np.float32)
+    joints[:, :3] = np.linspace(0, 1, 75).reshape(25, 3)
+    joints[:, 3] = 0.9
+    return joints
+
+
 def test_refiner_takes_a_new_window_and_refuses_a_bool_for_a_float_for_ten_seconds(domain_id):
-    person = np.zeros((25, 4), np.float32)
-    person[:, :3] = np.linspace(0, 1, 75).reshape(25, 3)
-    person[:, 3] = 0.9
+    person = still_person()
     args = ['--params-file', str(CONFIG / 'pose_refiner.yaml')]
     with NodeProcess('pose_refiner_node', domain_id, args) as node, RosProbe(domain_id) as probe:
         out = probe.collect(SkeletonStamped, topics.REFINED_SKELETON, qos.SENSOR)
@@ -109,9 +112,7 @@ def test_refiner_takes_a_new_window_and_refuses_a_bool_for_a_float_for_ten_secon
 def test_vision_min_frames_change_keeps_the_buffer_and_reject_threshold_applies(domain_id):
     stamps, joints = PoseRefiner().refine_sequence(generate_clip('wipe', seed=3, duration=9.0))
     stamps = stamps - stamps[0] + EPOCH
-    model = load_model(share_path('models', 'vision_default.npz'))
-    expected = [w.end for w in SlidingWindows(model.window_duration, model.hop).windows(
-        stamps, joints) if w.skip_reason is None]
+    expected = installed_window_ends(stamps, joints)
     assert len(expected) >= 2
     args = ['--params-file', str(CONFIG / 'vision_classifier.yaml')]
     with NodeProcess('vision_node', domain_id, args) as node, RosProbe(domain_id) as probe:
@@ -119,11 +120,7 @@ def test_vision_min_frames_change_keeps_the_buffer_and_reject_threshold_applies(
         pub = probe.node.create_publisher(SkeletonStamped, topics.REFINED_SKELETON, qos.SENSOR)
         assert probe.wait_for_subscribers(pub), node.output()
         probe.spin_for(0.3)
-        messages = []
-        for t, j in zip(stamps, joints):
-            msg = SkeletonStamped(is_3d=True, skeleton=array_to_skeleton(j))
-            msg.header.stamp = ns_to_stamp(t)
-            messages.append(msg)
+        messages = refined_messages(stamps, joints)
         half = len(messages) // 2
         probe.publish_paced(pub, messages[:half], 0.01)
         assert not set_parameter(probe, 'vision_classifier', 'reject_threshold',
@@ -180,9 +177,7 @@ def test_fusion_reject_threshold_change_applies_to_the_next_window(domain_id):
 
 
 def test_markers_joint_diameter_change_applies_to_the_next_marker_array(domain_id):
-    joints = np.zeros((25, 4), np.float32)
-    joints[:, :3] = np.linspace(0, 1, 75).reshape(25, 3)
-    joints[:, 3] = 0.9
+    joints = still_person()
     args = ['--params-file', str(CONFIG / 'markers.yaml')]
     with NodeProcess('markers_node', domain_id, args) as node, RosProbe(domain_id) as probe:
         out = probe.collect(MarkerArray, topics.MARKERS, qos.RESULTS)

@@ -2,15 +2,13 @@
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
+from ros_harness import installed_window_ends
 
 from avar_ros.cli.pipeline import run_pipeline, scored
 from avar_ros.core.data.synthetic import generate_session
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.scoring import accuracy
-from avar_ros.core.share import share_path
 from avar_ros.core.stamps import NS_PER_S
-from avar_ros.core.vision.model_file import load_model
-from avar_ros.core.vision.window import SlidingWindows
 from avar_ros.ros.conversions import stamp_to_ns
 
 pytestmark = pytest.mark.ros
@@ -22,10 +20,7 @@ LATENCY_BOUND = 0.15
 
 def expected_window_count(session):
     """Windows the core cuts from the refined session with the installed model's durations."""
-    model = load_model(share_path('models', 'vision_default.npz'))
-    stamps, joints = PoseRefiner().refine_sequence(session)
-    windows = SlidingWindows(model.window_duration, model.hop).windows(stamps, joints)
-    return sum(w.skip_reason is None for w in windows)
+    return len(installed_window_ends(*PoseRefiner().refine_sequence(session)))
 
 
 def test_every_window_gets_an_activity_in_order_stamped_right_and_better_than_chance(
