@@ -20,6 +20,10 @@
     context_pad: 1.0
     # Spectral subtraction of stationary noise before decoding: over-subtraction factor, 0 = off.
     denoise: 1.0
+    # A transcript that names no activity is replaced by the most likely rewrite with a verb form
+    # in place of a word that sounds alike ("feel" -> "peel"), scored by Whisper on the same
+    # audio, when that rewrite is at most this much less likely (nats); 0 = off.
+    rescore_margin: 6.0
     # Activities YAML for the prompt until /avar/activities arrives; '' = the installed one.
     activities_file: ''
     # Endpointing: onset and continuation levels above the adaptive noise floor (dB), the level

@@ -25,7 +25,8 @@ def register(commands, bench) -> None:
     parser.add_argument('--split', choices=('train', 'test'), default='test',
                         help="'test' = the reported lines; 'train' = the lines to tune on")
     parser.add_argument('--variants', action='store_true',
-                        help='also greedy and no-prompt decoding at 15 dB (the choice)')
+                        help='also no rescoring, greedy, no prompt, 30 s window and no '
+                             'denoising at 15 dB (the choice)')
     parser.add_argument('--latency-lines', type=int, default=12,
                         help='lines spoken in real time to the installed speech_node (0 = skip)')
     parser.add_argument('--json', default=None, help='also write all figures to this file')
@@ -34,6 +35,7 @@ def register(commands, bench) -> None:
 
 
 def _recogniser_arguments(parser) -> None:
+    from avar_ros.core.speech.recogniser import RESCORE_MARGIN
     parser.add_argument('--beam', type=int, default=5, help='beam width (1 = greedy)')
     parser.add_argument('--prompt', default=None,
                         help="decoder prompt (default: built from the activities; '' = none)")
@@ -43,17 +45,21 @@ def _recogniser_arguments(parser) -> None:
                         help="s the encoder sees after an utterance (0 = Whisper's 30 s window)")
     parser.add_argument('--denoise', type=float, default=1.0,
                         help='spectral noise subtraction factor (0 = off)')
+    parser.add_argument('--rescore-margin', type=float, default=RESCORE_MARGIN,
+                        help='rewrites with an activity verb kept within this log-probability '
+                             'of the transcript, nats (0 = no rescoring)')
 
 
-def _recogniser(args, beam=None, prompt=None, context_pad=None, denoise=None):
+def _recogniser(args, beam=None, prompt=None, context_pad=None, denoise=None, margin=None):
     from avar_ros.core.activities import load_activities
     from avar_ros.core.speech.recogniser import build_prompt, WhisperRecogniser
+    words = [(a.verb, a.synonyms) for a in load_activities(args.activities)]
     if prompt is None:
-        prompt = args.prompt if args.prompt is not None else build_prompt(
-            (a.verb, a.synonyms) for a in load_activities(args.activities))
+        prompt = args.prompt if args.prompt is not None else build_prompt(words)
     return WhisperRecogniser(beam_size=beam or args.beam, threads=args.threads, prompt=prompt,
                              context_pad=args.context_pad if context_pad is None else context_pad,
-                             denoise=args.denoise if denoise is None else denoise)
+                             denoise=args.denoise if denoise is None else denoise, words=words,
+                             rescore_margin=args.rescore_margin if margin is None else margin)
 
 
 def decode_samples(recogniser, samples, rate: int, channels: int = 1):
@@ -142,18 +148,23 @@ def evaluate_speech(args) -> int:
     report = {'split': args.split, 'text_only': text_only, 'rows': []}
     recogniser = _recogniser(args)
     window = f'{args.context_pad:g} s pad' if args.context_pad else '30 s window'
-    variants = [(f'beam {args.beam} + prompt, {window}', recogniser, s) for s in _snrs(args)]
+    decoder = f"beam {args.beam} + prompt, {window}"
+    rescoring = f", rescoring {args.rescore_margin:g}" if args.rescore_margin else ''
+    variants = [(decoder + rescoring, recogniser, s) for s in _snrs(args)]
     if args.variants:
-        variants += [(f'greedy + prompt, {window}', _recogniser(args, beam=1), 15.0),
-                     (f'beam {args.beam}, no prompt, {window}', _recogniser(args, prompt=''),
-                      15.0),
-                     (f'beam {args.beam} + prompt, 30 s window',
+        variants += [(f'{decoder}, no rescoring', _recogniser(args, margin=0.0), 15.0),
+                     (f'greedy + prompt, {window}{rescoring}', _recogniser(args, beam=1), 15.0),
+                     (f'beam {args.beam}, no prompt, {window}{rescoring}',
+                      _recogniser(args, prompt=''), 15.0),
+                     (f'beam {args.beam} + prompt, 30 s window (no rescoring)',
                       _recogniser(args, context_pad=0.0), 15.0),
-                     (f'beam {args.beam} + prompt, {window}, no denoising',
-                      _recogniser(args, denoise=0.0), 15.0)]
+                     (f'{decoder}{rescoring}, no denoising', _recogniser(args, denoise=0.0),
+                      15.0)]
     for name, rec, snr in variants:
         row = _score(rec, classifier, lines, snr, args.seed + int(snr), activities)
         row['decoder'] = name
+        row['rescored'] = rec.rescored
+        rec.rescored = 0
         report['rows'].append(row)
         print(f"| {name} | {snr:g} dB | {row['lines']} | {row['wer']:.1%} | "
               f"{_share(row['word_heard'], row['activity_lines'])} | "

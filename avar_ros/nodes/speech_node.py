@@ -8,7 +8,9 @@ from avar_msgs.msg import ActivitySet, AudioChunk, Transcript
 from avar_ros.core.activities import load_activities
 from avar_ros.core.speech.audio import SampleClock
 from avar_ros.core.speech.endpoint import EndpointConfig
-from avar_ros.core.speech.recogniser import build_prompt, MODEL_SHA256, WhisperRecogniser
+from avar_ros.core.speech.recogniser import (
+    build_prompt, MODEL_SHA256, RESCORE_MARGIN, WhisperRecogniser)
+from avar_ros.core.speech.rescoring import activity_forms
 from avar_ros.core.speech.transcriber import StreamingTranscriber
 from avar_ros.ros import qos, topics
 from avar_ros.ros.conversions import ns_to_stamp, stamp_to_ns
@@ -37,6 +39,9 @@ PARAMETERS = (
           "Whisper's full 30 s window (about 4 times the compute)", at_least(0.0)),
     Param('denoise', 1.0, 'over-subtraction factor of the spectral noise subtraction before '
           'decoding; 0 = off', at_least(0.0)),
+    Param('rescore_margin', RESCORE_MARGIN, 'a transcript naming no activity is replaced by a '
+          'rewrite with a verb form in place of a word that sounds alike when the rewrite is at '
+          'most this much less likely, nats; 0 = off', at_least(0.0)),
     Param('activities_file', '', "activities YAML for the prompt; '' = the installed one",
           read_only=True),
     Param('start_db', 9.0, 'onset level above the noise floor, dB', greater_than(0.0), True),
@@ -67,11 +72,11 @@ class SpeechNode(GuardedNode):
         self.reasons = ReasonLogger(self.get_logger())
         activities = load_activities(p['activities_file'] or None)
         pinned = None if p['model_path'] else MODEL_SHA256
+        words = [(a.verb, a.synonyms) for a in activities]
         recogniser = WhisperRecogniser(
             p['model_path'] or None, p['model_sha256'] or pinned,
-            p['beam_size'], p['threads'],
-            p['prompt'] or build_prompt((a.verb, a.synonyms) for a in activities),
-            p['context_pad'], p['denoise'])
+            p['beam_size'], p['threads'], p['prompt'] or build_prompt(words),
+            p['context_pad'], p['denoise'], words, p['rescore_margin'])
         self.transcriber = StreamingTranscriber(
             recogniser, self.transcript_ready,
             EndpointConfig(**{k: p[k] for k in ENDPOINT}), p['max_chunk_seconds'])
@@ -90,7 +95,7 @@ class SpeechNode(GuardedNode):
     def parameters_changed(self, changed) -> None:
         """Apply run-time changes of the decoder settings."""
         recogniser = self.transcriber.recogniser
-        for name in ('beam_size', 'context_pad', 'denoise'):
+        for name in ('beam_size', 'context_pad', 'denoise', 'rescore_margin'):
             setattr(recogniser, name, changed.get(name, getattr(recogniser, name)))
 
     def open_device(self):
@@ -135,11 +140,13 @@ class SpeechNode(GuardedNode):
         self.muted = msg.data
 
     def activities_callback(self, msg: ActivitySet) -> None:
-        """Rebuild the prompt from a new class set (an enrolled activity must be heard too)."""
+        """Rebuild the prompt and the rescoring forms from a new class set (enrolment)."""
+        words = [(v, [s for s in syn.split(',') if s]) for v, syn in zip(msg.verbs, msg.synonyms)]
+        recogniser = self.transcriber.recogniser
+        recogniser.forms = activity_forms(words)
         if not self.params['prompt']:
-            self.transcriber.recogniser.prompt = build_prompt(
-                (v, [s for s in syn.split(',') if s]) for v, syn in zip(msg.verbs, msg.synonyms))
-            self.get_logger().info(f'prompt {self.transcriber.recogniser.prompt!r}')
+            recogniser.prompt = build_prompt(words)
+            self.get_logger().info(f'prompt {recogniser.prompt!r}')
 
     def transcript_ready(self, result) -> None:
         """Publish one utterance (called from the decoding thread)."""
@@ -155,6 +162,7 @@ class SpeechNode(GuardedNode):
         median = float(np.median(self.decode_times)) if self.decode_times else 0.0
         slow = median > SLOW_S
         values = {k: str(v) for k, v in sorted(self.transcriber.counters.items())}
+        values['rescored'] = str(self.transcriber.recogniser.rescored)
         values['decode_ms_median'] = f'{median * 1e3:.1f}'
         values['muted'] = str(self.muted)
         return (WARN if slow else OK), ('slow: median decode above 0.6 s' if slow else 'ok'), \

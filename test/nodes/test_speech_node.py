@@ -5,7 +5,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from ros_harness import CONFIG, NodeProcess, RosProbe
 from std_msgs.msg import Bool
 
-from avar_msgs.msg import AudioChunk, Transcript
+from avar_msgs.msg import ActivitySet, AudioChunk, Transcript
 from avar_ros.core.speech.audio import NS, sample_time_ns
 from avar_ros.core.speech.endpoint import Endpointer
 from avar_ros.core.speech.audio import to_mono
@@ -131,6 +131,26 @@ def test_nothing_is_heard_while_the_robot_speaks(domain_id):
         assert probe.spin_until(lambda: len(out) >= 1, 60.0), node.output()
         probe.spin_for(1.5)
     assert len(out) == 1 and 'wipe' in out[0].text.lower()
+
+
+def test_an_enrolled_verb_is_heard_by_rescoring_and_counted(domain_id):
+    """Whisper alone writes 'need'; the class set from /avar/activities makes it 'knead'."""
+    track, _ = synthesise_track([Line(0.5, 'I knead the dough')], 3.0, 16000, snr_db=40)
+    with NodeProcess('speech_node', domain_id, PARAMS) as node, RosProbe(domain_id) as probe:
+        out, diagnostics, pub = connect(probe, node)
+        classes = probe.node.create_publisher(ActivitySet, topics.ACTIVITIES, qos.LATCHED)
+        classes.publish(ActivitySet(labels=['sweep', 'knead'], verbs=['sweep', 'knead'],
+                                    synonyms=['brush', '']))
+        assert probe.spin_until(lambda: "'Kitchen work: sweep, brush, knead.'" in node.output(),
+                                30.0), node.output()
+        probe.publish_paced(pub, chunks(track, 16000, T0), 0.02)
+        assert probe.spin_until(lambda: len(out) >= 1, 60.0), node.output()
+
+        def rescored():
+            status = [s for d in diagnostics for s in d.status if s.name == 'speech_recognizer']
+            return status and {kv.key: kv.value for kv in status[-1].values}.get('rescored')
+        assert probe.spin_until(lambda: rescored() == '1', 10.0), node.output()
+    assert len(out) == 1 and 'knead' in out[0].text.lower(), out[0].text
 
 
 def test_sensor_sim_speaks_the_session_to_speech_node(domain_id, tmp_path):

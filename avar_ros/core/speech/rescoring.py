@@ -1,0 +1,97 @@
+"""A second look at a transcript that names no activity: near words replaced by activity verbs.
+
+Whisper tiny.en hears many activity verbs of noisy synthetic speech as a word that sounds alike
+("feel" for "peel", "punished" for "polished", "nice" for "dice"). When a transcript holds no
+form of an activity verb, `candidates` proposes the transcripts in which one word, or two
+neighbouring words, are replaced by a verb form that sounds alike (`similarity` of rough
+phonetic keys); the recogniser then scores each against the audio with Whisper's own token
+probabilities and keeps the best one when it is at most a margin less likely than what the
+decoder found (see WhisperRecogniser.rescore_margin).
+"""
+import re
+from typing import Dict, Iterable, List, Sequence, Tuple
+
+from avar_ros.core.data.spoken_lines import verb_forms
+
+# Spellings of one sound, in the order they are replaced (then a silent final e is dropped,
+# doubled letters are merged and every vowel group becomes 'a').
+_SOUNDS = (('ph', 'f'), ('ck', 'k'), ('qu', 'kw'), ('sh', 'S'), ('ch', 'C'), ('th', 'T'),
+           ('ng', 'N'), ('wh', 'w'), ('x', 'ks'), ('ce', 'se'), ('ci', 'si'), ('cy', 'si'),
+           ('c', 'k'), ('z', 's'), ('y', 'i'))
+
+
+def phonetic_key(text: str) -> str:
+    """Return a rough phonetic key of `text`: consonant sounds kept, vowel groups as 'a'."""
+    key = re.sub(r'[^a-z]', '', text.lower())
+    for spelling, sound in _SOUNDS:
+        key = key.replace(spelling, sound)
+    key = re.sub(r'(.)\1+', r'\1', re.sub(r'(?<=[^aeiou])e$', '', key))
+    return re.sub(r'[aeiou]+', 'a', key)
+
+
+def _edit_distance(a: str, b: str) -> int:
+    row = list(range(len(b) + 1))
+    for i, x in enumerate(a, 1):
+        prev, row[0] = row[0], i
+        for j, y in enumerate(b, 1):
+            prev, row[j] = row[j], min(row[j] + 1, row[j - 1] + 1, prev + (x != y))
+    return row[-1]
+
+
+def similarity(a: str, b: str) -> float:
+    """Return 1 - edit distance / length of the longer phonetic key (1 = they sound alike)."""
+    ka, kb = phonetic_key(a), phonetic_key(b)
+    return 1.0 - _edit_distance(ka, kb) / max(len(ka), len(kb), 1)
+
+
+def activity_forms(words: Iterable[Tuple[str, Sequence[str]]]) -> Dict[str, str]:
+    """Return every form of the verbs and synonyms (-s, -ing, -ed, ...) -> its base word."""
+    forms: Dict[str, str] = {}
+    for verb, synonyms in words:
+        for word in (verb, *synonyms):
+            word = word.strip().lower()
+            for form in verb_forms(word).values() if word else ():
+                forms.setdefault(form, word)
+    return forms
+
+
+def _plain(text: str) -> List[str]:
+    return re.findall(r"[a-z0-9']+", text.lower().replace('’', "'"))
+
+
+def names_a_form(text: str, forms: Dict[str, str]) -> bool:
+    """Whether `text` holds one of `forms` as whole words."""
+    padded = f" {' '.join(_plain(text))} "
+    return any(f' {form} ' in padded for form in forms)
+
+
+def candidates(text: str, forms: Dict[str, str], min_similarity: float = 0.5,
+               limit: int = 24, spans: Sequence[int] = (1, 2)) -> List[str]:
+    """Return up to `limit` rewrites of `text`, each with one word run replaced by a verb form.
+
+    A run of `spans` words is replaced by a form whose `similarity` to it is at least
+    `min_similarity`; the rewrites come most similar first (one-word runs first among equals),
+    each once. Punctuation around the run is kept.
+    """
+    tokens = text.split()
+    plain = [''.join(_plain(t)) for t in tokens]
+    scored = []
+    for length in spans:
+        for i in range(len(tokens) - length + 1):
+            run = ''.join(plain[i:i + length])
+            if not run:
+                continue
+            lead = re.match(r"^[^\w']*", tokens[i]).group(0)
+            trail = re.search(r"[^\w']*$", tokens[i + length - 1]).group(0)
+            for form in forms:
+                score = similarity(run, form)
+                if score >= min_similarity:
+                    rewrite = ' '.join(tokens[:i] + [lead + form + trail] + tokens[i + length:])
+                    scored.append((-score, length, len(scored), rewrite))
+    out: List[str] = []
+    for *_, rewrite in sorted(scored):
+        if rewrite not in out:
+            out.append(rewrite)
+            if len(out) == limit:
+                break
+    return out

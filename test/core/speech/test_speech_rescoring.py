@@ -1,0 +1,80 @@
+"""Rescoring: phonetic keys, verb forms, rewrites, and Whisper's second look at real audio."""
+import numpy as np
+import pytest
+
+from avar_ros.core.speech.audio import resample
+from avar_ros.core.speech.recogniser import build_prompt, WhisperRecogniser
+from avar_ros.core.speech.rescoring import (
+    activity_forms, candidates, names_a_form, phonetic_key, similarity)
+from avar_ros.core.speech.synthesis import speak, Voice
+
+
+@pytest.mark.parametrize('word, key', [
+    ('peel', 'pal'), ('feel', 'fal'), ('knead', 'knad'), ('polished', 'palaSad'),
+    ('chopping', 'CapaN'), ('Dice!', 'das'), ('phone', 'fan'), ('', '')])
+def test_phonetic_key_keeps_consonant_sounds_and_merges_vowels(word, key):
+    assert phonetic_key(word) == key
+
+
+def test_similarity_is_one_for_alike_sounds_and_falls_with_edits():
+    assert similarity('fone', 'phone') == 1.0
+    assert similarity('feel', 'peel') == pytest.approx(2 / 3)
+    assert similarity('punished', 'polished') == pytest.approx(6 / 7)
+    assert similarity('table', 'peel') == 0.5 and similarity('window', 'peel') < 0.5
+
+
+def test_activity_forms_map_every_form_to_its_word():
+    forms = activity_forms([('stir', ()), ('cut', ('chop',)), ('knead', ('work the dough',))])
+    assert forms['stirring'] == 'stir' and forms['stirred'] == 'stir'
+    assert forms['cut'] == 'cut' and forms['chopped'] == 'chop'
+    assert forms['working the dough'] == 'work the dough' and forms['kneads'] == 'knead'
+    assert activity_forms([]) == {}
+
+
+def test_names_a_form_matches_whole_words_only():
+    forms = activity_forms([('peel', ()), ('work the dough', ())])
+    assert names_a_form('Now I peeled it.', forms)
+    assert names_a_form("I'm working the dough", forms)
+    assert not names_a_form('The peeler is here', forms)
+    assert not names_a_form('', forms)
+
+
+def test_candidates_replace_a_word_or_two_by_a_form_that_sounds_alike():
+    forms = activity_forms([('peel', ()), ('dice', ()), ('stir', ())])
+    assert candidates('Well, a good deal.', forms, 0.5, 4) == [
+        'peel, a good deal.', 'Well, a good peel.', 'Well, a good dice.', 'peeling good deal.']
+    assert candidates('I begin to nice it', forms, 0.5, 2) == ['I begin to dice it',
+                                                               'I begin dices it']
+    assert candidates('and ice', forms, 0.6, 10) == ['and dice', 'dice']  # two words -> one
+    assert candidates('hello robot', forms, 0.9, 10) == []
+    assert candidates('', forms) == []
+
+
+@pytest.fixture(scope='module')
+def knead_recogniser():
+    words = [('sweep', ()), ('knead', ())]
+    return WhisperRecogniser(prompt=build_prompt(words), words=words)
+
+
+def test_rescoring_hears_an_enrolled_homophone(knead_recogniser):
+    samples, rate = speak('I knead the dough', Voice('en-gb', 140))
+    audio = resample(samples.astype(np.float32) / 32768, rate)
+    knead_recogniser.rescore_margin = 0.0
+    plain = knead_recogniser.transcribe(audio)
+    knead_recogniser.rescore_margin = 6.0
+    before = knead_recogniser.rescored
+    second = knead_recogniser.transcribe(audio)
+    assert 'need' in plain.text.lower().split()  # Whisper alone writes the common word
+    assert 'knead' in second.text.lower() and knead_recogniser.rescored == before + 1
+    assert 0.0 < second.confidence < plain.confidence
+
+
+def test_rescoring_leaves_a_line_without_a_near_verb_alone(knead_recogniser):
+    samples, rate = speak('where did I put the salt', Voice('en-us', 160))
+    audio = resample(samples.astype(np.float32) / 32768, rate)
+    knead_recogniser.rescore_margin = 0.0
+    plain = knead_recogniser.transcribe(audio)
+    knead_recogniser.rescore_margin = 6.0
+    before = knead_recogniser.rescored
+    assert knead_recogniser.transcribe(audio) == plain and knead_recogniser.rescored == before
+    assert plain.text.lower().startswith('where did i put')
