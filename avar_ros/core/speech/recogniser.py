@@ -12,7 +12,7 @@ import hashlib
 import importlib.util
 import os
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Optional, Sequence, Tuple
 
@@ -86,6 +86,8 @@ class Recognition:
     text: str
     confidence: float
     no_speech: bool = False
+    # what a deferred second look needs (WhisperRecogniser.second_look); None = nothing to do
+    pending: object = field(default=None, compare=False, repr=False)
 
 
 class WhisperRecogniser:
@@ -139,18 +141,21 @@ class WhisperRecogniser:
                                     task='transcribe', language='en')
         self._prompt_ids = (None, [])
 
-    def transcribe(self, audio: np.ndarray) -> Recognition:
+    def transcribe(self, audio: np.ndarray, second_look: bool = True) -> Recognition:
         """Return the text of `audio` (float32, mono, 16 kHz) and its confidence.
 
         Confidence = exp(mean token log-probability); an utterance Whisper judges to be no
-        speech comes back with empty text and `no_speech` set.
+        speech comes back with empty text and `no_speech` set. With `second_look` False a
+        transcript that names no activity is not rescored yet but comes back `pending`, for
+        `second_look` once it is known to be wanted (a speculative decode that was confirmed).
         """
         audio = spectral_subtraction(audio, RECOGNISER_RATE, self.denoise)
         pad = np.random.default_rng(0).normal(0.0, PAD_NOISE, int(PAD * RECOGNISER_RATE))
         x = np.concatenate([pad, np.asarray(audio, np.float64)
                             + np.random.default_rng(1).normal(0.0, PAD_NOISE, len(audio)), pad])
         if self.context_pad > 0:
-            return self._transcribe_short(x.astype(np.float32))
+            result = self._transcribe_short(x.astype(np.float32))
+            return self.second_look(result) if second_look else result
         segments, _ = self._model.transcribe(
             x.astype(np.float32), language='en', beam_size=self.beam_size,
             initial_prompt=self.prompt or None, condition_on_previous_text=False,
@@ -189,21 +194,28 @@ class WhisperRecogniser:
         logprob = result.scores[0] * len(tokens) / (len(tokens) + 1)
         silent = result.no_speech_prob > NO_SPEECH_PROB and logprob < NO_SPEECH_LOGPROB
         text = drop_repeats(self._tokenizer.decode(tokens).strip())
+        pending = None
         if not silent and text and self.rescore_margin > 0 and self.forms and \
                 not names_a_form(text, self.forms):
-            text, logprob = self._rescore(encoded, frames, prompt, text, logprob)
-        return Recognition('' if silent else text, float(np.exp(logprob)), silent)
+            pending = (encoded, frames, prompt)
+        return Recognition('' if silent else text, float(np.exp(logprob)), silent, pending)
 
-    def _rescore(self, encoded, frames: int, prompt, text: str, logprob: float):
-        """Return the most likely rewrite with a verb form if within the margin, else `text`.
+    def second_look(self, result: Recognition) -> Recognition:
+        """Rescore a `pending` result: the most likely rewrite with a verb form, if within the
+        margin (`rescore_margin`), replaces its text; else its text stays.
 
         Each text is scored by the sum of its token log-probabilities given the audio and the
         prompt (Whisper's alignment pass, one text per call: batching and the median filter
-        cost more than they save); the returned log-probability is the per-token mean.
+        cost more than they save); the confidence of a rewrite is exp(its per-token mean).
         """
+        if result.pending is None:
+            return result
+        encoded, frames, prompt = result.pending
+        text = result.text
+        done = replace(result, pending=None)
         rewrites = candidates(text, self.forms, RESCORE_SIMILARITY, RESCORE_LIMIT)
         if not rewrites:
-            return text, logprob
+            return done
         scores = []
         for candidate in [text] + rewrites:
             tokens = self._tokenizer.encode(' ' + candidate)
@@ -212,9 +224,10 @@ class WhisperRecogniser:
             scores.append(np.log(np.maximum(probs, 1e-12)))
         best = 1 + int(np.argmax([s.sum() for s in scores[1:]]))
         if scores[best].sum() < scores[0].sum() - self.rescore_margin:
-            return text, logprob
+            return done
         self.rescored += 1
-        return rewrites[best - 1], float(scores[best].mean())
+        return replace(done, text=rewrites[best - 1],
+                       confidence=float(np.exp(scores[best].mean())))
 
 
 def drop_repeats(text: str, ngram: int = 4) -> str:

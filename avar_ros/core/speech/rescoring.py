@@ -13,11 +13,12 @@ from typing import Dict, Iterable, List, Sequence, Tuple
 
 from avar_ros.core.data.spoken_lines import verb_forms
 
-# Spellings of one sound, in the order they are replaced (then a silent final e is dropped,
-# doubled letters are merged and every vowel group becomes 'a').
+# Spellings of one sound, in the order they are replaced (then doubled letters are merged and
+# every vowel group becomes 'a'). A soft c and a silent final e stay as spelt: keys that knew
+# them, or that merged voiced and voiceless consonants, proposed worse rewrites on the tuning
+# lines.
 _SOUNDS = (('ph', 'f'), ('ck', 'k'), ('qu', 'kw'), ('sh', 'S'), ('ch', 'C'), ('th', 'T'),
-           ('ng', 'N'), ('wh', 'w'), ('x', 'ks'), ('ce', 'se'), ('ci', 'si'), ('cy', 'si'),
-           ('c', 'k'), ('z', 's'), ('y', 'i'))
+           ('ng', 'N'), ('wh', 'w'), ('x', 'ks'), ('c', 'k'), ('z', 's'), ('y', 'i'))
 
 
 def phonetic_key(text: str) -> str:
@@ -25,7 +26,7 @@ def phonetic_key(text: str) -> str:
     key = re.sub(r'[^a-z]', '', text.lower())
     for spelling, sound in _SOUNDS:
         key = key.replace(spelling, sound)
-    key = re.sub(r'(.)\1+', r'\1', re.sub(r'(?<=[^aeiou])e$', '', key))
+    key = re.sub(r'(.)\1+', r'\1', key)
     return re.sub(r'[aeiou]+', 'a', key)
 
 
@@ -70,8 +71,8 @@ def candidates(text: str, forms: Dict[str, str], min_similarity: float = 0.5,
     """Return up to `limit` rewrites of `text`, each with one word run replaced by a verb form.
 
     A run of `spans` words is replaced by a form whose `similarity` to it is at least
-    `min_similarity`; the rewrites come most similar first (one-word runs first among equals),
-    each once. Punctuation around the run is kept.
+    `min_similarity`; the rewrites come most similar first (one-word runs, then earlier ones,
+    first among equals), each once. Punctuation around the run is kept.
     """
     tokens = text.split()
     plain = [''.join(_plain(t)) for t in tokens]

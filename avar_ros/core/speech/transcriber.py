@@ -4,7 +4,8 @@ The endpointer runs in the caller's thread (cheap); decoding runs on one worker 
 pause the utterance so far is decoded speculatively; when the endpoint confirms that pause, that
 result is published as soon as it is ready, so the wait for the endpoint and the decoding
 overlap. When speech resumes instead, the speculative job is discarded and the whole utterance is
-decoded at its end.
+decoded at its end. A speculative decode leaves the recogniser's second look (rescoring) pending
+until the pause is confirmed, so discarded speculations cost no rescoring.
 """
 import queue
 import threading
@@ -120,6 +121,9 @@ class StreamingTranscriber:
                 job['segment'] = segment if segment.final else job['segment']
                 submit = False
             ready = job['state'] == 'decoded' and job['final']
+            if ready and job['result'].pending is not None:
+                job['state'] = 'looking'  # the second look runs on the worker
+                submit, ready = True, False
         if submit:
             self._submit(key)
         elif ready:
@@ -127,7 +131,7 @@ class StreamingTranscriber:
 
     def _submit(self, key) -> None:
         if self._queue is None:
-            self._decode(key)
+            self._run(key)
         else:
             self._queue.put(key)
 
@@ -136,7 +140,16 @@ class StreamingTranscriber:
             key = self._queue.get()
             if key is None:
                 return
+            self._run(key)
+
+    def _run(self, key) -> None:
+        with self._lock:
+            job = self._jobs.get(key)
+            state = job['state'] if job else None
+        if state == 'queued':
             self._decode(key)
+        elif state == 'looking':
+            self._look(key)
 
     def _decode(self, key) -> None:
         with self._lock:
@@ -146,16 +159,38 @@ class StreamingTranscriber:
             job['state'] = 'decoding'
             audio = job['segment'].audio
             rate = job['segment'].rate
+            final = job['final']
         t0 = time.perf_counter()
-        result = self.recogniser.transcribe(resample(audio, rate))
+        result = self.recogniser.transcribe(resample(audio, rate), second_look=final)
         with self._lock:
             job = self._jobs.get(key)
             if job is None:
                 return
             job.update(state='decoded', result=result, decode_s=time.perf_counter() - t0)
             final = job['final']
-        if final:
+            if final and result.pending is not None:
+                job['state'] = 'looking'  # confirmed while it was decoded speculatively
+        if final and result.pending is not None:
+            self._look(key)
+        elif final:
             self._publish(key)
+
+    def _look(self, key) -> None:
+        """Give a confirmed speculative result its deferred second look, then publish it."""
+        with self._lock:
+            job = self._jobs.get(key)
+            if job is None or job['state'] != 'looking':
+                return
+            result = job['result']
+        t0 = time.perf_counter()
+        result = self.recogniser.second_look(result)
+        with self._lock:
+            job = self._jobs.get(key)
+            if job is None:
+                return
+            job.update(state='decoded', result=result,
+                       decode_s=job['decode_s'] + time.perf_counter() - t0)
+        self._publish(key)
 
     def _publish(self, key) -> None:
         with self._lock:

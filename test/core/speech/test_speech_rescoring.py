@@ -11,7 +11,7 @@ from avar_ros.core.speech.synthesis import speak, Voice
 
 @pytest.mark.parametrize('word, key', [
     ('peel', 'pal'), ('feel', 'fal'), ('knead', 'knad'), ('polished', 'palaSad'),
-    ('chopping', 'CapaN'), ('Dice!', 'das'), ('phone', 'fan'), ('', '')])
+    ('chopping', 'CapaN'), ('Dice!', 'daka'), ('phone', 'fana'), ('', '')])
 def test_phonetic_key_keeps_consonant_sounds_and_merges_vowels(word, key):
     assert phonetic_key(word) == key
 
@@ -20,7 +20,8 @@ def test_similarity_is_one_for_alike_sounds_and_falls_with_edits():
     assert similarity('fone', 'phone') == 1.0
     assert similarity('feel', 'peel') == pytest.approx(2 / 3)
     assert similarity('punished', 'polished') == pytest.approx(6 / 7)
-    assert similarity('table', 'peel') == 0.5 and similarity('window', 'peel') < 0.5
+    assert similarity('table', 'peel') == pytest.approx(0.4)
+    assert similarity('window', 'peel') == pytest.approx(1 / 6)
 
 
 def test_activity_forms_map_every_form_to_its_word():
@@ -42,10 +43,10 @@ def test_names_a_form_matches_whole_words_only():
 def test_candidates_replace_a_word_or_two_by_a_form_that_sounds_alike():
     forms = activity_forms([('peel', ()), ('dice', ()), ('stir', ())])
     assert candidates('Well, a good deal.', forms, 0.5, 4) == [
-        'peel, a good deal.', 'Well, a good peel.', 'Well, a good dice.', 'peeling good deal.']
+        'peel, a good deal.', 'Well, a good peel.', 'peeling good deal.', 'peeled good deal.']
     assert candidates('I begin to nice it', forms, 0.5, 2) == ['I begin to dice it',
-                                                               'I begin dices it']
-    assert candidates('and ice', forms, 0.6, 10) == ['and dice', 'dice']  # two words -> one
+                                                               'I begin to dices it']
+    assert candidates('and ice', forms, 0.6, 3) == ['and dice', 'dice', 'and dices']
     assert candidates('hello robot', forms, 0.9, 10) == []
     assert candidates('', forms) == []
 
@@ -67,6 +68,10 @@ def test_rescoring_hears_an_enrolled_homophone(knead_recogniser):
     assert 'need' in plain.text.lower().split()  # Whisper alone writes the common word
     assert 'knead' in second.text.lower() and knead_recogniser.rescored == before + 1
     assert 0.0 < second.confidence < plain.confidence
+    deferred = knead_recogniser.transcribe(audio, second_look=False)
+    assert deferred.text == plain.text and deferred.pending is not None
+    assert knead_recogniser.second_look(deferred) == second
+    assert knead_recogniser.second_look(second) is second  # nothing pending: unchanged
 
 
 def test_rescoring_leaves_a_line_without_a_near_verb_alone(knead_recogniser):

@@ -1,5 +1,6 @@
 """Streaming transcription: speculation at pauses, refusals, cancel, the real recogniser."""
 import threading
+from dataclasses import replace
 
 import numpy as np
 
@@ -14,17 +15,29 @@ T0 = 77 * NS
 
 
 class CountingRecogniser:
-    """Answers the audio length; counts calls (the decoding logic under test, not Whisper)."""
+    """Answers the audio length; counts calls (the decoding logic under test, not Whisper).
 
-    def __init__(self, gate=None):
-        self.calls = []
+    With `defer`, a decode without `second_look` comes back pending, as Whisper's does for a
+    transcript that names no activity; `second_look` marks the text.
+    """
+
+    def __init__(self, gate=None, defer=False):
+        self.calls, self.looks = [], []
         self.gate = gate
+        self.defer = defer
 
-    def transcribe(self, audio):
+    def transcribe(self, audio, second_look=True):
         if self.gate is not None:
             self.gate.wait(10.0)
         self.calls.append(len(audio))
-        return Recognition(f'{len(audio)} samples', 0.9)
+        result = Recognition(f'{len(audio)} samples', 0.9, pending=self.defer or None)
+        return self.second_look(result) if second_look else result
+
+    def second_look(self, result):
+        if result.pending is None:
+            return result
+        self.looks.append(result.text)
+        return replace(result, text=result.text + ' looked', pending=None)
 
 
 def tone(bursts, seconds=3.0):
@@ -58,6 +71,26 @@ def test_speech_after_the_pause_discards_the_speculation():
     assert recogniser.calls == [(80 - 40 + 5) * FRAME, (120 - 40 + 5) * FRAME]
     assert len(out) == 1 and out[0].text == f'{(120 - 40 + 5) * FRAME} samples'
     assert out[0].end_ns == T0 + 120 * FRAME * NS // RATE
+
+
+def test_only_a_confirmed_speculation_gets_the_deferred_second_look():
+    out, recogniser = [], CountingRecogniser(defer=True)
+    transcriber = StreamingTranscriber(recogniser, out.append, threaded=False)
+    push_all(transcriber, tone([(50 * FRAME, 80 * FRAME), (90 * FRAME, 120 * FRAME)]), 320)
+    assert len(recogniser.calls) == 2  # two speculations, the first outdated by more speech
+    assert recogniser.looks == [f'{(120 - 40 + 5) * FRAME} samples']
+    assert [m.text for m in out] == [f'{(120 - 40 + 5) * FRAME} samples looked']
+    assert out[0].speculative_hit
+
+
+def test_the_second_look_of_a_speculative_hit_runs_on_the_worker():
+    out, recogniser = [], CountingRecogniser(defer=True)
+    transcriber = StreamingTranscriber(recogniser, out.append)
+    push_all(transcriber, tone([(50 * FRAME, 100 * FRAME)]))
+    assert transcriber.wait_idle(10.0)
+    transcriber.close()
+    assert len(recogniser.calls) == 1 and len(recogniser.looks) == 1
+    assert len(out) == 1 and out[0].text.endswith(' looked') and out[0].speculative_hit
 
 
 def test_final_waits_for_a_speculative_decode_still_running():
