@@ -201,10 +201,10 @@ class WhisperRecogniser:
         return Recognition('' if silent else text, float(np.exp(logprob)), silent, pending)
 
     def second_look(self, result: Recognition) -> Recognition:
-        """Rescore a `pending` result: the most likely rewrite with a verb form, if within the
-        margin (`rescore_margin`), replaces its text; else its text stays.
+        """Rescore a `pending` result: its best rewrite with a verb form, if within the margin.
 
-        Each text is scored by the sum of its token log-probabilities given the audio and the
+        The most likely rewrite replaces the text when it is at most `rescore_margin` less
+        likely than the text; else the text stays. Each text is scored by the sum of its token log-probabilities given the audio and the
         prompt (Whisper's alignment pass, one text per call: batching and the median filter
         cost more than they save); the confidence of a rewrite is exp(its per-token mean).
         """
