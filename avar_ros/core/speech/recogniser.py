@@ -204,9 +204,10 @@ class WhisperRecogniser:
         """Rescore a `pending` result: its best rewrite with a verb form, if within the margin.
 
         The most likely rewrite replaces the text when it is at most `rescore_margin` less
-        likely than the text; else the text stays. Each text is scored by the sum of its token log-probabilities given the audio and the
-        prompt (Whisper's alignment pass, one text per call: batching and the median filter
-        cost more than they save); the confidence of a rewrite is exp(its per-token mean).
+        likely than the text; else the text stays. Each text is scored by the sum of its token
+        log-probabilities given the audio and the prompt (Whisper's alignment pass, one text per
+        call: batching and the median filter cost more than they save); the confidence of a
+        rewrite is exp(its per-token mean).
         """
         if result.pending is None:
             return result
