@@ -36,7 +36,8 @@ from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE
 REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid bytes
 # Verbs that say one works on something without saying how: their tool or object may decide.
 GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'finish', 'continue',
-                           'start', 'get', 'go', 'prepare', 'take care', 'be'})
+                           'start', 'get', 'go', 'prepare', 'take care', 'be', 'time'})
+NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
 
 
 @dataclass(frozen=True)
@@ -130,18 +131,26 @@ class AudioClassifier:
 
     def object_similarities(self, verb: Optional[str],
                             objects) -> Tuple[Optional[np.ndarray], Optional[str]]:
-        """Return the WordNet scores of the first tool / object noun with any, and its term.
+        """Return the scores of the tool / object nouns, and the term of the strongest one.
 
-        Only after a verb that acts on things, a generic verb or no verb (module docstring).
+        Each noun with a score counts, the later ones weakened by `NOUN_DECAY` per place (tools
+        first, then objects, then the places they lie on); only after a verb that acts on things,
+        a generic verb or no verb (module docstring).
         """
         if self.cues is None or not (verb is None or verb in GENERIC_VERBS
                                      or self.cues.acts_on_things(verb)):
             return None, None
+        best, term, place = None, None, 0
         for terms in objects:
             scores = self.cues.noun(terms)
-            if scores is not None:
-                return scores, terms[0]
-        return None, None
+            if scores is None:
+                continue
+            scores = scores * NOUN_DECAY ** place
+            place += 1
+            if best is None or scores.max() > best.max():
+                term = terms[0]
+            best = scores if best is None else np.maximum(best, scores)
+        return best, term
 
     def predict(self, sims: np.ndarray, confidence: float = 1.0) -> Prediction:
         """Return the prediction from class similarities, heard with `confidence`."""
@@ -177,8 +186,9 @@ class AudioClassifier:
         cue = None
         if sims is None or sims.max() < self.min_similarity:
             found, cue = self.object_similarities(verb, extraction.objects)
-            if found is not None:
-                sims = found if sims is None else np.maximum(sims, found)
+            if found is not None:  # a generic verb says nothing: its nouns alone decide
+                sims = (found if sims is None or verb in GENERIC_VERBS
+                        else np.maximum(sims, found))
         if sims is None:
             return AudioResult(None, reason=extraction.reason, notes=tuple(notes))
         return AudioResult(self.predict(sims, confidence), verb,

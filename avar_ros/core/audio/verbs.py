@@ -206,6 +206,12 @@ _OBJECT_DEPS = ('dobj', 'pobj', 'nsubjpass', 'conj', 'attr', 'oprd', 'npadvmod',
 _INSTRUMENT = ('with', 'using')
 
 
+def _after_root_noun(token) -> bool:
+    """Whether `token` is the object of a preposition on a noun root ("the grit on the floor")."""
+    head = token.head.head
+    return token.dep_ == 'pobj' and head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
+
+
 def _objects(sentence, has_verb: bool) -> Tuple[Tuple[str, ...], ...]:
     """Return the terms of the tool / object nouns of `sentence` (module docstring)."""
     tools, out = [], []
@@ -216,7 +222,7 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[str, ...], ...]:
         if has_verb:
             if token.dep_ not in _OBJECT_DEPS:
                 continue
-        elif not (token.dep_ == 'ROOT' or tool):
+        elif not (token.dep_ == 'ROOT' or tool or _after_root_noun(token)):
             continue
         parts = [c.lower_ for c in token.children if c.i < token.i
                  and (c.dep_ == 'compound' or (c.dep_ == 'amod' and c.tag_ == 'VBG'))]

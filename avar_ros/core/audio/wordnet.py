@@ -14,6 +14,13 @@ synonyms) this module builds one small table per class list:
   senses and their direct hypernyms: a verb sense derived from it (peeler -> peel, broom -> the
   verb broom, a manner of sweeping), a class word in a compound ("rolling_pin"), or a class word
   in the gloss, stronger in a purpose clause ("for sweeping", "used to roll").
+- association (`association_tables`), for the nouns and verbs left without a score: how much more
+  often than chance a form of the word shares a dictionary paragraph (GCIDE entries, WordNet
+  synsets with their glosses: the fastText corpus) with a form of each class word ("ladle out
+  soup", "crumbs swept from the table"). Per class the Ochiai coefficient co / sqrt(n_word *
+  n_class), shared out over the classes, weighed by how far the co-occurrence lies above chance
+  (lift, log-scaled: 1 at `ASSOC_LIFT`, 0 at chance) and damped when there are few: score
+  `ASSOC_BASE * share * min(1, log(lift) / log(ASSOC_LIFT)) * (1 - exp(-co_total / ASSOC_COUNT))`.
 - `activity_verbs`: verbs whose first sense acts on a thing (lexicographer files verb.contact,
   verb.change, verb.creation) without being a manner of moving it ("put" is not); only with such a
   verb (or none) does a tool or object decide the activity ("pass me the knife" does not).
@@ -40,6 +47,9 @@ import numpy as np
 WORDNET_DIR = Path('/usr/share/wordnet')
 VERB_SENSES, VERB_DEPTH, VERB_BASE, SENSE_DECAY, DEPTH_DECAY = 4, 2, 0.9, 0.93, 0.9
 NOUN_SENSES = 2
+# Association (chosen on the tune lines): scale, co-occurrences for full weight, the lift over
+# chance that counts fully (log-scaled, lift 1 = 0), scores below KEEP dropped.
+ASSOC_BASE, ASSOC_COUNT, ASSOC_LIFT, ASSOC_KEEP = 1.0, 2.0, 5.0, 0.05
 DERIVED, COMPOUND, PURPOSE, GLOSS, HYPERNYM_DECAY = 0.85, 0.85, 0.8, 0.7, 0.85
 ACTIVITY_LEXNAMES = ('verb.contact', 'verb.change', 'verb.creation')
 PLACING = 'move.v.02'  # "cause to move or shift into a new position": put, place, set, ...
@@ -190,9 +200,71 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path) -> dict:
         found = noun_scores(wn, noun, owner, prefixes)
         if found:
             nouns[noun] = found
+    associated = association_tables(owner, wn)
+    for table, extra in ((verbs, associated['v']), (nouns, associated['n'])):
+        for word, found in extra.items():
+            table.setdefault(word, found)
     activity = sorted(v for v in wn.all_lemma_names('v') if _acts_on_things(wn, v))
     return {'classes': {k: list(v) for k, v in class_words.items()},
             'verbs': verbs, 'nouns': nouns, 'activity_verbs': activity}
+
+
+def _forms(word: str, pos: str) -> set:
+    """Return the word forms of a noun ('n': plurals) or verb ('v': inflections) lemma."""
+    from avar_ros.core.data.spoken_lines import verb_forms
+    if pos == 'v':
+        return set(verb_forms(word).values())
+    plural = word[:-1] + 'ies' if word.endswith('y') else word + 's'
+    return {word, plural, word + 'es'}
+
+
+def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
+    """Return {'n': nouns, 'v': verbs}: word -> class scores by dictionary co-occurrence.
+
+    Every one-word WordNet lemma that is no class word, scored as the module docstring says.
+    """
+    import scipy.sparse as sparse
+
+    from avar_ros.core.audio.fasttext_model import GCIDE_FILE, gcide_lines, wordnet_lines
+    lines = list(wordnet_lines()) + (list(gcide_lines()) if GCIDE_FILE.is_file() else [])
+    vocabulary, rows, columns = {}, [], []
+    for i, line in enumerate(lines):
+        for token in set(line.split()):
+            rows.append(i)
+            columns.append(vocabulary.setdefault(token, len(vocabulary)))
+    paragraphs = sparse.csr_matrix((np.ones(len(rows), np.float32), (rows, columns)),
+                                   shape=(len(lines), len(vocabulary)))
+
+    def occurs(lemmas, pos, groups=None):
+        """Paragraphs x lemmas (or x groups of them): 1 where a form of one occurs."""
+        pairs = [(vocabulary[f], j if groups is None else groups[j])
+                 for j, lemma in enumerate(lemmas) for f in _forms(lemma, pos) if f in vocabulary]
+        width = len(lemmas) if groups is None else max(groups) + 1
+        select = sparse.csr_matrix((np.ones(len(pairs), np.float32), tuple(zip(*pairs))),
+                                   shape=(len(vocabulary), width))
+        found = (paragraphs @ select).tocsc()
+        found.data[:] = 1.0
+        return found
+    labels = sorted(set(owner.values()))
+    words = sorted(owner)
+    classes = occurs(words, 'v', [labels.index(owner[w]) for w in words])
+    per_class = np.asarray(classes.sum(0)).ravel()
+    out = {}
+    for pos in ('n', 'v'):
+        lemmas = sorted({w for w in wn.all_lemma_names(pos) if '_' not in w and w not in owner})
+        found = occurs(lemmas, pos)
+        counts = np.asarray(found.sum(0)).ravel()
+        shared = np.asarray((found.T @ classes).todense())
+        ochiai = shared / np.sqrt(np.maximum(counts, 1)[:, None] * np.maximum(per_class, 1))
+        share = ochiai / np.maximum(ochiai.sum(1, keepdims=True), 1e-12)
+        lift = shared * len(lines) / (np.maximum(counts, 1)[:, None] * np.maximum(per_class, 1))
+        beyond_chance = np.clip(np.log(np.maximum(lift, 1e-9)) / np.log(ASSOC_LIFT), 0.0, 1.0)
+        scores = (ASSOC_BASE * share * beyond_chance
+                  * (1 - np.exp(-shared.sum(1, keepdims=True) / ASSOC_COUNT)))
+        out[pos] = {lemma: {labels[k]: round(float(row[k]), 3)
+                            for k in np.flatnonzero(row >= ASSOC_KEEP)}
+                    for lemma, row in zip(lemmas, scores) if row.max() >= ASSOC_KEEP}
+    return out
 
 
 def _acts_on_things(wn, verb: str) -> bool:

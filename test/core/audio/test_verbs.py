@@ -106,3 +106,17 @@ def test_the_string_store_stays_bounded_over_many_new_words(resolving):
 def test_components_the_extractor_does_not_use_are_not_loaded(resolving):
     assert resolving.nlp.component_names == ['tok2vec', 'tagger', 'parser', 'attribute_ruler',
                                              'lemmatizer']
+
+
+OBJECTS = [
+    ('now the crumbs on the floor', None, (('crumb',), ('floor',))),
+    ("I'm busy with the peeler", None, (('peeler',),)),
+    ('mop the floor with the sponge', 'mop', (('sponge',), ('floor',))),
+    ('the dough is in the fridge', None, ()),
+]
+
+
+@pytest.mark.parametrize('text, verb, objects', OBJECTS, ids=[t for t, _, _ in OBJECTS])
+def test_tool_and_object_nouns_come_with_the_verb(text, verb, objects):
+    found = VerbExtractor().extract(text)
+    assert found.verb == verb and found.objects == objects

@@ -3,7 +3,7 @@ import pytest
 
 from avar_ros.core.activities import ActivityClass, load_activities, UNKNOWN
 from avar_ros.core.audio.classifier import AudioClassifier
-from avar_ros.core.audio.wordnet import default_cache, open_wordnet, WordNetCues
+from avar_ros.core.audio.wordnet import default_cache, noun_scores, open_wordnet, WordNetCues
 
 ACTIVITIES = load_activities()
 LABELS = [a.label for a in ACTIVITIES]
@@ -47,7 +47,21 @@ def test_tools_and_objects_score_with_their_activity(cues, noun, label):
 def test_the_compound_is_looked_up_before_its_head(cues):
     assert cues.noun(['rolling_pin', 'pin']) is cues.noun(['rolling_pin'])
     assert cues.noun(['no_such_thing', 'peeler']) is cues.noun(['peeler'])
-    assert cues.noun(['pin']) is None and cues.verb('read') is None
+    assert cues.noun(['zqxv']) is None and cues.verb('zqxv') is None
+
+
+@pytest.mark.parametrize('noun, label', [('crumb', 'sweep'), ('broth', 'stir')])
+def test_words_wordnet_does_not_link_score_by_dictionary_association(cues, noun, label):
+    wn = open_wordnet(default_cache())
+    owner = {w: a.label for a in ACTIVITIES for w in (a.verb, *a.synonyms)}
+    assert not noun_scores(wn, noun, owner, {w[:3] for w in owner})  # no WordNet path
+    assert best(cues.noun([noun])) == label
+
+
+def test_association_with_a_class_stays_low_for_everyday_verbs(cues):
+    for verb in ('read', 'think', 'buy', 'ring', 'wait'):
+        scores = cues.verb(verb)
+        assert scores is None or scores.max() < 0.5, (verb, scores)
 
 
 def test_placing_and_handing_over_are_not_acting_on_a_thing(cues):
@@ -62,6 +76,7 @@ UNLISTED = [
     ("I'm busy with the broom", 'sweep', 'broom'),
     ('I am working with the peeler', 'peel', 'peeler'),
     ('mop the floor with the sponge', 'wipe', None),
+    ("I'm working on the crumbs", 'sweep', 'crumb'),
 ]
 
 
