@@ -21,6 +21,8 @@ synonyms) this module builds one small table per class list:
   n_class), shared out over the classes, weighed by how far the co-occurrence lies above chance
   (lift, log-scaled: 1 at `ASSOC_LIFT`, 0 at chance) and damped when there are few: score
   `ASSOC_BASE * share * min(1, log(lift) / log(ASSOC_LIFT)) * (1 - exp(-co_total / ASSOC_COUNT))`.
+  A word without any takes, times `ASSOC_GLOSS`, the best association of a noun in the gloss of
+  its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir).
 - `activity_verbs`: verbs whose first sense acts on a thing (lexicographer files verb.contact,
   verb.change, verb.creation) without being a manner of moving it ("put" is not); only with such a
   verb (or none) does a tool or object decide the activity ("pass me the knife" does not).
@@ -49,7 +51,7 @@ VERB_SENSES, VERB_DEPTH, VERB_BASE, SENSE_DECAY, DEPTH_DECAY = 4, 2, 0.9, 0.93, 
 NOUN_SENSES = 2
 # Association (chosen on the tune lines): scale, co-occurrences for full weight, the lift over
 # chance that counts fully (log-scaled, lift 1 = 0), scores below KEEP dropped.
-ASSOC_BASE, ASSOC_COUNT, ASSOC_LIFT, ASSOC_KEEP = 1.0, 2.0, 5.0, 0.05
+ASSOC_BASE, ASSOC_COUNT, ASSOC_LIFT, ASSOC_KEEP, ASSOC_GLOSS = 1.0, 2.0, 5.0, 0.05, 0.8
 DERIVED, COMPOUND, PURPOSE, GLOSS, HYPERNYM_DECAY = 0.85, 0.85, 0.8, 0.7, 0.85
 ACTIVITY_LEXNAMES = ('verb.contact', 'verb.change', 'verb.creation')
 PLACING = 'move.v.02'  # "cause to move or shift into a new position": put, place, set, ...
@@ -264,6 +266,17 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
         out[pos] = {lemma: {labels[k]: round(float(row[k]), 3)
                             for k in np.flatnonzero(row >= ASSOC_KEEP)}
                     for lemma, row in zip(lemmas, scores) if row.max() >= ASSOC_KEEP}
+    for pos in ('n', 'v'):  # second order: through the words of the gloss ("ladle: a spoon ...")
+        lemmas = {w for w in wn.all_lemma_names(pos) if '_' not in w and w not in owner}
+        for lemma in sorted(lemmas - set(out[pos])):
+            found: Dict[str, float] = {}
+            for sense in wn.synsets(lemma, pos)[:NOUN_SENSES]:
+                for word in _WORD.findall(sense.definition().lower()):
+                    base = wn.morphy(word, 'n') or word
+                    for label, score in out['n'].get(base, {}).items():
+                        found[label] = max(found.get(label, 0.0), round(score * ASSOC_GLOSS, 3))
+            if found and max(found.values()) >= ASSOC_KEEP:
+                out[pos][lemma] = found
     return out
 
 
@@ -283,14 +296,13 @@ class WordNetCues:
         self.labels = tuple(labels)
         index = {label: i for i, label in enumerate(self.labels)}
 
-        def vectors(table):
-            out = {}
+        def vectors(table):  # one float32 matrix and a row index: the tables hold 10^4-10^5 words
+            rows = {word: i for i, word in enumerate(table)}
+            matrix = np.zeros((len(rows), len(self.labels)), np.float32)
             for word, found in table.items():
-                v = np.zeros(len(self.labels))
                 for label, score in found.items():
-                    v[index[label]] = score
-                out[word] = v
-            return out
+                    matrix[rows[word], index[label]] = score
+            return rows, matrix
         self._verbs = vectors(tables['verbs'])
         self._nouns = vectors(tables['nouns'])
         self._activity_verbs = frozenset(tables['activity_verbs'])
@@ -337,13 +349,14 @@ class WordNetCues:
 
     def verb(self, lemma: str) -> Optional[np.ndarray]:
         """Return the class scores of an unlisted verb, or None when WordNet relates it to none."""
-        return self._verbs.get(lemma)
+        row = self._verbs[0].get(lemma)
+        return None if row is None else self._verbs[1][row]
 
     def noun(self, terms: Iterable[str]) -> Optional[np.ndarray]:
         """Return the class scores of the first of `terms` (compound first) WordNet relates."""
         for term in terms:
-            if term in self._nouns:
-                return self._nouns[term]
+            if term in self._nouns[0]:
+                return self._nouns[1][self._nouns[0][term]]
         return None
 
     def acts_on_things(self, lemma: str) -> bool:

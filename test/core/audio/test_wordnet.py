@@ -1,4 +1,5 @@
 """WordNet cues: the offline reader, the cue tables, and the classifier's use of them."""
+import numpy as np
 import pytest
 
 from avar_ros.core.activities import ActivityClass, load_activities, UNKNOWN
@@ -45,8 +46,9 @@ def test_tools_and_objects_score_with_their_activity(cues, noun, label):
 
 
 def test_the_compound_is_looked_up_before_its_head(cues):
-    assert cues.noun(['rolling_pin', 'pin']) is cues.noun(['rolling_pin'])
-    assert cues.noun(['no_such_thing', 'peeler']) is cues.noun(['peeler'])
+    assert np.array_equal(cues.noun(['rolling_pin', 'pin']), cues.noun(['rolling_pin']))
+    assert not np.array_equal(cues.noun(['rolling_pin']), cues.noun(['pin']))
+    assert np.array_equal(cues.noun(['no_such_thing', 'peeler']), cues.noun(['peeler']))
     assert cues.noun(['zqxv']) is None and cues.verb('zqxv') is None
 
 
