@@ -199,33 +199,53 @@ def evaluate_audio(args) -> int:
 
 def _evaluate_unlisted(args, activities, splits, model):
     """Print the table of lines naming an activity by an unlisted verb, tool or object."""
-    from avar_ros.core.audio import evaluation
+    from avar_ros.core.audio import evaluation, line_banks
     from avar_ros.core.audio.verbs import VerbExtractor
     from avar_ros.core.audio.wordnet import WordNetCues
     from avar_ros.core.data.spoken_lines import unlisted_set
     labels = [a.label for a in activities]
-    tune = unlisted_set(activities, args.seed + 2, args.unlisted_per_class, 'tune')
-    held = unlisted_set(activities, args.seed + 3, args.unlisted_per_class, 'report')
-    print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on): '
-          f"{len(held)} lines naming an activity by an unlisted verb, tool or object, from the "
-          "'report' bank (words and templates disjoint from the 'tune' bank the rules were "
-          "tuned on); min_similarity fitted on the train lines + "
-          f"{len(tune)} 'tune' lines; listed and neutral: the test lines above.\n")
-    print('| WordNet cues | min_similarity | unlisted verb / tool / object lines | '
-          'listed verbs and forms | neutral rejection |\n|---|---|---|---|---|')
+    known = set(labels)
+    banks = {
+        'tune': unlisted_set(activities, args.seed + 2, args.unlisted_per_class, 'tune'),
+        'dev': [(t, k) for t, k in line_banks.DEV if k in known]
+        + [(t, None) for t in line_banks.DEV_NEUTRAL],
+        'report': unlisted_set(activities, args.seed + 3, args.unlisted_per_class, 'report'),
+        'fresh': [(t, k) for t, k in line_banks.FRESH if k in known]
+        + [(t, None) for t in line_banks.FRESH_NEUTRAL],
+    }
+    print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on; synthetic '
+          "lines, not real speech). Tuned on: the generated 'tune' bank and the hand-written "
+          "DEV lines (min_similarity is fitted on them + the train lines). Not tuned on: the "
+          "generated 'report' bank (words and templates disjoint from 'tune') and the "
+          'hand-written FRESH lines (written before the rules were tuned, read only as totals). '
+          'Listed and neutral: the test lines above. [95 % Wilson interval]\n')
+    print('| WordNet cues | min_similarity | tune (tuned on) | DEV (tuned on) | report | FRESH | '
+          'listed verbs and forms | neutral rejection | FRESH neutral rejection |\n'
+          + '|---' * 9 + '|')
     extractor, out = VerbExtractor(True), []
     for cues in (None, WordNetCues.load(activities)):
         classifier = _make_classifier(args, model, True, extractor, True, cues)
+        scored = {name: evaluation.score(classifier, lines) for name, lines in banks.items()}
         threshold = evaluation.fit_min_similarity(
-            evaluation.score(classifier, splits['train'] + tune), labels)
+            evaluation.score(classifier, splits['train']) + scored['tune'] + scored['dev'],
+            labels)
+        m = {name: evaluation.metrics(s, labels, threshold) for name, s in scored.items()}
         listed = evaluation.metrics(evaluation.score(classifier, splits['test']), labels,
                                     threshold)
-        unlisted = evaluation.metrics(evaluation.score(classifier, held), labels, threshold)
-        out.append({'model': model, 'wordnet_cues': cues is not None, 'min_similarity': threshold,
-                    'unlisted_accuracy': unlisted['accuracy'], 'listed_accuracy':
-                    listed['accuracy'], 'neutral_rejection': listed['neutral_rejection']})
-        print(f"| {'on' if cues else 'off'} | {threshold:.2f} | {unlisted['accuracy']:.1%} | "
-              f"{listed['accuracy']:.1%} | {listed['neutral_rejection']:.1%} |")
+        row = {'model': model, 'wordnet_cues': cues is not None, 'min_similarity': threshold,
+               'listed_accuracy': listed['accuracy'],
+               'neutral_rejection': listed['neutral_rejection'],
+               'fresh_neutral_rejection': m['fresh']['neutral_rejection']}
+        row.update({f'{name}_accuracy': m[name]['accuracy'] for name in banks})
+        row.update({f'{name}_lines': m[name]['n_activity'] for name in banks})
+        out.append(row)
+        cells = [evaluation.share(m[name]['accuracy'], m[name]['n_activity'])
+                 for name in banks]
+        print(f"| {'on' if cues else 'off'} | {threshold:.2f} | " + ' | '.join(cells) + ' | '
+              + evaluation.share(listed['accuracy'], listed['n_activity']) + ' | '
+              + evaluation.share(listed['neutral_rejection'], listed['n_neutral']) + ' | '
+              + evaluation.share(m['fresh']['neutral_rejection'], m['fresh']['n_neutral'])
+              + ' |')
     return out
 
 

@@ -98,3 +98,18 @@ def fit_temperature(scored: Sequence[Scored], labels: Sequence[str],
         raise ValueError('no activity line with a verb to fit the temperature on')
     nll = [np.mean([-np.log(max(softmax(sims, t)[i], 1e-12)) for i, sims in rows]) for t in grid]
     return float(grid[int(np.argmin(nll))])
+
+
+def wilson(p: float, n: int, z: float = 1.96) -> tuple:
+    """Return the 95 % Wilson score interval (low, high) of a share `p` over `n` trials."""
+    if n == 0:
+        return 0.0, 1.0
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * ((p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5) / (1 + z * z / n)
+    return max(centre - half, 0.0), min(centre + half, 1.0)
+
+
+def share(p: float, n: int) -> str:
+    """Return a share with its Wilson interval over `n` lines: '71.4 % [54.9, 83.7]'."""
+    low, high = wilson(p, n)
+    return f'{p:.1%} [{100 * low:.1f}, {100 * high:.1f}]'

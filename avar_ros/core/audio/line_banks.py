@@ -4,8 +4,10 @@ Two banks beside the generated ones of `avar_ros.core.data.spoken_lines.unlisted
 
 - `FRESH`: written in one go before the rules of this change were tuned, and never looked at
   line by line afterwards (only its totals are read): the check that a gain on the tune lines
-  holds. Its words avoid those of the generated 'tune' and 'report' banks.
-- `DEV`: written afterwards to tune on, beside the generated 'tune' bank, with other words again.
+  holds. Its verbs, tools and objects are others than those of the generated 'tune' and 'report'
+  banks, but for a few compounds that share a head with them (speed peeler, paper towel).
+- `DEV`: written afterwards to tune on, beside the generated 'tune' bank, with other words again
+  (but for a few heads: potato peeler, pizza dough).
 
 Each activity line names its activity by a manner or near-synonym verb, a tool, or only the thing
 worked on; `*_NEUTRAL` lines name tools and objects in talk that names no activity. Labels are
