@@ -31,8 +31,9 @@ nltk's WordNet reader reads the Debian files offline once two gaps are filled: a
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
 files that are links or lie outside its data path, so the files are copied into the cache. nltk
 imports scipy and torch-aware code, so the table is built in a child process
-(`python -m avar_ros.core.audio.wordnet`) and cached as JSON, keyed by this file's source and the
-class words (tables of an older source are removed): the node only reads the JSON.
+(`python -m avar_ros.core.audio.wordnet`) and cached as .npz (words and a float32 matrix per
+kind), keyed by this file's source and the class words (tables of an older source are removed):
+the node only reads that file.
 """
 import hashlib
 import json
@@ -291,21 +292,17 @@ def _acts_on_things(wn, verb: str) -> bool:
 class WordNetCues:
     """The cue tables of one class list, read from the cache (built in a child process)."""
 
-    def __init__(self, labels: Sequence[str], tables: dict):
-        """Index `tables` (from `build_tables`) by the class order of `labels`."""
+    def __init__(self, labels: Sequence[str], tables):
+        """Index `tables` (`compact(build_tables(...))`, or its saved file) by `labels`."""
         self.labels = tuple(labels)
-        index = {label: i for i, label in enumerate(self.labels)}
+        order = [list(tables['labels']).index(label) for label in self.labels]
 
-        def vectors(table):  # one float32 matrix and a row index: the tables hold 10^4-10^5 words
-            rows = {word: i for i, word in enumerate(table)}
-            matrix = np.zeros((len(rows), len(self.labels)), np.float32)
-            for word, found in table.items():
-                for label, score in found.items():
-                    matrix[rows[word], index[label]] = score
-            return rows, matrix
-        self._verbs = vectors(tables['verbs'])
-        self._nouns = vectors(tables['nouns'])
-        self._activity_verbs = frozenset(tables['activity_verbs'])
+        def vectors(kind):  # one float32 matrix and a row index: the tables hold 10^4-10^5 words
+            rows = {str(word): i for i, word in enumerate(tables[f'{kind}_words'])}
+            return rows, np.asarray(tables[f'{kind}_scores'], np.float32)[:, order]
+        self._verbs = vectors('verb')
+        self._nouns = vectors('noun')
+        self._activity_verbs = frozenset(str(v) for v in tables['activity_verbs'])
 
     @staticmethod
     def _path(activities, cache: Optional[Path]):
@@ -318,10 +315,11 @@ class WordNetCues:
     def cached(cls, activities, cache: Optional[Path] = None) -> Optional['WordNetCues']:
         """Return the cues of `activities` when the cache holds them, else None (no build)."""
         cache, key, _ = cls._path(activities, cache)
-        path = cache / f'cues-{key}.json'
+        path = cache / f'cues-{key}.npz'
         if not path.is_file():
             return None
-        return cls([a.label for a in activities], json.loads(path.read_text()))
+        with np.load(path) as tables:
+            return cls([a.label for a in activities], tables)
 
     @classmethod
     def load(cls, activities, cache: Optional[Path] = None) -> 'WordNetCues':
@@ -335,17 +333,18 @@ class WordNetCues:
         if found is not None:
             return found
         cache, key, class_words = cls._path(activities, cache)
-        path, spec = cache / f'cues-{key}.json', cache / f'classes-{key}.json'
+        path, spec = cache / f'cues-{key}.npz', cache / f'classes-{key}.json'
         cache.mkdir(parents=True, exist_ok=True)
         spec.write_text(json.dumps(class_words))
         done = subprocess.run([sys.executable, '-m', 'avar_ros.core.audio.wordnet',
                                str(spec), str(path)], capture_output=True, text=True)
         if done.returncode != 0 or not path.is_file():
             raise RuntimeError(f'building the WordNet cues failed: {done.stderr[-2000:]}')
-        for stale in cache.glob('cues-*.json'):  # tables of older rules
+        for stale in cache.glob('cues-*'):  # tables of older rules (and formats)
             if not stale.name.startswith(f'cues-{key.split("-")[0]}-'):
                 stale.unlink(missing_ok=True)
-        return cls([a.label for a in activities], json.loads(path.read_text()))
+        with np.load(path) as tables:
+            return cls([a.label for a in activities], tables)
 
     def verb(self, lemma: str) -> Optional[np.ndarray]:
         """Return the class scores of an unlisted verb, or None when WordNet relates it to none."""
@@ -364,12 +363,26 @@ class WordNetCues:
         return lemma in self._activity_verbs
 
 
+def compact(tables: dict) -> dict:
+    """Return `build_tables` output as arrays: words and one score matrix per kind, then labels."""
+    labels = sorted(tables['classes'])
+    out = {'labels': np.array(labels), 'activity_verbs': np.array(tables['activity_verbs'])}
+    for kind, table in (('verb', tables['verbs']), ('noun', tables['nouns'])):
+        scores = np.zeros((len(table), len(labels)), np.float32)
+        for i, found in enumerate(table.values()):
+            for label, score in found.items():
+                scores[i, labels.index(label)] = score
+        out[f'{kind}_words'], out[f'{kind}_scores'] = np.array(list(table)), scores
+    return out
+
+
 def main(argv=None) -> int:
-    """Build a cue table: `python -m avar_ros.core.audio.wordnet CLASSES.json OUT.json`."""
+    """Build a cue table: `python -m avar_ros.core.audio.wordnet CLASSES.json OUT.npz`."""
     spec, out = (argv or sys.argv[1:])[:2]
-    tables = build_tables(json.loads(Path(spec).read_text()), Path(out).parent)
+    tables = compact(build_tables(json.loads(Path(spec).read_text()), Path(out).parent))
     partial = Path(f'{out}.partial-{os.getpid()}')
-    partial.write_text(json.dumps(tables))
+    with open(partial, 'wb') as f:
+        np.savez(f, **tables)
     partial.replace(out)
     Path(spec).unlink(missing_ok=True)
     return 0
