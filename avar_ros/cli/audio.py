@@ -40,6 +40,9 @@ def register(commands, bench) -> None:
     parser.add_argument('--activities', default=None, help='activities YAML (default: config/)')
     parser.add_argument('--unlisted-per-class', type=int, default=30,
                         help='lines per class naming it by an unlisted verb, tool or object')
+    parser.add_argument('--unlisted-min-similarity', type=float, default=None,
+                        help='threshold of the unlisted-word table (default: fitted on the '
+                             'train, tune and DEV lines; the node: config/audio_classifier.yaml)')
     parser.add_argument('--json', default=None, help='also write all figures to this file')
     parser.set_defaults(handler=evaluate_audio)
 
@@ -226,9 +229,11 @@ def _evaluate_unlisted(args, activities, splits, model):
     for cues in (None, WordNetCues.load(activities)):
         classifier = _make_classifier(args, model, True, extractor, True, cues)
         scored = {name: evaluation.score(classifier, lines) for name, lines in banks.items()}
-        threshold = evaluation.fit_min_similarity(
-            evaluation.score(classifier, splits['train']) + scored['tune'] + scored['dev'],
-            labels)
+        threshold = args.unlisted_min_similarity
+        if threshold is None:
+            threshold = evaluation.fit_min_similarity(
+                evaluation.score(classifier, splits['train']) + scored['tune'] + scored['dev'],
+                labels)
         m = {name: evaluation.metrics(s, labels, threshold) for name, s in scored.items()}
         listed = evaluation.metrics(evaluation.score(classifier, splits['test']), labels,
                                     threshold)
