@@ -14,6 +14,15 @@ synonyms) this module builds one small table per class list:
   senses and their direct hypernyms: a verb sense derived from it (peeler -> peel, broom -> the
   verb broom, a manner of sweeping), a class word in a compound ("rolling_pin"), or a class word
   in the gloss, stronger in a purpose clause ("for sweeping", "used to roll").
+- association (`association_tables`), for the nouns and verbs left without a score: how much more
+  often than chance a form of the word shares a dictionary paragraph (GCIDE entries, WordNet
+  synsets with their glosses: the fastText corpus) with a form of each class word ("ladle out
+  soup", "crumbs swept from the table"). Per class the Ochiai coefficient co / sqrt(n_word *
+  n_class), shared out over the classes, weighed by how far the co-occurrence lies above chance
+  (lift, log-scaled: 1 at `ASSOC_LIFT`, 0 at chance) and damped when there are few: score
+  `ASSOC_BASE * share * min(1, log(lift) / log(ASSOC_LIFT)) * (1 - exp(-co_total / ASSOC_COUNT))`.
+  A word without any takes, times `ASSOC_GLOSS`, the best association of a noun in the gloss of
+  its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir).
 - `activity_verbs`: verbs whose first sense acts on a thing (lexicographer files verb.contact,
   verb.change, verb.creation) without being a manner of moving it ("put" is not); only with such a
   verb (or none) does a tool or object decide the activity ("pass me the knife" does not).
@@ -22,8 +31,9 @@ nltk's WordNet reader reads the Debian files offline once two gaps are filled: a
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
 files that are links or lie outside its data path, so the files are copied into the cache. nltk
 imports scipy and torch-aware code, so the table is built in a child process
-(`python -m avar_ros.core.audio.wordnet`) and cached as JSON, keyed by this file's source and the
-class words (tables of an older source are removed): the node only reads the JSON.
+(`python -m avar_ros.core.audio.wordnet`) and cached as .npz (words and a float32 matrix per
+kind), keyed by this file's source and the class words (tables of an older source are removed):
+the node only reads that file.
 """
 import hashlib
 import json
@@ -40,6 +50,9 @@ import numpy as np
 WORDNET_DIR = Path('/usr/share/wordnet')
 VERB_SENSES, VERB_DEPTH, VERB_BASE, SENSE_DECAY, DEPTH_DECAY = 4, 2, 0.9, 0.93, 0.9
 NOUN_SENSES = 2
+# Association (chosen on the tune lines): scale, co-occurrences for full weight, the lift over
+# chance that counts fully (log-scaled, lift 1 = 0), scores below KEEP dropped.
+ASSOC_BASE, ASSOC_COUNT, ASSOC_LIFT, ASSOC_KEEP, ASSOC_GLOSS = 1.0, 2.0, 5.0, 0.05, 0.8
 DERIVED, COMPOUND, PURPOSE, GLOSS, HYPERNYM_DECAY = 0.85, 0.85, 0.8, 0.7, 0.85
 ACTIVITY_LEXNAMES = ('verb.contact', 'verb.change', 'verb.creation')
 PLACING = 'move.v.02'  # "cause to move or shift into a new position": put, place, set, ...
@@ -190,9 +203,82 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path) -> dict:
         found = noun_scores(wn, noun, owner, prefixes)
         if found:
             nouns[noun] = found
+    associated = association_tables(owner, wn)
+    for table, extra in ((verbs, associated['v']), (nouns, associated['n'])):
+        for word, found in extra.items():
+            table.setdefault(word, found)
     activity = sorted(v for v in wn.all_lemma_names('v') if _acts_on_things(wn, v))
     return {'classes': {k: list(v) for k, v in class_words.items()},
             'verbs': verbs, 'nouns': nouns, 'activity_verbs': activity}
+
+
+def _forms(word: str, pos: str) -> set:
+    """Return the word forms of a noun ('n': plurals) or verb ('v': inflections) lemma."""
+    from avar_ros.core.data.spoken_lines import verb_forms
+    if pos == 'v':
+        return set(verb_forms(word).values())
+    plural = word[:-1] + 'ies' if word.endswith('y') else word + 's'
+    return {word, plural, word + 'es'}
+
+
+def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
+    """Return {'n': nouns, 'v': verbs}: word -> class scores by dictionary co-occurrence.
+
+    Every one-word WordNet lemma that is no class word, scored as the module docstring says.
+    """
+    import scipy.sparse as sparse
+
+    from avar_ros.core.audio.fasttext_model import GCIDE_FILE, gcide_lines, wordnet_lines
+    lines = list(wordnet_lines()) + (list(gcide_lines()) if GCIDE_FILE.is_file() else [])
+    vocabulary, rows, columns = {}, [], []
+    for i, line in enumerate(lines):
+        for token in set(line.split()):
+            rows.append(i)
+            columns.append(vocabulary.setdefault(token, len(vocabulary)))
+    paragraphs = sparse.csr_matrix((np.ones(len(rows), np.float32), (rows, columns)),
+                                   shape=(len(lines), len(vocabulary)))
+
+    def occurs(lemmas, pos, groups=None):
+        """Paragraphs x lemmas (or x groups of them): 1 where a form of one occurs."""
+        pairs = [(vocabulary[f], j if groups is None else groups[j])
+                 for j, lemma in enumerate(lemmas) for f in _forms(lemma, pos) if f in vocabulary]
+        width = len(lemmas) if groups is None else max(groups) + 1
+        select = sparse.csr_matrix((np.ones(len(pairs), np.float32), tuple(zip(*pairs))),
+                                   shape=(len(vocabulary), width))
+        found = (paragraphs @ select).tocsc()
+        found.data[:] = 1.0
+        return found
+    labels = sorted(set(owner.values()))
+    words = sorted(owner)
+    classes = occurs(words, 'v', [labels.index(owner[w]) for w in words])
+    per_class = np.asarray(classes.sum(0)).ravel()
+    out = {}
+    for pos in ('n', 'v'):
+        lemmas = sorted({w for w in wn.all_lemma_names(pos) if '_' not in w and w not in owner})
+        found = occurs(lemmas, pos)
+        counts = np.asarray(found.sum(0)).ravel()
+        shared = np.asarray((found.T @ classes).todense())
+        ochiai = shared / np.sqrt(np.maximum(counts, 1)[:, None] * np.maximum(per_class, 1))
+        share = ochiai / np.maximum(ochiai.sum(1, keepdims=True), 1e-12)
+        lift = shared * len(lines) / (np.maximum(counts, 1)[:, None] * np.maximum(per_class, 1))
+        beyond_chance = np.clip(np.log(np.maximum(lift, 1e-9)) / np.log(ASSOC_LIFT), 0.0, 1.0)
+        scores = (ASSOC_BASE * share * beyond_chance
+                  * (1 - np.exp(-shared.sum(1, keepdims=True) / ASSOC_COUNT)))
+        out[pos] = {lemma: {labels[k]: round(float(row[k]), 3)
+                            for k in np.flatnonzero(row >= ASSOC_KEEP)}
+                    for lemma, row in zip(lemmas, scores) if row.max() >= ASSOC_KEEP}
+    for pos in ('n', 'v'):  # second order: through the words of the gloss ("ladle: a spoon ...")
+        lemmas = {w for w in wn.all_lemma_names(pos) if '_' not in w and w not in owner}
+        for lemma in sorted(lemmas - set(out[pos])):
+            found: Dict[str, float] = {}
+            for sense in wn.synsets(lemma, pos)[:NOUN_SENSES]:
+                for word in _WORD.findall(sense.definition().lower()):
+                    base = wn.morphy(word, 'n') or word
+                    for label, score in out['n'].get(base, {}).items():
+                        found[label] = max(found.get(label, 0.0), round(score * ASSOC_GLOSS, 3))
+            if found and max(found.values()) >= ASSOC_KEEP:
+                out[pos][lemma] = found
+    return out
 
 
 def _acts_on_things(wn, verb: str) -> bool:
@@ -206,22 +292,17 @@ def _acts_on_things(wn, verb: str) -> bool:
 class WordNetCues:
     """The cue tables of one class list, read from the cache (built in a child process)."""
 
-    def __init__(self, labels: Sequence[str], tables: dict):
-        """Index `tables` (from `build_tables`) by the class order of `labels`."""
+    def __init__(self, labels: Sequence[str], tables):
+        """Index `tables` (`compact(build_tables(...))`, or its saved file) by `labels`."""
         self.labels = tuple(labels)
-        index = {label: i for i, label in enumerate(self.labels)}
+        order = [list(tables['labels']).index(label) for label in self.labels]
 
-        def vectors(table):
-            out = {}
-            for word, found in table.items():
-                v = np.zeros(len(self.labels))
-                for label, score in found.items():
-                    v[index[label]] = score
-                out[word] = v
-            return out
-        self._verbs = vectors(tables['verbs'])
-        self._nouns = vectors(tables['nouns'])
-        self._activity_verbs = frozenset(tables['activity_verbs'])
+        def vectors(kind):  # one float32 matrix and a row index: the tables hold 10^4-10^5 words
+            rows = {str(word): i for i, word in enumerate(tables[f'{kind}_words'])}
+            return rows, np.asarray(tables[f'{kind}_scores'], np.float32)[:, order]
+        self._verbs = vectors('verb')
+        self._nouns = vectors('noun')
+        self._activity_verbs = frozenset(str(v) for v in tables['activity_verbs'])
 
     @staticmethod
     def _path(activities, cache: Optional[Path]):
@@ -234,10 +315,11 @@ class WordNetCues:
     def cached(cls, activities, cache: Optional[Path] = None) -> Optional['WordNetCues']:
         """Return the cues of `activities` when the cache holds them, else None (no build)."""
         cache, key, _ = cls._path(activities, cache)
-        path = cache / f'cues-{key}.json'
+        path = cache / f'cues-{key}.npz'
         if not path.is_file():
             return None
-        return cls([a.label for a in activities], json.loads(path.read_text()))
+        with np.load(path) as tables:
+            return cls([a.label for a in activities], tables)
 
     @classmethod
     def load(cls, activities, cache: Optional[Path] = None) -> 'WordNetCues':
@@ -251,27 +333,29 @@ class WordNetCues:
         if found is not None:
             return found
         cache, key, class_words = cls._path(activities, cache)
-        path, spec = cache / f'cues-{key}.json', cache / f'classes-{key}.json'
+        path, spec = cache / f'cues-{key}.npz', cache / f'classes-{key}.json'
         cache.mkdir(parents=True, exist_ok=True)
         spec.write_text(json.dumps(class_words))
         done = subprocess.run([sys.executable, '-m', 'avar_ros.core.audio.wordnet',
                                str(spec), str(path)], capture_output=True, text=True)
         if done.returncode != 0 or not path.is_file():
             raise RuntimeError(f'building the WordNet cues failed: {done.stderr[-2000:]}')
-        for stale in cache.glob('cues-*.json'):  # tables of older rules
+        for stale in cache.glob('cues-*'):  # tables of older rules (and formats)
             if not stale.name.startswith(f'cues-{key.split("-")[0]}-'):
                 stale.unlink(missing_ok=True)
-        return cls([a.label for a in activities], json.loads(path.read_text()))
+        with np.load(path) as tables:
+            return cls([a.label for a in activities], tables)
 
     def verb(self, lemma: str) -> Optional[np.ndarray]:
         """Return the class scores of an unlisted verb, or None when WordNet relates it to none."""
-        return self._verbs.get(lemma)
+        row = self._verbs[0].get(lemma)
+        return None if row is None else self._verbs[1][row]
 
     def noun(self, terms: Iterable[str]) -> Optional[np.ndarray]:
         """Return the class scores of the first of `terms` (compound first) WordNet relates."""
         for term in terms:
-            if term in self._nouns:
-                return self._nouns[term]
+            if term in self._nouns[0]:
+                return self._nouns[1][self._nouns[0][term]]
         return None
 
     def acts_on_things(self, lemma: str) -> bool:
@@ -279,12 +363,26 @@ class WordNetCues:
         return lemma in self._activity_verbs
 
 
+def compact(tables: dict) -> dict:
+    """Return `build_tables` output as arrays: words and one score matrix per kind, then labels."""
+    labels = sorted(tables['classes'])
+    out = {'labels': np.array(labels), 'activity_verbs': np.array(tables['activity_verbs'])}
+    for kind, table in (('verb', tables['verbs']), ('noun', tables['nouns'])):
+        scores = np.zeros((len(table), len(labels)), np.float32)
+        for i, found in enumerate(table.values()):
+            for label, score in found.items():
+                scores[i, labels.index(label)] = score
+        out[f'{kind}_words'], out[f'{kind}_scores'] = np.array(list(table)), scores
+    return out
+
+
 def main(argv=None) -> int:
-    """Build a cue table: `python -m avar_ros.core.audio.wordnet CLASSES.json OUT.json`."""
+    """Build a cue table: `python -m avar_ros.core.audio.wordnet CLASSES.json OUT.npz`."""
     spec, out = (argv or sys.argv[1:])[:2]
-    tables = build_tables(json.loads(Path(spec).read_text()), Path(out).parent)
+    tables = compact(build_tables(json.loads(Path(spec).read_text()), Path(out).parent))
     partial = Path(f'{out}.partial-{os.getpid()}')
-    partial.write_text(json.dumps(tables))
+    with open(partial, 'wb') as f:
+        np.savez(f, **tables)
     partial.replace(out)
     Path(spec).unlink(missing_ok=True)
     return 0
