@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from avar_ros.cli.main import command_group
+from avar_ros.core.vision.openset import SCORES
 
 DEFAULT_MODEL = 'models/vision_default.npz'
 # Seeds of the synthetic clips that calibrate and test the open set (used nowhere else).
@@ -39,8 +40,7 @@ def register(commands, bench) -> None:
                         help='synthetic clips per class when --data is not given')
     parser.add_argument('--tpr', type=float, default=None,
                         help='share of known validation windows to accept (default 0.985)')
-    parser.add_argument('--score', default=None, choices=('msp', 'energy', 'prototype',
-                                                          'combined'),
+    parser.add_argument('--score', default=None, choices=SCORES,
                         help='force a score (default: best AUROC on --unknown)')
     parser.add_argument('--out', default='', help='default: overwrite --model')
     parser.set_defaults(handler=train_openset)
@@ -158,13 +158,17 @@ def register_evaluation(commands) -> None:
     parser.add_argument('--epochs', type=int, default=10, help='training budget per model')
     parser.add_argument('--train-clips', type=int, default=20, help='per class')
     parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--cache', default='runs/enroll_models',
+                        help='where the models trained without each class are kept and reused '
+                        "(same classes and budget); '' = train them every time")
     parser.set_defaults(handler=evaluate_enroll)
 
 
 def evaluate_enroll(args) -> int:
     """Print per-class and mean enrolment figures; the last line is the 5-shot (or last) one."""
     from avar_ros.core.activities import load_activities
-    from avar_ros.core.vision.enroll_evaluation import EnrolBudget, evaluate_enrolment
+    from avar_ros.core.vision.enroll_evaluation import (cached_trainer, EnrolBudget,
+                                                        evaluate_enrolment, train_without)
     shots = [int(s) for s in args.shots.split(',') if s.strip()]
     classes = [a.label for a in load_activities()]
     budget = EnrolBudget(train_clips=args.train_clips, epochs=args.epochs, seed=args.seed)
@@ -180,8 +184,9 @@ def evaluate_enroll(args) -> int:
                   f"{s['old_accuracy_after']:.3f}, enrolment {s['enrol_seconds'] * 1e3:.0f} ms"
                   for n, s in r['shots'].items()), flush=True)
     start = time.perf_counter()
+    trainer = cached_trainer(args.cache) if args.cache else train_without
     result = evaluate_enrolment(classes, shots, budget,
-                                [c for c in args.classes.split(',') if c], show)
+                                [c for c in args.classes.split(',') if c], show, trainer)
     print(f'total {time.perf_counter() - start:.0f} s')
     for n in shots:
         m = result['mean'][n]

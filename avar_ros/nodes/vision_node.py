@@ -1,14 +1,18 @@
 """vision_classifier: classifies windows of refined skeletons with the graph-network model.
 
 Also serves /avar/enroll (a new class from a span of the buffered skeletons) and publishes the
-class set, latched, on /avar/activities at start-up and after every enrolment.
+class set, latched, on /avar/activities at start-up and after every enrolment. An enrolment runs
+in a worker thread while the service callback (a coroutine) waits for it, so the single-threaded
+executor keeps classifying skeletons meanwhile.
 """
 import os
+import threading
 from pathlib import Path
 
 import numpy as np
 from ament_index_python.packages import get_package_share_directory
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.task import Future
 
 from avar_msgs.msg import ActivityProbabilities, ActivitySet, SkeletonStamped
 from avar_msgs.srv import Enroll
@@ -79,6 +83,10 @@ class VisionNode(GuardedNode):
         self.buffer = SkeletonBuffer(self.params['enroll_buffer_duration'])
         self.class_set_publisher = self.create_publisher(ActivitySet, topics.ACTIVITIES,
                                                          qos.LATCHED)
+        self._enrolling = threading.Lock()  # one enrolment at a time, each on the newest classes
+        self._enrolled_wake = self.create_guard_condition(lambda: None)
+        # Its own group: while the coroutine waits, the default group (skeletons, the wake-up
+        # guard) stays free to run.
         self.create_service(Enroll, topics.ENROLL, self.enroll_callback,
                             callback_group=MutuallyExclusiveCallbackGroup())
         self.publish_class_set()
@@ -150,27 +158,42 @@ class VisionNode(GuardedNode):
         return Path(self.params['enrolled_model_path']
                     or Path(home) / 'avar_ros' / 'vision_enrolled.npz')
 
-    def enroll_callback(self, request, response):
-        """Add a class from the buffered span; refuse with the reason and change nothing."""
-        start, end = stamp_to_ns(request.start), stamp_to_ns(request.end)
+    async def enroll_callback(self, request, response):
+        """Add a class from the buffered span; refuse with the reason and change nothing.
+
+        The work runs in a thread; this coroutine yields to the executor until it is done.
+        """
+        done = Future()
+        threading.Thread(target=self._enrol, args=(request, done), daemon=True).start()
         try:
-            classifier, windows = enrol_span(
-                self.classifier, self.buffer, request.label, request.verb, start, end,
-                self.windows.min_frames, self.params['max_missing_fraction'])
-            classifier.save(self.enrolled_path())
+            windows = await done
         except (ValueError, OSError) as err:
             self.diagnostics.counters['enroll_refused'] += 1
             self.get_logger().warning(f'enrolment of {request.label!r} refused: {err}')
             response.success, response.message = False, str(err)
             return response
-        self.classifier = classifier
         self.diagnostics.counters['enrolled'] += 1
         self.publish_class_set()
         response.success, response.windows = True, windows
         response.message = (f'added {request.label.strip()!r} from {windows} windows; classes '
-                            f'{classifier.labels}; saved to {self.enrolled_path()}')
+                            f'{self.classifier.labels}; saved to {self.enrolled_path()}')
         self.get_logger().info(response.message)
         return response
+
+    def _enrol(self, request, done: Future) -> None:
+        """Worker: embed the span, save the model, swap the classifier; report through `done`."""
+        try:
+            with self._enrolling:
+                classifier, windows = enrol_span(
+                    self.classifier, self.buffer, request.label, request.verb,
+                    stamp_to_ns(request.start), stamp_to_ns(request.end),
+                    self.windows.min_frames, self.params['max_missing_fraction'])
+                classifier.save(self.enrolled_path())
+                self.classifier = classifier  # one reference: a window sees old or new
+            done.set_result(windows)
+        except Exception as err:  # handed to the service coroutine, which answers with it
+            done.set_exception(err)
+        self._enrolled_wake.trigger()  # wake the executor to resume the service coroutine
 
     def publish_class_set(self) -> None:
         """Publish the class labels with their verbs and synonyms (latched)."""

@@ -9,6 +9,7 @@ level falls back by itself (the count stays), so a transient fault does not mark
 for ever while a persistent one keeps it at ERROR.
 """
 import functools
+import inspect
 import time
 import traceback
 from typing import Callable, Optional, Tuple
@@ -34,7 +35,20 @@ class CallbackGuard:
         self._logged = {}
 
     def wrap(self, callback: Callable, fallback: Optional[Callable] = None) -> Callable:
-        """Return `callback` guarded; on an error it returns `fallback(*args)` (or None)."""
+        """Return `callback` guarded; on an error it returns `fallback(*args)` (or None).
+
+        A coroutine function stays one (rclpy awaits it: a service that waits on a worker).
+        """
+        if inspect.iscoroutinefunction(callback):
+            @functools.wraps(callback)
+            async def guarded_coroutine(*args, **kwargs):
+                try:
+                    return await callback(*args, **kwargs)
+                except Exception as err:  # the point of the guard: nothing escapes
+                    self.record(getattr(callback, '__qualname__', repr(callback)), err)
+                    return fallback(*args) if fallback else None
+            return guarded_coroutine
+
         @functools.wraps(callback)
         def guarded(*args, **kwargs):
             try:

@@ -12,6 +12,7 @@ from avar_ros.cli.main import main
 from avar_ros.core.data.dataset import write_dataset
 from avar_ros.core.data.synthetic import generate_clips
 from avar_ros.core.vision.enrollment import OpenWorldClassifier
+from avar_ros.core.vision.openset import SCORES
 
 DEFAULT = Path(__file__).resolve().parents[2] / 'models' / 'vision_default.npz'
 
@@ -27,7 +28,7 @@ def fitted(tmp_path_factory):
 
 def test_train_openset_stores_score_threshold_and_its_data(fitted, capsys):
     header = json.loads(fitted.with_suffix('.json').read_text())['open_set']
-    assert header['score'] in ('msp', 'energy', 'prototype', 'combined')
+    assert header['score'] in SCORES
     assert header['fit']['tpr'] == 0.985 and 'SYNTHETIC' in header['fit']['known']
     assert len(header['prototypes']) == len(header['base_classes']) == 7
 

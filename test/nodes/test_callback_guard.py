@@ -3,6 +3,8 @@
 The error is real, not mocked: a vision model file whose JSON asks for 2**50 time steps per
 window loads (every check passes) but makes `predict` raise MemoryError on every window.
 """
+import asyncio
+import inspect
 import json
 import sys
 from pathlib import Path
@@ -65,6 +67,18 @@ def test_guard_counts_every_error_logs_each_reason_once_per_period_and_holds_err
     level, why = guard.status()
     assert level == DiagnosticStatus.ERROR and 'IndexError' in why
     assert guarded.__name__ == 'divide'  # rclpy inspects the signature of what it is given
+
+
+def test_a_guarded_coroutine_function_stays_one_and_is_guarded():
+    guard = CallbackGuard(Lines())
+
+    async def answer(request, response):
+        return response + 1 / request
+
+    guarded = guard.wrap(answer, fallback=lambda request, response: response)
+    assert inspect.iscoroutinefunction(guarded)  # rclpy awaits only coroutine functions
+    assert asyncio.run(guarded(2, 1)) == 1.5
+    assert asyncio.run(guarded(0, 1)) == 1 and guard.errors == 1
 
 
 def test_guard_error_level_falls_back_after_the_hold():

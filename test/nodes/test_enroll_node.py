@@ -3,6 +3,7 @@
 vision_node, fusion_node and audio_node learn a class from a span of streamed skeletons, keep it
 after a restart, and refuse bad requests.
 """
+import json
 import os
 
 import pytest
@@ -150,6 +151,40 @@ def test_bad_requests_are_refused_with_their_reason_and_change_nothing(
         probe.spin_for(0.5)
         assert NEW not in class_sets[-1].labels and len(class_sets) == 1
         assert not enrolled.exists()
+
+
+def test_skeletons_keep_flowing_while_an_enrolment_is_saved(
+        domain_id, model_path, stream, tmp_path):
+    """The enrolment's model file is a FIFO: its save blocks until the test reads it."""
+    stamps, joints = stream
+    enrolled = tmp_path / 'enrolled.npz'
+    os.mkfifo(enrolled.with_suffix('.json'))
+    with NodeProcess('vision_node', domain_id, vision_args(model_path, enrolled)) as vision, \
+            RosProbe(domain_id) as probe:
+        class_sets = probe.collect(ActivitySet, topics.ACTIVITIES, qos.LATCHED)
+        results = probe.collect(ActivityProbabilities, topics.VISION_PROBABILITIES, qos.RESULTS)
+        publisher = probe.node.create_publisher(SkeletonStamped, topics.REFINED_SKELETON,
+                                                qos.SENSOR)
+        client = probe.node.create_client(Enroll, topics.ENROLL)
+        assert probe.spin_until(lambda: client.service_is_ready() and class_sets, 30.0), \
+            vision.output()
+        assert probe.wait_for_subscribers(publisher)
+        probe.publish_paced(publisher, messages(stamps, joints), PACE)
+        assert probe.spin_until(lambda: len(results) >= 2, 10.0), vision.output()
+        future = client.call_async(Enroll.Request(
+            label=NEW, verb='wave', start=ns_to_stamp(seconds_to_ns(START + 0.5)),
+            end=ns_to_stamp(seconds_to_ns(START + 7.5))))
+        before = len(results)
+        probe.publish_paced(publisher, messages(stamps, joints, 10.0), PACE)
+        assert probe.spin_until(lambda: len(results) >= before + 4, 10.0), vision.output()
+        assert not future.done()  # still blocked in the save, yet windows were classified
+        assert all(NEW not in r.labels for r in results)
+        with open(enrolled.with_suffix('.json')) as fifo:
+            header = json.loads(fifo.read())
+        assert probe.spin_until(future.done, 30.0), vision.output()
+        assert future.result().success, future.result().message
+        assert header['open_set']['enrolled'][0]['label'] == NEW
+        assert probe.spin_until(lambda: NEW in class_sets[-1].labels, 10.0)
 
 
 @pytest.mark.skipif(not os.environ.get('AVAR_FASTTEXT_MODEL'),

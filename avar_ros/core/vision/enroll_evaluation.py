@@ -4,9 +4,15 @@ For each class k: train a vision model without k (a small budget, see `EnrolBudg
 open-set head on validation clips of the other classes, enrol k from `shots` clips of it, and
 measure on clips of fresh performers: recall of k, accuracy on the old classes before and after
 (closed-set argmax, rejection off, so that only the enrolment is measured), enrolment seconds.
+
+The models trained without k can be cached (`cached_trainer`): a rerun with the same budget
+loads them instead of training (the seeds fix the clips, so the same budget means the same data).
 """
+import hashlib
+import json
 import time
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
@@ -38,6 +44,24 @@ def train_without(sequences, classes: Sequence[str], budget: EnrolBudget) -> Vis
                                                     patience=5, seed=budget.seed))
     data = clip_windows(sequences, list(classes), options, speed_variants(options))
     return VisionClassifier(train(data, list(classes), options, progress=False).model)
+
+
+def cached_trainer(directory, trainer: Callable = train_without) -> Callable:
+    """Return a trainer that loads the model of the same classes and budget from `directory`.
+
+    A new one is trained with `trainer` and saved there (`<held-out classes>-<budget hash>.npz`).
+    """
+    from avar_ros.core.vision.model_file import save_model
+
+    def cached(sequences, classes: Sequence[str], budget: EnrolBudget) -> VisionClassifier:
+        key = json.dumps({'classes': list(classes), 'budget': asdict(budget)}, sort_keys=True)
+        path = Path(directory) / f'{hashlib.sha256(key.encode()).hexdigest()[:16]}.npz'
+        if path.is_file():
+            return VisionClassifier.load(path)
+        classifier = trainer(sequences, classes, budget)
+        save_model(path, classifier.model)
+        return classifier
+    return cached
 
 
 def evaluate_class(held_out: str, classes: Sequence[str], clips: Dict[str, Dict[str, list]],

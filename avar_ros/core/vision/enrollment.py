@@ -12,9 +12,9 @@ from avar_ros.core.data.sequence import SkeletonSequence
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
-from avar_ros.core.vision.classifier import softmax, VisionClassifier
+from avar_ros.core.vision.classifier import softmax, VisionClassifier, window_features
 from avar_ros.core.vision.model_file import save_model
-from avar_ros.core.vision.openset import enrol, OpenSetHead
+from avar_ros.core.vision.openset import enrol, OpenSetHead, window_summary
 
 # Examples are cut with a quarter of the window as hop: more (overlapping) windows per clip.
 EXAMPLE_HOP_FRACTION = 0.25
@@ -61,17 +61,17 @@ class OpenWorldClassifier:
         """Return (label, verb, synonyms) of the enrolled classes."""
         return [(e.label, e.verb, e.synonyms) for e in self.head.enrolled] if self.head else []
 
-    def embeddings(self, windows: Sequence[tuple]) -> Tuple[np.ndarray, np.ndarray]:
-        """Return (B, D) embeddings and (B, C) base logits of (stamps, joints) windows."""
+    def embeddings(self, windows: Sequence[tuple]):
+        """Return (B, D) embeddings, (B, C) base logits and (B, S) summaries of windows."""
         return embed(self.classifier, windows)
 
     def outputs(self, windows: Sequence[tuple]):
         """Return (B, C + K) logits, (B,) open-set scores (None: no head), (B, D) embeddings."""
-        embeddings, base = self.embeddings(windows)
+        embeddings, base, summaries = self.embeddings(windows)
         if self.head is None:
             return np.asarray(base, np.float64), None, embeddings
         logits = self.head.logits(base, embeddings)
-        return logits, self.head.scores(logits, embeddings), embeddings
+        return logits, self.head.scores(logits, embeddings, summaries), embeddings
 
     def probabilities(self, windows: Sequence[tuple]) -> np.ndarray:
         """Return (B, C + K) probabilities."""
@@ -113,8 +113,9 @@ class OpenWorldClassifier:
         if len(windows) < max(min_windows, 1):
             raise ValueError(f'{len(windows)} example windows, need at least '
                              f'{max(min_windows, 1)}')
-        head = enrol(self.head, label, verb, self.embeddings(windows)[0], provenance, synonyms,
-                     min_windows)
+        embeddings, _, summaries = self.embeddings(windows)
+        head = enrol(self.head, label, verb, embeddings, provenance, synonyms, min_windows,
+                     summaries)
         return OpenWorldClassifier.with_head(self.classifier, head)
 
     @classmethod
@@ -162,12 +163,14 @@ def load_with_enrolled(path, enrolled, backend: str = 'numpy'):
 
 
 def embed(classifier: VisionClassifier, windows: Sequence[tuple]):
-    """Return (B, D) embeddings and (B, C) base logits of (stamps, joints) windows, batched."""
+    """Return (B, D) embeddings, (B, C) base logits and (B, S) `window_summary` of windows."""
     parts = []
     for i in range(0, len(windows), BATCH):
-        e = classifier.embeddings(windows[i:i + BATCH])
-        parts.append((e, classifier.logits_from_embeddings(e)))
-    return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
+        batch = windows[i:i + BATCH]
+        e = classifier.embeddings(batch)
+        parts.append((e, classifier.logits_from_embeddings(e),
+                      window_summary(window_features(classifier.model, batch))))
+    return tuple(np.concatenate([p[k] for p in parts]) for k in range(3))
 
 
 def _probe_window(model) -> List[tuple]:
@@ -240,12 +243,12 @@ def calibrate(classifier: VisionClassifier, known: Sequence[SkeletonSequence],
     order = {}
     rank = np.array([order.setdefault(labels[i], {}).setdefault(c, len(order[labels[i]]))
                      for i, c in enumerate(clips)])
-    embeddings, logits = embed(classifier, windows)
+    embeddings, logits, summaries = embed(classifier, windows)
     unknown_windows = labelled_windows(model, unknown)[0] if unknown else []
-    u_embeddings, u_logits = (embed(classifier, unknown_windows) if unknown_windows
-                              else (None, None))
+    u_embeddings, u_logits, u_summaries = (embed(classifier, unknown_windows)
+                                           if unknown_windows else (None, None, None))
     head = fit_open_set(logits, embeddings, index, model.classes, rank % 2 == 0, u_logits,
-                        u_embeddings, tpr or DEFAULT_TPR, score)
+                        u_embeddings, tpr or DEFAULT_TPR, score, summaries, u_summaries)
     head.fit.update(info or {})
     return OpenWorldClassifier.with_head(classifier, head)
 

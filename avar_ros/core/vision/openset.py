@@ -9,7 +9,12 @@ Scores (higher = more like a known class), chosen on validation data by `fit_ope
 - 'msp': maximum softmax probability after temperature scaling (T fitted by NLL);
 - 'energy': T * logsumexp(logits / T);
 - 'prototype': minus the distance (in radii) to the nearest prototype;
-- 'combined': the sum of the 'msp' and 'prototype' scores, each standardised on known windows.
+- 'combined': the sum of the 'msp' and 'prototype' scores, each standardised on known windows;
+- 'mahalanobis': minus the Mahalanobis distance (shared covariance, per feature) of the window's
+  embedding together with its posture summary (`window_summary`: per joint the mean and spread
+  of the body-frame position the network reads) to the nearest class mean. It sees where the
+  limbs are as well as what the network makes of it, so motions the network maps near a class
+  (arms alone moving, as in the kitchen activities) still stand out.
 
 Enrolled classes (no gradient training): class j gets a prototype from its examples and the
 logit  logsumexp(z) + sharpness * (d_base - d_j - offset_j), with d_base the distance to the
@@ -23,11 +28,11 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-SCORES = ('msp', 'energy', 'prototype', 'combined')
+SCORES = ('msp', 'energy', 'prototype', 'combined', 'mahalanobis')
 # Scores `fit_open_set` chooses from: those that look at the embedding's geometry. Max softmax and
 # energy read only the logits, which can be confident far from every training window (motion
 # unlike the generator's); they are reported, and may be forced.
-CHOSEN_FROM = ('prototype', 'combined')
+CHOSEN_FROM = ('prototype', 'combined', 'mahalanobis')
 # Target share of known validation windows accepted by the fitted threshold: rejecting 1.5 % of
 # known windows, most of them misclassified ones, keeps the known-accuracy drop within 2 points.
 DEFAULT_TPR = 0.985
@@ -38,6 +43,9 @@ RADIUS_PRIOR_WINDOWS = 5
 # Share of the remembered known windows an enrolled class may take over (sets its offset).
 ABSORBED = 0.01
 MEMORY_PER_CLASS = 40  # calibration windows per class the head keeps (for enrolment offsets)
+# Shrinkage of the shared covariance toward its mean variance (share of the trace per feature).
+SHRINKAGE = 1e-2
+POSITION_FEATURES = 3  # the first node features are the body-frame position (features.py)
 
 
 def _logsumexp(z: np.ndarray) -> np.ndarray:
@@ -48,6 +56,32 @@ def _logsumexp(z: np.ndarray) -> np.ndarray:
 def _softmax(z: np.ndarray) -> np.ndarray:
     z = np.exp(z - z.max(-1, keepdims=True))
     return z / z.sum(-1, keepdims=True)
+
+
+def window_summary(features: np.ndarray, joints: int = 25) -> np.ndarray:
+    """Return (B, 2 * joints * 3): per joint the mean and std over frames of the position.
+
+    Args:
+        features: (B, frames * joints, F) normalised node features, position first.
+        joints: joints per frame.
+    """
+    f = np.asarray(features, np.float64)
+    f = f.reshape(len(f), -1, joints, f.shape[-1])[..., :POSITION_FEATURES]
+    return np.concatenate([f.mean(1).reshape(len(f), -1), f.std(1).reshape(len(f), -1)], 1)
+
+
+def shared_whitening(features: np.ndarray, labels: np.ndarray,
+                     num_classes: int) -> Tuple[np.ndarray, np.ndarray]:
+    """Return (C, F) class means and the (F, F) factor L of the shrunk shared precision.
+
+    ||(x - mean) @ L||^2 / F is the squared Mahalanobis distance per feature.
+    """
+    x = np.asarray(features, np.float64)
+    means = np.stack([x[labels == k].mean(0) for k in range(num_classes)])
+    residual = x - means[labels]
+    cov = residual.T @ residual / len(x)
+    cov += SHRINKAGE * max(np.trace(cov) / len(cov), 1e-12) * np.eye(len(cov))
+    return means, np.linalg.cholesky(np.linalg.inv(cov))
 
 
 def unit(embeddings: np.ndarray) -> np.ndarray:
@@ -118,6 +152,7 @@ class Enrolled:
     offset: float           # radii the new prototype must be nearer than the base ones
     windows: int
     provenance: List[str]
+    mean: Optional[np.ndarray] = None  # (F,) mean of the examples' Mahalanobis features
 
 
 @dataclass
@@ -134,6 +169,9 @@ class OpenSetHead:
         sharpness: logit gain per radius for enrolled classes.
         enrolled: classes added by `enrol`, in order.
         memory: (M, D) embeddings of known calibration windows (sets enrolment offsets).
+        means, whiten: (C, F) class means of the Mahalanobis features (embedding, then
+            `window_summary`) and the (F, F) factor of their shared precision; empty: no
+            'mahalanobis' score.
         fit: how the head was fitted (data, figures); free-form JSON.
     """
 
@@ -148,6 +186,8 @@ class OpenSetHead:
     enrolled: List[Enrolled] = field(default_factory=list)
     memory: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     fit: dict = field(default_factory=dict)
+    means: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    whiten: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
     @property
     def labels(self) -> List[str]:
@@ -159,6 +199,14 @@ class OpenSetHead:
         protos = [self.prototypes] + [e.prototype[None] for e in self.enrolled]
         radii = np.concatenate([self.radii, [e.radius for e in self.enrolled]])
         return (1.0 - unit(embeddings) @ np.concatenate(protos).T) / radii
+
+    def mahalanobis(self, embeddings: np.ndarray, summaries: np.ndarray) -> np.ndarray:
+        """Return (B, C + K) squared Mahalanobis distances per feature to every class mean."""
+        x = np.concatenate([np.asarray(embeddings, np.float64),
+                            np.asarray(summaries, np.float64)], -1)
+        means = np.concatenate([self.means] + [e.mean[None] for e in self.enrolled])
+        white = (x[:, None] - means[None]) @ self.whiten
+        return (white * white).sum(-1) / len(self.whiten)
 
     def logits(self, base_logits: np.ndarray, embeddings: np.ndarray) -> np.ndarray:
         """Return (B, C + K) logits: the base logits, then one per enrolled class."""
@@ -172,26 +220,41 @@ class OpenSetHead:
                                                            - d[:, c:] - offsets)
         return np.concatenate([z, extra], -1)
 
-    def raw_scores(self, logits: np.ndarray, embeddings: np.ndarray) -> Dict[str, np.ndarray]:
-        """Return every score but 'combined' for (B, C + K) logits and (B, D) embeddings."""
-        z = np.asarray(logits, np.float64) / self.temperature
-        return {'msp': _softmax(z).max(-1), 'energy': self.temperature * _logsumexp(z),
-                'prototype': -self.distances(embeddings).min(-1)}
+    def raw_scores(self, logits: np.ndarray, embeddings: np.ndarray,
+                   summaries: Optional[np.ndarray] = None) -> Dict[str, np.ndarray]:
+        """Return every score but 'combined' for (B, C + K) logits and (B, D) embeddings.
 
-    def scores(self, logits: np.ndarray, embeddings: np.ndarray, name: Optional[str] = None):
-        """Return the (B,) open-set score `name` (default: the head's); higher = more known."""
+        'mahalanobis' only with (B, S) `summaries` (`window_summary`) and a head that has means.
+        """
+        z = np.asarray(logits, np.float64) / self.temperature
+        raw = {'msp': _softmax(z).max(-1), 'energy': self.temperature * _logsumexp(z),
+               'prototype': -self.distances(embeddings).min(-1)}
+        if summaries is not None and len(self.means):
+            raw['mahalanobis'] = -self.mahalanobis(embeddings, summaries).min(-1)
+        return raw
+
+    def scores(self, logits: np.ndarray, embeddings: np.ndarray,
+               summaries: Optional[np.ndarray] = None, name: Optional[str] = None):
+        """Return the (B,) open-set score `name` (default: the head's); higher = more known.
+
+        Raises:
+            ValueError: an unknown score, or 'mahalanobis' without summaries or means.
+        """
         name = name or self.score
         if name not in SCORES:
             raise ValueError(f'score must be one of {list(SCORES)}, got {name!r}')
-        raw = self.raw_scores(logits, embeddings)
-        if name != 'combined':
-            return raw[name]
-        return sum((raw[k] - self.standardise[k][0]) / self.standardise[k][1]
-                   for k in ('msp', 'prototype'))
+        raw = self.raw_scores(logits, embeddings, summaries)
+        if name == 'combined':
+            return sum((raw[k] - self.standardise[k][0]) / self.standardise[k][1]
+                       for k in ('msp', 'prototype'))
+        if name not in raw:
+            raise ValueError("the 'mahalanobis' score needs window summaries and class means")
+        return raw[name]
 
-    def accepted(self, logits: np.ndarray, embeddings: np.ndarray) -> np.ndarray:
+    def accepted(self, logits: np.ndarray, embeddings: np.ndarray,
+                 summaries: Optional[np.ndarray] = None) -> np.ndarray:
         """Return (B,) bool: the window scores at or above the fitted threshold."""
-        return self.scores(logits, embeddings) >= self.threshold
+        return self.scores(logits, embeddings, summaries) >= self.threshold
 
     def to_json(self) -> dict:
         """Return the head as JSON-ready values (stored in the model file's `open_set`)."""
@@ -205,9 +268,12 @@ class OpenSetHead:
             'enrolled': [{'label': e.label, 'verb': e.verb, 'synonyms': list(e.synonyms),
                           'prototype': np.round(e.prototype, 6).tolist(),
                           'radius': float(e.radius), 'offset': float(e.offset),
-                          'windows': e.windows,
-                          'provenance': list(e.provenance)} for e in self.enrolled],
-            'memory': np.round(self.memory, 4).tolist(), 'fit': self.fit}
+                          'windows': e.windows, 'provenance': list(e.provenance),
+                          **({} if e.mean is None else {'mean': np.round(e.mean, 6).tolist()})}
+                         for e in self.enrolled],
+            'memory': np.round(self.memory, 4).tolist(), 'fit': self.fit,
+            'means': np.round(self.means, 6).tolist(),
+            'whiten': np.round(self.whiten, 6).tolist()}
 
     @classmethod
     def from_json(cls, data: dict, classes: Sequence[str], dimension: int) -> 'OpenSetHead':
@@ -225,12 +291,16 @@ class OpenSetHead:
                        float(data['sharpness']), [],
                        np.asarray(data.get('memory', []), np.float64).reshape(-1, dimension),
                        dict(data.get('fit', {})))
+            head.means = np.asarray(data.get('means', []), np.float64)
+            head.whiten = np.asarray(data.get('whiten', []), np.float64)
             head.enrolled = [Enrolled(str(e['label']), str(e['verb']),
                                       tuple(str(s) for s in e.get('synonyms', ())),
                                       np.asarray(e['prototype'], np.float64),
                                       float(e['radius']), float(e.get('offset', 0.0)),
                                       int(e['windows']),
-                                      [str(p) for p in e.get('provenance', ())])
+                                      [str(p) for p in e.get('provenance', ())],
+                                      None if 'mean' not in e
+                                      else np.asarray(e['mean'], np.float64))
                              for e in data.get('enrolled', ())]
         except (KeyError, TypeError, ValueError, IndexError) as err:
             raise ValueError(f'open_set: malformed ({err!r})') from None
@@ -242,8 +312,16 @@ class OpenSetHead:
                              f'fit {len(classes)} classes of a {dimension}-d embedding')
         if any(e.prototype.shape != (dimension,) for e in head.enrolled):
             raise ValueError(f'open_set: an enrolled prototype is not {dimension}-d')
+        if len(head.means):
+            width = head.means.shape[-1]
+            if (head.means.shape != (len(classes), width) or head.whiten.shape != (width, width)
+                    or any(e.mean is None or e.mean.shape != (width,) for e in head.enrolled)):
+                raise ValueError(f'open_set: means {head.means.shape} / whiten '
+                                 f'{head.whiten.shape} / enrolled means do not fit '
+                                 f'{len(classes)} classes')
         if head.score not in SCORES or (head.score == 'combined' and not {
-                'msp', 'prototype'} <= set(head.standardise)):
+                'msp', 'prototype'} <= set(head.standardise)) or (
+                head.score == 'mahalanobis' and not len(head.means)):
             raise ValueError(f'open_set: score {head.score!r} is unknown or lacks its '
                              'standardisation')
         if len(set(head.labels)) != len(head.labels):
@@ -255,19 +333,23 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
                  classes: Sequence[str], prototype_mask: np.ndarray,
                  unknown_logits: Optional[np.ndarray] = None,
                  unknown_embeddings: Optional[np.ndarray] = None,
-                 tpr: float = DEFAULT_TPR, score: Optional[str] = None) -> OpenSetHead:
-    """Fit prototypes, temperature, the score and its threshold on validation windows.
+                 tpr: float = DEFAULT_TPR, score: Optional[str] = None,
+                 summaries: Optional[np.ndarray] = None,
+                 unknown_summaries: Optional[np.ndarray] = None) -> OpenSetHead:
+    """Fit prototypes, class means, temperature, the score and its threshold on validation windows.
 
     Args:
         logits, embeddings, labels: (N, C), (N, D), (N,) known windows.
         classes: the model's classes.
-        prototype_mask: (N,) bool: windows that build the prototypes; the others (at least one
-            per class is not needed) fit temperature, standardisation and threshold.
+        prototype_mask: (N,) bool: windows that build the prototypes and class means; the
+            others fit temperature, standardisation and threshold.
         unknown_logits, unknown_embeddings: windows of motions that are none of the classes;
             when given (and `score` is None) the one of CHOSEN_FROM with the highest AUROC on
             them is chosen.
         tpr: share of known fitting windows the threshold accepts.
         score: force one of SCORES.
+        summaries, unknown_summaries: (N, S) and (M, S) `window_summary` of the windows; without
+            them the head has no 'mahalanobis' score.
 
     Returns:
         The fitted head; `fit` records the AUROC of every score and the windows used.
@@ -280,17 +362,28 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
                                      len(classes))
     head = OpenSetHead(list(classes), protos, radii,
                        fit_temperature(logits[held], labels[held]))
-    raw = head.raw_scores(logits[held], embeddings[held])
+    held_summaries = None if summaries is None else np.asarray(summaries)[held]
+    if summaries is not None:
+        head.means, head.whiten = shared_whitening(
+            np.concatenate([embeddings, summaries], -1)[prototype_mask],
+            labels[prototype_mask], len(classes))
+    raw = head.raw_scores(logits[held], embeddings[held], held_summaries)
     head.standardise = {k: (float(v.mean()), float(max(v.std(), 1e-9))) for k, v in raw.items()}
-    known = {k: head.scores(logits[held], embeddings[held], k) for k in SCORES}
+    names = [k for k in SCORES if k != 'mahalanobis' or summaries is not None]
+    known = {k: head.scores(logits[held], embeddings[held], held_summaries, k)
+             for k in names}
     fit = {'known_windows': int(held.sum()), 'prototype_windows': int(prototype_mask.sum()),
            'tpr': tpr}
     if unknown_logits is not None and len(unknown_logits):
-        unknown = {k: head.scores(unknown_logits, unknown_embeddings, k) for k in SCORES}
+        unknown = {k: head.scores(unknown_logits, unknown_embeddings, unknown_summaries, k)
+                   for k in names}
         fit['unknown_windows'] = int(len(unknown_logits))
-        fit['auroc'] = {k: round(auroc(known[k], unknown[k]), 4) for k in SCORES}
-        score = score or max(CHOSEN_FROM, key=lambda k: fit['auroc'][k])
-    head.score = score or 'combined'
+        fit['auroc'] = {k: round(auroc(known[k], unknown[k]), 4) for k in names}
+        score = score or max((k for k in CHOSEN_FROM if k in names),
+                             key=lambda k: fit['auroc'][k])
+    head.score = score or ('mahalanobis' if summaries is not None else 'combined')
+    if head.score not in known:
+        raise ValueError(f'score {head.score!r} cannot be fitted (mahalanobis needs summaries)')
     head.threshold = float(np.quantile(known[head.score], 1.0 - tpr))
     head.fit = fit
     rng = np.random.default_rng(0)
@@ -302,8 +395,11 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
 
 def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
           provenance: Sequence[str], synonyms: Sequence[str] = (),
-          min_windows: int = 1) -> OpenSetHead:
+          min_windows: int = 1, summaries: Optional[np.ndarray] = None) -> OpenSetHead:
     """Return a copy of `head` with class `label` added from (N, D) example embeddings.
+
+    With class means in the head, the examples' (N, S) `summaries` are needed: their mean of the
+    Mahalanobis features becomes the class's (the shared covariance stays).
 
     Its radius shrinks the examples' own estimate toward the typical class: (N * r_own +
     RADIUS_PRIOR_WINDOWS * r_base) / (N + RADIUS_PRIOR_WINDOWS), with r_own their median distance
@@ -314,7 +410,8 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
     prototype must always be the nearest).
 
     Raises:
-        ValueError: empty or existing label, empty verb, fewer than `min_windows` examples.
+        ValueError: empty or existing label, empty verb, fewer than `min_windows` examples,
+        no summaries for a head with means.
     """
     label, verb = label.strip(), verb.strip()
     if not label:
@@ -325,6 +422,11 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
         raise ValueError('verb is empty')
     if len(embeddings) < max(min_windows, 1):
         raise ValueError(f'{len(embeddings)} example windows, need at least {max(min_windows, 1)}')
+    mean = None
+    if len(head.means):
+        if summaries is None or len(summaries) != len(embeddings):
+            raise ValueError('the head has class means: the examples need their summaries')
+        mean = np.concatenate([embeddings, summaries], -1).mean(0)
     centre = prototype(embeddings)
     n = len(embeddings)
     own = np.median(1.0 - unit(embeddings) @ centre) * n / (n - 1) if n > 1 else 0.0
@@ -336,7 +438,7 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
         margin = nearest - (1.0 - head.memory @ centre) / radius
         offset = max(float(np.quantile(margin, 1.0 - ABSORBED)), 0.0)
     added = Enrolled(label, verb, tuple(s.strip() for s in synonyms if s.strip()), centre,
-                     float(radius), offset, int(n), list(provenance))
+                     float(radius), offset, int(n), list(provenance), mean)
     return replace(head, enrolled=list(head.enrolled) + [added])
 
 

@@ -13,6 +13,7 @@ from avar_ros.core.vision.classifier import VisionClassifier
 from avar_ros.core.vision.enrollment import (calibrate, enrol_span, load_with_enrolled,
                                              OpenWorldClassifier, same_network, SkeletonBuffer,
                                              span_windows)
+from avar_ros.core.vision.openset import CHOSEN_FROM, SCORES
 
 DEFAULT = Path(__file__).resolve().parents[3] / 'models' / 'vision_default.npz'
 # Share of its own example windows the enrolled class must win (the pre-issue-9 default model
@@ -69,8 +70,10 @@ def test_span_windows_cut_with_a_quarter_hop_and_refuse_too_few_frames(waving):
 def test_calibration_rejects_part_of_unknown_and_accepts_the_target_of_known(fitted):
     head = fitted.head
     assert head.fit['tpr'] == 0.985 and head.fit['test'] is True
-    assert set(head.fit['auroc']) == {'msp', 'energy', 'prototype', 'combined'}
-    assert head.score == max(('prototype', 'combined'), key=head.fit['auroc'].get)
+    assert set(head.fit['auroc']) == set(SCORES)
+    assert head.score == max(CHOSEN_FROM, key=head.fit['auroc'].get)
+    width = head.prototypes.shape[1] + 150  # the embedding, then the posture summary
+    assert head.means.shape == (len(fitted.model.classes), width)
     assert head.prototypes.shape[0] == len(fitted.model.classes)
 
 

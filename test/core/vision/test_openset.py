@@ -4,7 +4,8 @@ import pytest
 
 from avar_ros.core.vision.openset import (auroc, class_prototypes, enrol, fit_open_set,
                                           fit_temperature, fpr_at_tpr, open_set_metrics,
-                                          OpenSetHead, SCORES)
+                                          OpenSetHead, SCORES, shared_whitening, SHRINKAGE,
+                                          window_summary)
 
 CLASSES = ['a', 'b', 'c']
 
@@ -16,6 +17,38 @@ def clusters(rng, n=60, dimension=16, spread=0.15):
     embeddings = centres[labels] + spread * rng.normal(size=(len(labels), dimension))
     logits = embeddings[:, :3] + rng.normal(size=(len(labels), 3))
     return embeddings, logits, labels
+
+
+def postures(rng, labels, spread=0.1):
+    """Return (N, 6) window summaries: per class a posture, with noise."""
+    return np.eye(6)[labels] + spread * rng.normal(size=(len(labels), 6))
+
+
+def test_window_summary_is_the_mean_and_spread_of_each_joints_position():
+    features = np.zeros((1, 2 * 25, 9))
+    features[0, :25, :3] = 1.0     # frame 0: every joint at (1, 1, 1)
+    features[0, 25:, :3] = 3.0     # frame 1: at (3, 3, 3)
+    features[0, :, 3:] = 7.0       # velocities are not part of it
+    summary = window_summary(features)
+    assert summary.shape == (1, 150)
+    np.testing.assert_allclose(summary[0, :75], 2.0)
+    np.testing.assert_allclose(summary[0, 75:], 1.0)
+
+
+def test_shared_whitening_gives_the_mahalanobis_distance_of_the_shrunk_covariance():
+    rng = np.random.default_rng(5)
+    labels = np.repeat(np.arange(2), 200)
+    x = rng.normal(size=(400, 3)) @ np.array([[2.0, 0, 0], [1.0, 0.5, 0], [0, 0, 0.1]])
+    x[labels == 1] += 5.0
+    means, whiten = shared_whitening(x, labels, 2)
+    np.testing.assert_allclose(means, [x[labels == 0].mean(0), x[labels == 1].mean(0)])
+    residual = x - means[labels]
+    cov = residual.T @ residual / 400
+    cov += SHRINKAGE * np.trace(cov) / 3 * np.eye(3)
+    probe = rng.normal(size=(5, 3))
+    d = probe - means[0]
+    np.testing.assert_allclose(((d @ whiten) ** 2).sum(1),
+                               np.einsum('bi,ij,bj->b', d, np.linalg.inv(cov), d))
 
 
 def test_auroc_counts_pairs_and_ties():
@@ -52,8 +85,9 @@ def test_fitted_threshold_accepts_the_target_share_of_known_windows(score):
     rng = np.random.default_rng(1)
     e, z, y = clusters(rng)
     mask = np.arange(len(y)) % 2 == 0
-    head = fit_open_set(z, e, y, CLASSES, mask, tpr=0.9, score=score)
-    accepted = head.accepted(z[~mask], e[~mask])
+    summaries = postures(rng, y)
+    head = fit_open_set(z, e, y, CLASSES, mask, tpr=0.9, score=score, summaries=summaries)
+    accepted = head.accepted(z[~mask], e[~mask], summaries[~mask])
     assert head.score == score
     assert accepted.mean() == pytest.approx(0.9, abs=1 / 90 + 1e-9)
 
@@ -69,6 +103,51 @@ def test_the_score_that_separates_unknown_best_is_chosen_and_rejects_it():
     assert head.fit['auroc']['prototype'] > 0.99 > head.fit['auroc']['msp']
     assert head.score in ('prototype', 'combined')
     assert not head.accepted(u_logits, u).any()
+
+
+def test_mahalanobis_sees_a_posture_the_embedding_misses():
+    rng = np.random.default_rng(6)
+    e, z, y = clusters(rng)
+    summaries = postures(rng, y)
+    # unknown: embedded like class a with confident logits, but in a posture of no class
+    u = np.eye(16)[0] * 3.0 + 0.15 * rng.normal(size=(50, 16))
+    u_summaries = np.eye(6)[5] + 0.1 * rng.normal(size=(50, 6))
+    u_logits = np.tile([8.0, 0.0, 0.0], (50, 1))
+    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, u_logits, u,
+                        summaries=summaries, unknown_summaries=u_summaries)
+    assert head.fit['auroc']['mahalanobis'] > 0.99
+    assert head.fit['auroc']['prototype'] < 0.7 and head.score == 'mahalanobis'
+    assert not head.accepted(u_logits, u, u_summaries).any()
+    with pytest.raises(ValueError, match='needs window summaries'):
+        head.scores(u_logits, u)
+    with pytest.raises(ValueError, match='cannot be fitted'):
+        fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='mahalanobis')
+
+
+def test_an_enrolled_class_gets_its_mean_and_is_accepted_by_mahalanobis():
+    rng = np.random.default_rng(7)
+    e, z, y = clusters(rng)
+    summaries = postures(rng, y)
+    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='mahalanobis',
+                        summaries=summaries)
+    new = np.eye(16)[7] * 3.0 + 0.15 * rng.normal(size=(20, 16))
+    new_summaries = np.eye(6)[4] + 0.1 * rng.normal(size=(20, 6))
+    new_logits = rng.normal(size=(20, 3))
+    assert not head.accepted(new_logits, new, new_summaries).any()
+    with pytest.raises(ValueError, match='need their summaries'):
+        enrol(head, 'd', 'dance', new[:5], ['test'])
+    added = enrol(head, 'd', 'dance', new[:5], ['test'], summaries=new_summaries[:5])
+    np.testing.assert_allclose(added.enrolled[0].mean,
+                               np.concatenate([new[:5], new_summaries[:5]], 1).mean(0))
+    logits = added.logits(new_logits, new)
+    assert added.accepted(logits[5:], new[5:], new_summaries[5:]).mean() >= 0.9
+    back = OpenSetHead.from_json(added.to_json(), CLASSES, 16)
+    np.testing.assert_allclose(back.scores(logits, new, new_summaries),
+                               added.scores(logits, new, new_summaries), atol=1e-3)
+    broken = added.to_json()
+    broken['means'] = broken['means'][:2]
+    with pytest.raises(ValueError, match='means'):
+        OpenSetHead.from_json(broken, CLASSES, 16)
 
 
 def test_enrolled_class_wins_near_its_prototype_and_leaves_base_ratios_alone():
