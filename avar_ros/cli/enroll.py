@@ -155,7 +155,7 @@ def register_evaluation(commands) -> None:
     parser = evaluate.add_parser('enroll', help='leave-one-class-out enrolment on SYNTHETIC data')
     parser.add_argument('--shots', default='1,5', help='comma-separated clips per enrolment')
     parser.add_argument('--classes', default='', help='held-out classes (default: every one)')
-    parser.add_argument('--epochs', type=int, default=10, help='training budget per model')
+    parser.add_argument('--epochs', type=int, default=6, help='training budget per model')
     parser.add_argument('--train-clips', type=int, default=20, help='per class')
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--cache', default='runs/enroll_models',
@@ -175,11 +175,12 @@ def evaluate_enroll(args) -> int:
     print(f'leave-one-class-out enrolment on SYNTHETIC data; each model trained on '
           f'{budget.train_clips} clips per class for at most {budget.epochs} epochs (a smaller '
           f'budget than `avar train vision`); {budget.test_clips} test clips per class of fresh '
-          'performers; accuracy closed-set (rejection off)')
+          'performers; accuracy closed-set (rejection off); models '
+          + (f'reused from / kept in {args.cache}' if args.cache else 'trained anew'))
 
     def show(r):
         print(f"{r['class']:>8}: old-class accuracy before {r['old_accuracy_before']:.3f} "
-              f"(model trained in {r['train_seconds']:.0f} s); " + '; '.join(
+              f"(model ready in {r['train_seconds']:.0f} s); " + '; '.join(
                   f"{n}-shot recall {s['new_class_recall']:.3f}, old accuracy after "
                   f"{s['old_accuracy_after']:.3f}, enrolment {s['enrol_seconds'] * 1e3:.0f} ms"
                   for n, s in r['shots'].items()), flush=True)

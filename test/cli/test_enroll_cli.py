@@ -63,9 +63,10 @@ def test_evaluate_vision_reports_the_open_set_figures(fitted, tmp_path, capsys):
     assert re.search(r'known accuracy rejection off [\d.]+%, on [\d.]+%', printed)
 
 
-def test_evaluate_enroll_prints_the_summary_line(capsys):
+def test_evaluate_enroll_prints_the_summary_line(capsys, tmp_path):
     assert main(['evaluate', 'enroll', '--shots', '1,5', '--classes', 'roll', '--train-clips',
-                 '3', '--epochs', '1']) == 0
+                 '3', '--epochs', '1', '--cache', str(tmp_path)]) == 0
+    assert len(list(tmp_path.glob('*.npz'))) == 1  # the model without roll, kept for a rerun
     lines = capsys.readouterr().out.strip().splitlines()
     assert 'SYNTHETIC' in lines[0] and lines[1].strip().startswith('roll:')
     assert re.fullmatch(r'enroll: shots=5 new_class_recall=[01]\.\d\d '

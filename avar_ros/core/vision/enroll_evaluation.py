@@ -28,10 +28,10 @@ class EnrolBudget:
     """Data and training budget of one leave-one-class-out run (smaller than `avar train`)."""
 
     train_clips: int = 20       # per class, to train the model without k
-    calibration_clips: int = 4  # per old class, for the prototypes
+    calibration_clips: int = 10  # per old class, for the prototypes and class means
     test_clips: int = 12        # per class, fresh performers
     enrol_clips: int = 5        # clips of k available as shots
-    epochs: int = 10
+    epochs: int = 6
     conf: str = 'conf1'         # the fastest configuration to train
     seed: int = 0
 
@@ -49,12 +49,18 @@ def train_without(sequences, classes: Sequence[str], budget: EnrolBudget) -> Vis
 def cached_trainer(directory, trainer: Callable = train_without) -> Callable:
     """Return a trainer that loads the model of the same classes and budget from `directory`.
 
-    A new one is trained with `trainer` and saved there (`<held-out classes>-<budget hash>.npz`).
+    A new one is trained with `trainer` and saved there, named by a hash of the classes and the
+    training part of the budget (clips, epochs, configuration, seed) and of the training code
+    (train.py, so that a change there trains them anew).
     """
+    from avar_ros.core.vision import train as train_module
     from avar_ros.core.vision.model_file import save_model
 
     def cached(sequences, classes: Sequence[str], budget: EnrolBudget) -> VisionClassifier:
-        key = json.dumps({'classes': list(classes), 'budget': asdict(budget)}, sort_keys=True)
+        key = json.dumps({'classes': list(classes), 'train_clips': budget.train_clips,
+                          'epochs': budget.epochs, 'conf': budget.conf, 'seed': budget.seed,
+                          'code': hashlib.sha256(Path(train_module.__file__).read_bytes())
+                          .hexdigest()})
         path = Path(directory) / f'{hashlib.sha256(key.encode()).hexdigest()[:16]}.npz'
         if path.is_file():
             return VisionClassifier.load(path)

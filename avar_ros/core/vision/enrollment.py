@@ -70,7 +70,7 @@ class OpenWorldClassifier:
         embeddings, base, summaries = self.embeddings(windows)
         if self.head is None:
             return np.asarray(base, np.float64), None, embeddings
-        logits = self.head.logits(base, embeddings)
+        logits = self.head.logits(base, embeddings, summaries)
         return logits, self.head.scores(logits, embeddings, summaries), embeddings
 
     def probabilities(self, windows: Sequence[tuple]) -> np.ndarray:

@@ -16,12 +16,14 @@ Scores (higher = more like a known class), chosen on validation data by `fit_ope
   limbs are as well as what the network makes of it, so motions the network maps near a class
   (arms alone moving, as in the kitchen activities) still stand out.
 
-Enrolled classes (no gradient training): class j gets a prototype from its examples and the
-logit  logsumexp(z) + sharpness * (d_base - d_j - offset_j), with d_base the distance to the
-nearest base prototype and z the base logits. The offset is set at enrolment so that only
-ABSORBED of the known windows the head remembers (`memory`, a sample of the calibration windows)
-would switch to the new class. The base logits and their ratios are untouched, so old classes keep
-their decisions except where a window lies that much nearer the new prototype.
+Enrolled classes (no gradient training): class j gets a class mean (and a prototype) from its
+examples and the logit  logsumexp(z) + gain * (d_base - d_j - offset_j), with d the squared
+Mahalanobis distance per feature (a head without class means: the cosine distance to the
+prototypes in radii, gain `sharpness`), d_base the distance to the nearest base class and z the
+base logits. The offset is set at enrolment so that only ABSORBED of the known windows the head
+remembers (`memory`, a sample of the calibration windows) would switch to the new class. The base
+logits and their ratios are untouched, so old classes keep their decisions except where a window
+lies that much nearer the new class.
 """
 from dataclasses import dataclass, field, replace
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -42,7 +44,9 @@ DEFAULT_SHARPNESS = 4.0
 RADIUS_PRIOR_WINDOWS = 5
 # Share of the remembered known windows an enrolled class may take over (sets its offset).
 ABSORBED = 0.01
-MEMORY_PER_CLASS = 40  # calibration windows per class the head keeps (for enrolment offsets)
+MEMORY_PER_CLASS = 30  # calibration windows per class the head keeps (for enrolment offsets)
+# Logit gain per unit of squared Mahalanobis distance per feature (enrolled classes).
+MAHALANOBIS_GAIN = 1.0
 # Shrinkage of the shared covariance toward its mean variance (share of the trace per feature).
 SHRINKAGE = 1e-2
 POSITION_FEATURES = 3  # the first node features are the body-frame position (features.py)
@@ -169,6 +173,7 @@ class OpenSetHead:
         sharpness: logit gain per radius for enrolled classes.
         enrolled: classes added by `enrol`, in order.
         memory: (M, D) embeddings of known calibration windows (sets enrolment offsets).
+        memory_summaries: (M, S) their `window_summary` (with class means).
         means, whiten: (C, F) class means of the Mahalanobis features (embedding, then
             `window_summary`) and the (F, F) factor of their shared precision; empty: no
             'mahalanobis' score.
@@ -188,6 +193,7 @@ class OpenSetHead:
     fit: dict = field(default_factory=dict)
     means: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     whiten: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    memory_summaries: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
     @property
     def labels(self) -> List[str]:
@@ -208,16 +214,30 @@ class OpenSetHead:
         white = (x[:, None] - means[None]) @ self.whiten
         return (white * white).sum(-1) / len(self.whiten)
 
-    def logits(self, base_logits: np.ndarray, embeddings: np.ndarray) -> np.ndarray:
+    def enrolment_distances(self, embeddings: np.ndarray,
+                            summaries: Optional[np.ndarray] = None) -> Tuple[np.ndarray, float]:
+        """Return (B, C + K) distances that decide enrolled classes, and their logit gain.
+
+        Raises:
+            ValueError: the head has class means but no summaries are given.
+        """
+        if not len(self.means):
+            return self.distances(embeddings), self.sharpness
+        if summaries is None:
+            raise ValueError('a head with class means needs the window summaries')
+        return self.mahalanobis(embeddings, summaries), MAHALANOBIS_GAIN
+
+    def logits(self, base_logits: np.ndarray, embeddings: np.ndarray,
+               summaries: Optional[np.ndarray] = None) -> np.ndarray:
         """Return (B, C + K) logits: the base logits, then one per enrolled class."""
         z = np.asarray(base_logits, np.float64)
         if not self.enrolled:
             return z
-        d = self.distances(embeddings)
+        d, gain = self.enrolment_distances(embeddings, summaries)
         c = len(self.base_classes)
         offsets = np.array([e.offset for e in self.enrolled])
-        extra = _logsumexp(z)[:, None] + self.sharpness * (d[:, :c].min(1, keepdims=True)
-                                                           - d[:, c:] - offsets)
+        extra = _logsumexp(z)[:, None] + gain * (d[:, :c].min(1, keepdims=True)
+                                                 - d[:, c:] - offsets)
         return np.concatenate([z, extra], -1)
 
     def raw_scores(self, logits: np.ndarray, embeddings: np.ndarray,
@@ -271,7 +291,8 @@ class OpenSetHead:
                           'windows': e.windows, 'provenance': list(e.provenance),
                           **({} if e.mean is None else {'mean': np.round(e.mean, 6).tolist()})}
                          for e in self.enrolled],
-            'memory': np.round(self.memory, 4).tolist(), 'fit': self.fit,
+            'memory': np.round(self.memory, 4).tolist(),
+            'memory_summaries': np.round(self.memory_summaries, 4).tolist(), 'fit': self.fit,
             'means': np.round(self.means, 6).tolist(),
             'whiten': np.round(self.whiten, 6).tolist()}
 
@@ -293,6 +314,7 @@ class OpenSetHead:
                        dict(data.get('fit', {})))
             head.means = np.asarray(data.get('means', []), np.float64)
             head.whiten = np.asarray(data.get('whiten', []), np.float64)
+            head.memory_summaries = np.asarray(data.get('memory_summaries', []), np.float64)
             head.enrolled = [Enrolled(str(e['label']), str(e['verb']),
                                       tuple(str(s) for s in e.get('synonyms', ())),
                                       np.asarray(e['prototype'], np.float64),
@@ -389,7 +411,10 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
     rng = np.random.default_rng(0)
     keep = np.concatenate([rng.permutation(np.flatnonzero(held & (labels == k)))[
         :MEMORY_PER_CLASS] for k in range(len(classes))])
-    head.memory = unit(embeddings[np.sort(keep)])
+    keep = np.sort(keep)
+    head.memory = np.asarray(embeddings, np.float64)[keep]
+    if summaries is not None:
+        head.memory_summaries = np.asarray(summaries, np.float64)[keep]
     return head
 
 
@@ -406,8 +431,8 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
     to their prototype times N / (N - 1) (the prototype was built from them) and r_base the median
     base radius. A single clip gives two or three windows, too few to trust their spread alone.
     Its offset is the (1 - ABSORBED) quantile, over the remembered known windows, of how much
-    nearer (in radii) they lie to the new prototype than to every base one; at least 0 (the new
-    prototype must always be the nearest).
+    nearer (in the distance of `enrolment_distances`) they lie to the new class than to every
+    base one; at least 0 (the new class must always be the nearest).
 
     Raises:
         ValueError: empty or existing label, empty verb, fewer than `min_windows` examples,
@@ -432,14 +457,16 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
     own = np.median(1.0 - unit(embeddings) @ centre) * n / (n - 1) if n > 1 else 0.0
     typical = float(np.median(head.radii))
     radius = (n * own + RADIUS_PRIOR_WINDOWS * typical) / (n + RADIUS_PRIOR_WINDOWS)
-    offset = 0.0
-    if len(head.memory):
-        nearest = head.distances(head.memory)[:, :len(head.base_classes)].min(1)
-        margin = nearest - (1.0 - head.memory @ centre) / radius
-        offset = max(float(np.quantile(margin, 1.0 - ABSORBED)), 0.0)
     added = Enrolled(label, verb, tuple(s.strip() for s in synonyms if s.strip()), centre,
-                     float(radius), offset, int(n), list(provenance), mean)
-    return replace(head, enrolled=list(head.enrolled) + [added])
+                     float(radius), 0.0, int(n), list(provenance), mean)
+    out = replace(head, enrolled=list(head.enrolled) + [added])
+    with_means = bool(len(head.means))
+    if len(head.memory) and (not with_means or len(head.memory_summaries) == len(head.memory)):
+        d = out.enrolment_distances(head.memory,
+                                    head.memory_summaries if with_means else None)[0]
+        margin = d[:, :len(head.base_classes)].min(1) - d[:, -1]
+        added.offset = max(float(np.quantile(margin, 1.0 - ABSORBED)), 0.0)
+    return out
 
 
 def open_set_metrics(known_scores: np.ndarray, known_correct: np.ndarray,

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from vision_helpers import random_model
 
 from avar_ros.core.activities import UNKNOWN
 from avar_ros.core.data.synthetic import generate_clip, generate_clips, UNKNOWN_FIT_TYPES
@@ -13,6 +14,7 @@ from avar_ros.core.vision.classifier import VisionClassifier
 from avar_ros.core.vision.enrollment import (calibrate, enrol_span, load_with_enrolled,
                                              OpenWorldClassifier, same_network, SkeletonBuffer,
                                              span_windows)
+from avar_ros.core.vision.enroll_evaluation import cached_trainer, EnrolBudget
 from avar_ros.core.vision.openset import CHOSEN_FROM, SCORES
 
 DEFAULT = Path(__file__).resolve().parents[3] / 'models' / 'vision_default.npz'
@@ -137,3 +139,19 @@ def test_an_enrolled_file_of_another_network_is_passed_over(fitted, waving, tmp_
     loaded, note = load_with_enrolled(changed_path, path)
     assert 'wave' not in loaded.labels and 'its network is not that of' in note
     assert load_with_enrolled(DEFAULT, tmp_path / 'none.npz')[1] == ''
+
+
+def test_cached_trainer_trains_once_per_classes_and_budget(tmp_path):
+    calls = []
+
+    def trainer(sequences, classes, budget):
+        calls.append(list(classes))
+        return VisionClassifier(random_model('conf1', seed=len(calls)))
+
+    cached = cached_trainer(tmp_path, trainer)
+    first = cached([], ['a', 'b'], EnrolBudget())
+    again = cached([], ['a', 'b'], EnrolBudget(test_clips=3))  # not a training field
+    assert calls == [['a', 'b']] and same_network(first.model, again.model)
+    cached([], ['a', 'b'], EnrolBudget(epochs=2))
+    cached([], ['a', 'c'], EnrolBudget())
+    assert len(calls) == 3 and len(list(tmp_path.glob('*.npz'))) == 3

@@ -139,8 +139,14 @@ def test_an_enrolled_class_gets_its_mean_and_is_accepted_by_mahalanobis():
     added = enrol(head, 'd', 'dance', new[:5], ['test'], summaries=new_summaries[:5])
     np.testing.assert_allclose(added.enrolled[0].mean,
                                np.concatenate([new[:5], new_summaries[:5]], 1).mean(0))
-    logits = added.logits(new_logits, new)
+    with pytest.raises(ValueError, match='needs the window summaries'):
+        added.logits(new_logits, new)
+    logits = added.logits(new_logits, new, new_summaries)
+    assert (logits[5:].argmax(1) == 3).all()
     assert added.accepted(logits[5:], new[5:], new_summaries[5:]).mean() >= 0.9
+    old = added.logits(z, e, summaries)
+    np.testing.assert_allclose(old[:, :3], z)
+    assert (old.argmax(1) == z.argmax(1)).mean() >= 0.99  # ABSORBED: 1 % may switch
     back = OpenSetHead.from_json(added.to_json(), CLASSES, 16)
     np.testing.assert_allclose(back.scores(logits, new, new_summaries),
                                added.scores(logits, new, new_summaries), atol=1e-3)
