@@ -11,6 +11,7 @@ import numpy as np
 from avar_ros.cli.main import command_group
 
 DEFAULT_MODEL = 'models/vision_default.npz'
+TIMED = ('split', 'window_duration', 'train_hop', 'min_frames')  # options derived from the data
 
 
 def register(commands, bench) -> None:
@@ -76,14 +77,14 @@ def _options(args):
 def _load(data_dir: str, options, speeds=(1.0,)):
     """Dataset -> (classes, windows, data info); fills the timing options derived from the data."""
     from avar_ros.core.data.dataset import load_dataset, read_manifest
-    from avar_ros.core.vision.train import class_list, clip_windows, derive_timing
+    from avar_ros.core.vision.train import class_list, dataset_windows, derive_timing
     manifest = read_manifest(data_dir)
     sequences = load_dataset(data_dir)
     classes = class_list([e['label'] for e in manifest['files']])
     timed = derive_timing(sequences, options)
-    for name in ('window_duration', 'train_hop', 'min_frames'):
+    for name in TIMED:
         setattr(options, name, getattr(timed, name))
-    data = clip_windows(sequences, classes, options, speeds)
+    data = dataset_windows(sequences, classes, options, speeds)
     info = {'root': str(data_dir), 'clips': len(sequences),
             'synthetic': bool(manifest.get('synthetic'))}
     return classes, data, info
@@ -117,14 +118,16 @@ def train_vision(args) -> int:
     print(f"trained on {kind} in {result.seconds:.0f} s ({result.model.info['epochs_run']} "
           f"epochs, best {result.model.info['best_epoch'] + 1}); windows "
           f"{result.model.info['windows']}")
-    print('test split: ' + _report(result.test_metrics, classes))
+    held_out = ('test split' if result.held_out == 'test' else
+                'validation split (the later part of each clip; no test split by time)')
+    print(f'{held_out}: ' + _report(result.test_metrics, classes))
     return 0
 
 
 def evaluate_vision(args) -> int:
     """Evaluate a model file on a dataset (the model's own windowing and refiner)."""
     from avar_ros.core.vision.classifier import VisionClassifier
-    from avar_ros.core.vision.train import metrics, SPLITS, split_clips, TrainOptions
+    from avar_ros.core.vision.train import metrics, SPLITS, TrainOptions
     classifier = VisionClassifier.load(args.model, args.backend)
     model = classifier.model
     trained = model.info.get('options', {})
@@ -136,8 +139,7 @@ def evaluate_vision(args) -> int:
         raise ValueError(f'dataset classes {classes} differ from the model classes '
                          f'{model.classes}')
     if args.split != 'all':
-        split = split_clips(data.clip_labels, options.seed)[data.clips]
-        data = data.subset(split == SPLITS.index(args.split))
+        data = data.subset(data.window_split(options.seed) == SPLITS.index(args.split))
     from avar_ros.core.vision.classifier import normalised_features, softmax
     features = normalised_features(model, data.stamps, data.joints)
     logits = np.concatenate([classifier.logits(features[i:i + 256])
@@ -167,7 +169,7 @@ def search_vision(args) -> int:
         if n_frames not in cache:
             cache[n_frames] = _load(args.data, options, speed_variants(options)), options
         (classes, data, info), timed = cache[n_frames]
-        for name in ('window_duration', 'train_hop', 'min_frames'):
+        for name in TIMED:
             setattr(options, name, getattr(timed, name))
         result = train(data, classes, options, info, progress=False)
         rows.append({'conf': conf, 'steps': steps, 'n_frames': n_frames,

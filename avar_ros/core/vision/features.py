@@ -4,15 +4,16 @@ Everything is defined in seconds and body sizes, so 15 and 30 fps, metres and pi
 tall and short give the same features:
 
 - `resample`: each joint is interpolated over the frames where it was detected onto a fine even
-  grid, low-passed with a Gaussian whose width follows the output step (no aliasing of fast
-  motions into slow ones), then sampled at `n_frames` even steps.
+  grid (OVERSAMPLING points per output step).
 - `body_frame`: positions relative to the body centre (mean of Neck and MidHip, chosen once per
   window from the joints present in it, so the centre never switches joints), divided by the body
   size (Neck-MidHip distance), and in 3D turned about the vertical only, to the direction the
   shoulders and hips face. Gravity stays: the camera's y axis points down in the 2D image and in
   the 3D optical frame alike, and a turn about it keeps standing and bending apart.
-- `node_features`: per node position, body velocity (the centre's, the body's own motion) and joint
-  velocity (relative to the body), all in body sizes and body sizes per second.
+- `node_features`: per node the position, RMS velocity and RMS acceleration (relative to the
+  body), computed on the fine grid and low-passed with a Gaussian whose width follows the output
+  step onto `n_frames` even steps (no aliasing of fast motions into slow ones, and their energy
+  and frequency kept), in body sizes, per second and per second squared.
 """
 from functools import lru_cache
 from typing import Tuple
@@ -63,33 +64,40 @@ def _lowpass_matrix(n_frames: int) -> np.ndarray:
 
 def resample(stamps: np.ndarray, joints: np.ndarray,
              n_frames: int) -> Tuple[np.ndarray, np.ndarray]:
-    """Anti-aliased resampling of a window to `n_frames` even steps from its first to last stamp.
+    """Resample a window onto the fine even grid that `node_features` low-passes to n_frames.
 
     A joint's positions are interpolated linearly over the frames where it was detected (an
     undetected joint is never pulled towards the origin) and held beyond them; its confidence is
-    interpolated over all frames. Both are then low-passed (Gaussian, SIGMA_STEPS output steps)
-    before sampling. A joint never detected stays at 0 with confidence 0.
+    interpolated over all frames. A joint never detected stays at 0 with confidence 0.
 
     Args:
         stamps: (F,) strictly increasing, float seconds or int nanoseconds, F >= 2.
         joints: (F, 25, 4) x, y, z, confidence.
-        n_frames: time steps of the result (>= 2).
+        n_frames: time steps of the features (>= 2); the grid has `fine_length(n_frames)` points.
 
     Returns:
-        (n_frames,) float64 seconds since the first stamp and (n_frames, 25, 4) float32 joints.
+        (fine,) float64 seconds since the first stamp and (fine, 25, 4) float32 joints.
     """
     seconds = stamp_seconds(stamps)
     joints = np.asarray(joints, np.float32)
-    fine_times = np.linspace(0.0, seconds[-1], OVERSAMPLING * (n_frames - 1) + 1)
+    fine_times = np.linspace(0.0, seconds[-1], fine_length(n_frames))
     detected = joints[..., 3] > 0.0
     fine = _interp(fine_times, seconds, joints)  # every joint over all frames
     for j in np.flatnonzero(~detected.all(0)):    # joints missing in some frames: over the rest
         seen = detected[:, j]
         fine[:, j, :3] = _interp(fine_times, seconds[seen], joints[seen, j, :3]) \
             if seen.any() else 0.0
-    out = (_lowpass_matrix(n_frames) @ fine.reshape(len(fine_times), -1)).reshape(
-        n_frames, joints.shape[1], 4)
-    return np.linspace(0.0, seconds[-1], n_frames), out
+    return fine_times, fine
+
+
+def fine_length(n_frames: int) -> int:
+    """Return the points of the fine grid of a window of n_frames output steps."""
+    return OVERSAMPLING * (n_frames - 1) + 1
+
+
+def output_frames(fine: int) -> int:
+    """Return the output steps of a fine grid of `fine` points (inverse of `fine_length`)."""
+    return (fine - 1) // OVERSAMPLING + 1
 
 
 def _present_mean(joints: np.ndarray, present: np.ndarray, indices) -> Tuple[np.ndarray, ...]:
@@ -160,20 +168,35 @@ def time_derivative(values: np.ndarray, stamps: np.ndarray) -> np.ndarray:
 
 
 def node_features(stamps: np.ndarray, joints: np.ndarray, is_3d: bool) -> np.ndarray:
-    """Return the 9 body-frame node features of resampled windows.
+    """Return the 9 body-frame node features of windows on the fine grid of `resample`.
+
+    Per joint and output step: the position, the RMS velocity and the RMS acceleration per
+    axis, each low-passed (Gaussian, SIGMA_STEPS output steps) from the fine grid onto the
+    n_frames output steps. The RMS values keep the energy of motions faster than the output
+    rate (cutting, mixing), which a low-passed velocity would lose, and their ratio is the
+    motion's frequency.
 
     Args:
-        stamps: (..., T) seconds, strictly increasing along the last axis, T >= 2.
-        joints: (..., T, 25, 4) resampled x, y, z, confidence (metres or pixels).
+        stamps: (..., fine) seconds, strictly increasing along the last axis.
+        joints: (..., fine, 25, 4) resampled x, y, z, confidence (metres or pixels).
         is_3d: whether the skeletons are metric 3D (see `body_frame`).
 
     Returns:
-        (..., T * 25, 9) float32: position, body velocity, joint velocity; node t * 25 + j.
+        (..., n_frames * 25, 9) float32: position, RMS velocity, RMS acceleration (body sizes,
+        per second, per second squared); node t * 25 + j; joints absent from the window 0.
     """
     stamps = np.asarray(stamps, np.float64)
-    positions, centre, present = body_frame(joints, is_3d)
-    body_velocity = np.broadcast_to(time_derivative(centre[..., None, :], stamps),
-                                    positions.shape)
+    positions, _, present = body_frame(joints, is_3d)
     velocity = time_derivative(positions, stamps) * present[..., None, :, None]
-    features = np.concatenate([positions, body_velocity, velocity], -1)
-    return features.reshape(positions.shape[:-3] + (-1, NUM_NODE_FEATURES)).astype(np.float32)
+    acceleration = time_derivative(velocity, stamps)
+    lowpass = _lowpass_matrix(output_frames(positions.shape[-3]))
+    fine, rest = positions.shape[-3], positions.shape[-2:]
+    batch = positions.shape[:-3]
+
+    def smooth(values):
+        flat = values.reshape(batch + (fine, rest[0] * rest[1]))
+        return (lowpass @ flat).reshape(batch + (len(lowpass),) + rest)
+    features = np.concatenate([smooth(positions), np.sqrt(smooth(velocity ** 2)),
+                               np.sqrt(smooth(acceleration ** 2))], -1)
+    return features.reshape(batch + (len(lowpass) * rest[0], NUM_NODE_FEATURES)).astype(
+        np.float32)

@@ -80,7 +80,8 @@ def write_figures(result, classes: Sequence[str], out_dir, title: str) -> List[P
     paths = [out_dir / 'curves.png', out_dir / 'confusion.png', out_dir / 'tsne.png']
     plot_curves(result.trainer.history, paths[0], title)
     plot_confusion(result.test_metrics['confusion'], classes, paths[1],
-                   f'{title}\ntest split, accuracy {result.test_metrics["accuracy"]:.1%}')
+                   f'{title}\n{result.held_out} split, '
+                   f'accuracy {result.test_metrics["accuracy"]:.1%}')
     plot_tsne(result.trainer.step_outputs(result.test_features), result.test_labels, classes,
-              paths[2], result.trainer.options.seed, f'{title} (test split)')
+              paths[2], result.trainer.options.seed, f'{title} ({result.held_out} split)')
     return paths

@@ -13,7 +13,7 @@ import numpy as np
 
 from avar_ros.core.skeleton.body25 import BODY_25, NUM_JOINTS
 
-NUM_NODE_FEATURES = 9  # position (3), body velocity (3), joint velocity (3)
+NUM_NODE_FEATURES = 9  # position (3), RMS velocity (3), RMS acceleration (3)
 TEMPORAL, SPATIAL = 0, 1  # edge type index = position of the 1 in the one-hot edge feature
 NUM_EDGE_TYPES = 2
 

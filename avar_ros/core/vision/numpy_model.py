@@ -23,9 +23,10 @@ def _linear(weights: Mapping[str, np.ndarray], layer: str):
 
 def _normalise(x: np.ndarray) -> np.ndarray:
     """Zero mean, unit variance per row (LayerNorm / one-group GroupNorm without affine)."""
-    mean = x.mean(-1, keepdims=True)
-    centred = x - mean
-    return centred / np.sqrt((centred * centred).mean(-1, keepdims=True) + NORM_EPS)
+    width = x.shape[-1]
+    centred = x - (x.sum(-1, keepdims=True) * (1.0 / width))
+    variance = np.einsum('...i,...i->...', centred, centred)[..., None] * (1.0 / width)
+    return centred * (1.0 / np.sqrt(variance + NORM_EPS))
 
 
 class NumpyNMLP:
@@ -40,12 +41,19 @@ class NumpyNMLP:
             self.layers.append((w, b, weights[f'{norm}.weight'].astype(np.float32),
                                 weights[f'{norm}.bias'].astype(np.float32)))
         self.out = _linear(weights, f'{prefix}.out')
+        self.first = self.layers[0][:2]
+
+    def after(self, x: np.ndarray) -> np.ndarray:
+        """Apply the block to the output of its first linear map (`first`)."""
+        for k, (w, b, gain, shift) in enumerate(self.layers):
+            if k:
+                x = x @ w + b
+            x = np.maximum(_normalise(x) * gain + shift, 0.0)
+        return x @ self.out[0] + self.out[1]
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """Apply the block."""
-        for w, b, gain, shift in self.layers:
-            x = np.maximum(_normalise(x @ w + b) * gain + shift, 0.0)
-        return x @ self.out[0] + self.out[1]
+        return self.after(x @ self.first[0] + self.first[1])
 
 
 def conv_unroll_index(side: int, c_in: int, c_out: int):
@@ -87,7 +95,7 @@ class NumpyTabCNN:
 
     def __init__(self, weights: Mapping[str, np.ndarray], prefix: str, side: int):
         """Collect the weights of block `prefix` and unroll its convolutions."""
-        self.expand = _linear(weights, f'{prefix}.expand')
+        self.first = _linear(weights, f'{prefix}.expand')
         self.convs = []
         for k, size in enumerate((side, side, side // 2)):
             conv, norm = f'{prefix}.convs.{k}.conv', f'{prefix}.convs.{k}.norm'
@@ -109,17 +117,28 @@ class NumpyTabCNN:
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """Apply the block."""
-        x = np.maximum(x @ self.expand[0] + self.expand[1], 0.0)
+        return self.after(x @ self.first[0] + self.first[1])
+
+    def after(self, x: np.ndarray) -> np.ndarray:
+        """Apply the block to the output of its first linear map (`first`, the expansion)."""
+        lead = x.shape[:-1]
+        x = np.maximum(x.reshape(-1, x.shape[-1]), 0.0)
         for k, (matrix, bias, gain, shift, side, channels) in enumerate(self.convs):
             x = np.maximum(_normalise(x @ matrix + bias) * gain + shift, 0.0)
             if k > 0:
                 x = self._pool(x, side, channels)
         x = np.maximum(x @ self.hidden_w + self.hidden_b, 0.0)
-        return x @ self.out[0] + self.out[1]
+        return (x @ self.out[0] + self.out[1]).reshape(lead + (-1,))
 
 
 class NumpyGraphNetwork:
-    """Encode-process-decode forward pass of `graph_network.EncodeProcessDecode` in numpy."""
+    """Encode-process-decode forward pass of `graph_network.EncodeProcessDecode` in numpy.
+
+    The same function, evaluated with less work: the first linear map of the message and node
+    updates is split by input part, so the encoder states' share is computed once for all steps,
+    the global's share once per window instead of once per node, and the edge type's share (one
+    row per type) is added to the sender's share instead of a one-hot column per message.
+    """
 
     def __init__(self, config: Mapping, num_classes: int, weights: Mapping[str, np.ndarray]):
         """Build from a resolved configuration and the torch state_dict arrays (names as torch)."""
@@ -136,29 +155,35 @@ class NumpyGraphNetwork:
                 self.blocks[name] = NumpyNMLP(weights, name, config['nmlp']['layers'])
             else:
                 self.blocks[name] = NumpyTabCNN(weights, name, config['tabcnn']['side'])
-        self._types = np.eye(NUM_EDGE_TYPES, dtype=np.float32)
+        d = config['latent']
+        w, self._edge_bias = self.blocks['core_edge'].first
+        self._edge_w = {'encoded': w[:d], 'latent': w[d:2 * d],
+                        'type': np.ascontiguousarray(w[2 * d:])}  # (2, h): one row per type
+        w, self._node_bias = self.blocks['core_node'].first
+        self._node_w = {'encoded': w[:d], 'latent': w[d:2 * d], 'aggregate': w[2 * d:3 * d],
+                        'global_encoded': w[3 * d:4 * d], 'global_latent': w[4 * d:]}
+        self._node_w = {k: np.ascontiguousarray(v) for k, v in self._node_w.items()}
+        self._edge_w = {k: np.ascontiguousarray(v) for k, v in self._edge_w.items()}
 
-    def _core(self, nodes: np.ndarray, globals_: np.ndarray, topo):
-        batch, num_nodes, width = nodes.shape
-        table = np.concatenate([
-            np.broadcast_to(nodes[:, :, None], (batch, num_nodes, NUM_EDGE_TYPES, width)),
-            np.broadcast_to(self._types, (batch, num_nodes, NUM_EDGE_TYPES, NUM_EDGE_TYPES))],
-            -1)
-        table = self.blocks['core_edge'](table.reshape(-1, width + NUM_EDGE_TYPES))
+    def _core(self, encoded, latent_nodes, encoded_globals, latent_globals, topo):
+        """One message-passing step; `encoded` holds the encoder states' (constant) shares."""
+        batch, num_nodes, width = latent_nodes.shape
+        sender = encoded['edge'] + latent_nodes @ self._edge_w['latent']
+        table = self.blocks['core_edge'].after(sender[:, :, None] + self._edge_w['type'])
         table = table.reshape(batch, num_nodes * NUM_EDGE_TYPES, -1)
         table = np.concatenate([table, np.zeros_like(table[:, :1])], 1)  # the padding row
         aggregate = table[:, topo.incoming].sum(2)
         if self.aggregation == 'avg':
-            aggregate /= topo.in_degree[None, :, None]
-        node_in = np.concatenate([
-            nodes, aggregate,
-            np.broadcast_to(globals_[:, None], (batch, num_nodes, globals_.shape[-1]))], -1)
-        nodes = self.blocks['core_node'](node_in.reshape(batch * num_nodes, -1)).reshape(
-            batch, num_nodes, -1)
+            aggregate *= 1.0 / topo.in_degree[None, :, None]
+        node_global = (encoded['node_global'] + latent_globals @ self._node_w['global_latent'])
+        pre = (encoded['node'] + latent_nodes @ self._node_w['latent']
+               + aggregate @ self._node_w['aggregate'] + node_global[:, None])
+        nodes = self.blocks['core_node'].after(pre)
         per_joint = nodes.reshape(batch, -1, NUM_JOINTS, nodes.shape[-1])  # pooled over time
         pooled = (per_joint.mean(1) if self.aggregation == 'avg' else per_joint.sum(1)).reshape(
             batch, -1)
-        globals_ = self.blocks['core_global'](np.concatenate([pooled, globals_], -1))
+        globals_ = self.blocks['core_global'](
+            np.concatenate([pooled, encoded_globals, latent_globals], -1))
         return nodes, globals_
 
     def __call__(self, nodes: np.ndarray, globals_: np.ndarray) -> List[np.ndarray]:
@@ -186,11 +211,14 @@ class NumpyGraphNetwork:
         encoded_nodes = self.blocks['encoder_node'](nodes.reshape(batch * num_nodes, -1)).reshape(
             batch, num_nodes, -1)
         encoded_globals = self.blocks['encoder_global'](globals_)
+        encoded = {
+            'edge': encoded_nodes @ self._edge_w['encoded'] + self._edge_bias,
+            'node': encoded_nodes @ self._node_w['encoded'],
+            'node_global': encoded_globals @ self._node_w['global_encoded'] + self._node_bias}
         latent_nodes, latent_globals = encoded_nodes, encoded_globals
         outputs = []
         for _ in range(self.steps):
-            latent_nodes, latent_globals = self._core(
-                np.concatenate([encoded_nodes, latent_nodes], -1),
-                np.concatenate([encoded_globals, latent_globals], -1), topo)
+            latent_nodes, latent_globals = self._core(encoded, latent_nodes, encoded_globals,
+                                                      latent_globals, topo)
             outputs.append(latent_globals)
         return outputs

@@ -32,6 +32,9 @@ from avar_ros.core.stamps import seconds_to_ns
 from avar_ros.core.vision.window import SlidingWindows
 
 SPLITS = ('train', 'val', 'test')
+SPLIT_MODES = ('auto', 'clips', 'time')
+CLIP_SPLIT_MIN = 10   # clips in the smallest class below which the split is by time
+VAL_FRACTION = 0.3    # later share of each clip that validates in the time split
 NOSE = JOINT_INDEX['Nose']
 
 
@@ -60,26 +63,31 @@ class TrainOptions:
     dropout: Optional[float] = None  # overrides the configuration's block dropouts
     augment: bool = True           # class balancing, on-the-fly augmentation, speed variants
     speed: float = 0.2             # speed variants at 1 / (1 + speed) and 1 + speed
-    epoch_windows: int = 1000      # training windows drawn per epoch (all when fewer)
+    epoch_windows: int = 1000      # training windows drawn per epoch (with replacement if fewer)
+    split: str = 'auto'            # 'clips' 70/20/10, 'time' (early/later part of each clip), auto
     seed: int = 0
     threads: int = 1               # torch threads; reproducible for a fixed count
 
 
 def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) -> TrainOptions:
-    """Fill window_duration, train_hop and min_frames that are 0 from the data.
+    """Fill split, window_duration, train_hop and min_frames that are 'auto' or 0 from the data.
 
-    The window is 2 s, or half the duration of the shorter clips (20th percentile) when that is
-    less (short real clips must still give several windows), at least 0.5 s. min_frames is half
-    the frames such a window holds at the lower frame rates (10th percentile), between 3 and 8.
+    The split is by time when a class has fewer than CLIP_SPLIT_MIN clips (`split_mode`). The
+    window is 2 s, or less when the shorter clips (20th percentile) are short: half their
+    duration for the clip split, their validation part (the later VAL_FRACTION) for the time
+    split, so that short real clips still give several windows; at least 0.5 s. min_frames is
+    half the frames such a window holds at the lower frame rates (10th percentile), 3 to 8.
     """
     out = copy.copy(options)
+    out.split = split_mode(sequences, options.split)
     durations = np.array([s.duration for s in sequences if len(s) > 1])
     rates = np.array([(len(s) - 1) / s.duration for s in sequences
                       if len(s) > 1 and s.duration > 0])
     if not len(durations):
         raise ValueError('no clip with two or more frames')
     if not out.window_duration:
-        out.window_duration = float(np.clip(0.5 * np.percentile(durations, 20), 0.5, 2.0))
+        share = VAL_FRACTION if out.split == 'time' else 0.5
+        out.window_duration = float(np.clip(share * np.percentile(durations, 20), 0.5, 2.0))
         out.window_duration = round(out.window_duration, 2)
     if not out.train_hop:
         out.train_hop = round(out.window_duration / 4, 3)
@@ -87,6 +95,43 @@ def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) 
         frames = 0.5 * out.window_duration * np.percentile(rates, 10)
         out.min_frames = int(np.clip(np.floor(frames), 3, 8))
     return out
+
+
+def clip_label(sequence: SkeletonSequence) -> Optional[str]:
+    """Return the most frequent frame label of a clip (None when it has none)."""
+    labels = [] if sequence.labels is None else sequence.labels[sequence.labels != NO_LABEL]
+    return Counter(labels).most_common(1)[0][0] if len(labels) else None
+
+
+def split_mode(sequences: Sequence[SkeletonSequence], split: str = 'auto') -> str:
+    """Return 'clips' or 'time'; 'auto' is 'time' when a class has < CLIP_SPLIT_MIN clips.
+
+    A clip split of a few clips per class trains on one or two of them; small real sets are
+    tested on the later part of each recording, so they are split that way.
+
+    Raises:
+        ValueError: unknown split.
+    """
+    if split not in SPLIT_MODES:
+        raise ValueError(f'split must be one of {list(SPLIT_MODES)}, got {split!r}')
+    if split != 'auto':
+        return split
+    counts = Counter(clip_label(s) for s in sequences)
+    counts.pop(None, None)
+    return 'time' if not counts or min(counts.values()) < CLIP_SPLIT_MIN else 'clips'
+
+
+def time_parts(sequence: SkeletonSequence) -> Tuple[SkeletonSequence, SkeletonSequence]:
+    """Cut a clip at 1 - VAL_FRACTION of its duration: (early part, later part)."""
+    cut = int(np.searchsorted(sequence.stamps, sequence.stamps[0]
+                              + (1 - VAL_FRACTION) * sequence.duration))
+
+    def part(keep: slice) -> SkeletonSequence:
+        return SkeletonSequence(
+            sequence.stamps[keep], sequence.frames[keep], sequence.is_3d,
+            None if sequence.person_ids is None else sequence.person_ids[keep],
+            None if sequence.labels is None else sequence.labels[keep], source=sequence.source)
+    return part(slice(0, cut)), part(slice(cut, None))
 
 
 @dataclass
@@ -102,6 +147,7 @@ class WindowData:
         speeds: (W,) playback speed of each window (1 = as recorded).
         is_3d: whether the skeletons are metric 3D.
         skipped: count of windows skipped per reason.
+        split: (W,) 0 = train, 1 = val, 2 = test of each window, or None (split by clip).
     """
 
     stamps: np.ndarray
@@ -112,12 +158,19 @@ class WindowData:
     speeds: np.ndarray
     is_3d: bool = True
     skipped: Dict[str, int] = field(default_factory=dict)
+    split: Optional[np.ndarray] = None
 
     def subset(self, mask: np.ndarray) -> 'WindowData':
         """Return the windows where `mask` is true."""
         return WindowData(self.stamps[mask], self.joints[mask], self.labels[mask],
                           self.clips[mask], self.clip_labels, self.speeds[mask], self.is_3d,
-                          dict(self.skipped))
+                          dict(self.skipped), None if self.split is None else self.split[mask])
+
+    def window_split(self, seed: int) -> np.ndarray:
+        """Return the (W,) split of each window: its own, else its clip's (`split_clips`)."""
+        if self.split is not None:
+            return self.split
+        return split_clips(self.clip_labels, seed)[self.clips]
 
 
 def class_list(labels: Sequence[str]) -> List[str]:
@@ -170,6 +223,27 @@ def clip_windows(sequences: Sequence[SkeletonSequence], classes: Sequence[str],
                       np.asarray(out['labels']), np.asarray(out['clips']),
                       np.asarray(clip_labels), np.asarray(out['speeds'], np.float64),
                       all(s.is_3d for s in sequences), dict(skipped))
+
+
+def dataset_windows(sequences: Sequence[SkeletonSequence], classes: Sequence[str],
+                    options: TrainOptions, speeds: Sequence[float] = (1.0,)) -> WindowData:
+    """Windows of a dataset with their split; timing options and the split mode must be set.
+
+    Split 'time': the early part of each clip (`time_parts`) gives training windows, the later
+    part validation windows (no test split: with few clips per class every clip trains); a
+    window never spans both parts. Split 'clips': `clip_windows`, split later by clip.
+    """
+    if options.split != 'time':
+        return clip_windows(sequences, classes, options, speeds)
+    parts = [time_parts(s) for s in sequences]
+    early = clip_windows([p[0] for p in parts], classes, options, speeds)
+    later = clip_windows([p[1] for p in parts], classes, options, speeds)
+    later = later.subset(later.speeds == 1.0)
+    return WindowData(*(np.concatenate([getattr(early, k), getattr(later, k)]) for k in (
+        'stamps', 'joints', 'labels')), np.concatenate([early.clips, later.clips]),
+        early.clip_labels, np.concatenate([early.speeds, later.speeds]), early.is_3d,
+        dict(Counter(early.skipped) + Counter(later.skipped)),
+        np.repeat([0, 1], [len(early.labels), len(later.labels)]))
 
 
 def split_clips(clip_labels: np.ndarray, seed: int,
@@ -347,6 +421,7 @@ class TrainResult:
     test_features: np.ndarray
     test_labels: np.ndarray
     seconds: float
+    held_out: str = 'test'   # the split of test_metrics/features: 'test', or 'val' if no test
 
 
 def normalisation(features: np.ndarray):
@@ -369,24 +444,26 @@ def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
     `data` holds the windows of every speed variant; validation and test use speed 1 only.
     """
     start = time.perf_counter()
-    split = split_clips(data.clip_labels, options.seed)[data.clips]
+    split = data.window_split(options.seed)
     recorded = data.speeds == 1.0
     parts = {name: data.subset((split == i) & (recorded | (i == 0)))
              for i, name in enumerate(SPLITS)}
-    if any(len(parts[name].labels) == 0 for name in SPLITS):
+    needed = SPLITS if data.split is None else SPLITS[:2]
+    if any(len(parts[name].labels) == 0 for name in needed):
         raise ValueError(f'a split is empty ({ {k: len(v.labels) for k, v in parts.items()} }): '
-                         'give at least 3 clips per class')
+                         'give at least 3 clips per class, or longer clips')
     rng = np.random.default_rng(options.seed)
     train_part = balance_augment(parts['train'], rng) if options.augment else parts['train']
     is_3d = data.is_3d
-    raw = {name: node_features(p.stamps, p.joints, is_3d)
-           for name, p in (('val', parts['val']), ('test', parts['test']))}
+    held_out = 'test' if len(parts['test'].labels) else 'val'
+    raw = {name: node_features(parts[name].stamps, parts[name].joints, is_3d)
+           for name in ('val', held_out)}
     mean, std = normalisation(node_features(train_part.stamps, train_part.joints, is_3d))
     feats = {k: ((v - mean) / std).astype(np.float32) for k, v in raw.items()}
 
     def epoch_data(epoch: int):
-        count = min(len(train_part.labels), options.epoch_windows)
-        pick = rng.choice(len(train_part.labels), count, replace=False)
+        total = len(train_part.labels)
+        pick = rng.choice(total, options.epoch_windows, replace=total < options.epoch_windows)
         joints = train_part.joints[pick]
         if options.augment:
             joints = augment(joints, is_3d, rng)
@@ -396,23 +473,23 @@ def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
     trainer = Trainer(classes, options)
     trainer.fit(epoch_data, feats['val'], parts['val'].labels, progress)
     seconds = time.perf_counter() - start
-    test = metrics(softmax(trainer.step_outputs(feats['test'])[-1]), parts['test'].labels,
-                   len(classes))
     val = metrics(softmax(trainer.step_outputs(feats['val'])[-1]), parts['val'].labels,
                   len(classes))
+    test = val if held_out == 'val' else metrics(
+        softmax(trainer.step_outputs(feats['test'])[-1]), parts['test'].labels, len(classes))
     info = {
         'options': asdict(options), 'data': data_info or {}, 'torch': torch.__version__,
         'windows': {k: int(len(v.labels)) for k, v in parts.items()},
         'augmented_copies': int(len(train_part.labels) - len(parts['train'].labels)),
-        'clips': {k: int(np.sum(split_clips(data.clip_labels, options.seed) == i))
-                  for i, k in enumerate(SPLITS)},
+        'clips': {k: int(len(np.unique(parts[k].clips))) for k in SPLITS},
         'skipped_windows': data.skipped, 'epochs_run': len(trainer.history['val_loss']),
         'best_epoch': trainer.best_epoch, 'training_seconds': round(seconds, 1),
-        'test': {k: v for k, v in test.items()}, 'validation': {
+        'test': test if held_out == 'test' else {}, 'validation': {
             k: v for k, v in val.items() if k != 'confusion'},
     }
     model = VisionModel(config=trainer.config, classes=list(classes), n_frames=options.n_frames,
                         window_duration=options.window_duration, hop=options.window_duration,
                         is_3d=is_3d, feature_mean=mean, feature_std=std,
                         weights=network_arrays(trainer.network), info=info)
-    return TrainResult(model, trainer, test, val, feats['test'], parts['test'].labels, seconds)
+    return TrainResult(model, trainer, test, val, feats[held_out], parts[held_out].labels,
+                       seconds, held_out)

@@ -7,7 +7,7 @@ from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.skeleton.body25 import BODY_25, JOINT_INDEX
 from avar_ros.core.stamps import NS_PER_S
 from avar_ros.core.vision.augment import augment
-from avar_ros.core.vision.features import body_frame, node_features, resample
+from avar_ros.core.vision.features import body_frame, fine_length, node_features, resample
 
 WRIST, NECK, MID_HIP = JOINT_INDEX['RWrist'], JOINT_INDEX['Neck'], JOINT_INDEX['MidHip']
 
@@ -30,25 +30,46 @@ def window(seed: int = 0, fps: float = 30.0):
 
 
 @pytest.mark.parametrize('fps', [15.0, 30.0], ids=['15fps', '30fps'])
-def test_resampling_a_linear_motion_is_exact_inside_the_window(fps):
+def test_resampling_a_linear_motion_is_exact(fps):
     stamps, joints = linear_stream(fps, 2.0)
     times, out = resample(stamps, joints, 10)
-    assert times.shape == (10,) and out.shape == (10, 25, 4)
-    np.testing.assert_allclose(times, np.linspace(0, 2.0, 10))
-    np.testing.assert_allclose(out[2:-2, 3, 0], 3 + times[2:-2], atol=1e-4)
-    np.testing.assert_allclose(out[2:-2, 3, 1], 0.5 * times[2:-2], atol=1e-4)
+    assert times.shape == (fine_length(10),) == (37,) and out.shape == (37, 25, 4)
+    np.testing.assert_allclose(times, np.linspace(0, 2.0, 37))
+    np.testing.assert_allclose(out[:, 3, 0], 3 + times, atol=1e-4)
+    np.testing.assert_allclose(out[:, 3, 1], 0.5 * times, atol=1e-4)
     np.testing.assert_allclose(out[..., 3], 0.9, atol=1e-6)
 
 
-def test_resampling_low_passes_motion_faster_than_the_output_rate():
-    stamps = np.arange(0.0, 2.0 + 1e-9, 1 / 30)
+def still_body(fps: float = 30.0, seconds: float = 2.0):
+    """A body standing still (Neck-MidHip 1 unit apart), x = joint index / 7."""
+    stamps = np.arange(0.0, seconds + 1e-9, 1.0 / fps)
     joints = np.zeros((len(stamps), 25, 4), np.float32)
+    joints[..., 0] = np.arange(25) / 7.0
     joints[..., 3] = 1.0
+    return stamps, joints
+
+
+def test_fast_motion_is_low_passed_in_position_but_keeps_its_energy():
+    stamps, joints = still_body()
     joints[:, WRIST, 1] = np.sin(2 * np.pi * 4.0 * stamps)  # 4 Hz; 10 steps in 2 s = 4.5 Hz
-    _, out = resample(stamps, joints, 10)
+    f = node_features(*resample(stamps, joints, 10), False).reshape(10, 25, 9)
     point_sampled = np.sin(2 * np.pi * 4.0 * np.linspace(0, 2, 10))
     assert np.abs(point_sampled).max() > 0.6  # point sampling aliases it into a slow motion
-    assert np.abs(out[:, WRIST, 1]).max() < 0.3
+    assert np.abs(f[:, WRIST, 1] - f[:, WRIST, 1].mean()).max() < 0.3
+    rms_speed = 2 * np.pi * 4.0 / np.sqrt(2)  # of a unit 4 Hz sine, 17.8 body sizes / s
+    step = 2.0 / 36  # of the fine grid; a central difference there has gain sin(x) / x:
+    gain = np.sin(2 * np.pi * 4.0 * step) / (2 * np.pi * 4.0 * step)  # 0.71
+    np.testing.assert_allclose(f[2:-2, WRIST, 4], gain * rms_speed, rtol=0.1)
+    assert np.all(f[:, WRIST, 5] < 1e-3) and np.all(f[:, NECK, 3:] < 1e-3)
+
+
+def test_constant_velocity_gives_its_speed_and_no_acceleration():
+    stamps, joints = still_body()
+    joints[:, WRIST, 0] += 0.5 * stamps  # units per second; the body size is 1 unit
+    f = node_features(*resample(stamps, joints, 10), False).reshape(10, 25, 9)
+    np.testing.assert_allclose(f[:, WRIST, 3], 0.5, atol=1e-3)
+    np.testing.assert_allclose(f[:, WRIST, 4:6], 0.0, atol=1e-3)
+    np.testing.assert_allclose(f[:, WRIST, 6:], 0.0, atol=1e-2)
 
 
 def test_features_are_the_same_at_15_and_30_fps():
@@ -68,8 +89,8 @@ def test_resampling_bridges_an_undetected_joint_instead_of_pulling_it_to_zero():
     stamps, joints = linear_stream(10.0, 1.0)
     joints[3:8, 4] = 0.0  # RWrist lost for half a second: OpenPose writes zeros
     times, out = resample(stamps, joints, 11)
-    np.testing.assert_allclose(out[3:-3, 4, 0], 4 + times[3:-3], atol=1e-4)
-    assert out[5, 4, 3] < 0.2 and out[0, 4, 3] > 0.7
+    np.testing.assert_allclose(out[:, 4, 0], 4 + times, atol=1e-4)
+    assert out[20, 4, 3] < 0.2 and out[0, 4, 3] > 0.7  # t = 0.5 s on the 41-point grid
 
 
 def test_joint_never_detected_stays_at_zero_with_zero_confidence():
@@ -114,7 +135,8 @@ def test_2d_pixels_need_no_depth():
     pixels[..., 2] = 0.0
     positions, _, _ = body_frame(pixels, False)
     torso = np.linalg.norm(positions[:, NECK] - positions[:, MID_HIP], axis=-1)
-    np.testing.assert_allclose(torso, 1.0, rtol=0.05)
+    np.testing.assert_allclose(torso.mean(), 1.0, rtol=0.01)
+    np.testing.assert_allclose(torso, 1.0, rtol=0.1)  # per fine frame, with the pose noise
     assert np.all(positions[..., 2] == 0.0)
 
 
@@ -122,17 +144,12 @@ def test_centre_does_not_switch_joints_when_mid_hip_is_lost():
     stamps, joints = window(4)
     lost = joints.copy()
     lost[10:20, MID_HIP, 3] = 0.0  # undetected for a third of a second
-    full = node_features(*resample(stamps, joints, 10), True)
-    gaps = node_features(*resample(stamps, lost, 10), True)
-    assert np.abs(full[:, 3:6] - gaps[:, 3:6]).max() < 0.1  # body velocity barely changes
-
-
-def test_velocities_are_finite_differences_of_body_frame_positions():
-    stamps, joints = resample(*window(5), 10)
-    f = node_features(stamps, joints, True).reshape(10, 25, 9)
-    dt = stamps[2] - stamps[0]
-    np.testing.assert_allclose(f[1:-1, WRIST, 6:], (f[2:, WRIST, :3] - f[:-2, WRIST, :3]) / dt,
-                               atol=1e-4)
+    full = node_features(*resample(stamps, joints, 10), True).reshape(10, 25, 9)
+    gaps = node_features(*resample(stamps, lost, 10), True).reshape(10, 25, 9)
+    other = [j for j in range(25) if j != MID_HIP]
+    change = np.abs(full - gaps)[:, other]
+    assert change[..., :3].max() < 0.02  # positions of the other joints barely move
+    assert change[..., 3:6].mean() < 0.1 * np.abs(full[:, other, 3:6]).mean()
 
 
 def test_batched_windows_give_the_features_of_each_window():

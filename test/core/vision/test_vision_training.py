@@ -3,8 +3,10 @@ import numpy as np
 import pytest
 
 from avar_ros.core.data.synthetic import generate_clip
-from avar_ros.core.vision.train import (balance_augment, clip_windows, derive_timing, metrics,
-                                        speed_variants, split_clips, train, TrainOptions,
+from avar_ros.core.vision.features import fine_length
+from avar_ros.core.vision.train import (balance_augment, clip_windows, dataset_windows,
+                                        derive_timing, metrics, speed_variants, split_clips,
+                                        split_mode, time_parts, train, TrainOptions, VAL_FRACTION,
                                         WindowData, window_nose)
 
 CLASSES = ['sweep', 'cut', 'roll']
@@ -22,17 +24,40 @@ def windows():
 def test_timing_follows_the_clips_when_they_are_short():
     long_clips = [generate_clip('cut', seed=s, duration=6.0, fps=30.0) for s in range(5)]
     short = [generate_clip('cut', seed=s, duration=1.6, fps=5.0) for s in range(5)]
-    assert derive_timing(long_clips, TrainOptions()).window_duration == 2.0
-    timed = derive_timing(short, TrainOptions())
+    by_clip = TrainOptions(split='clips')
+    assert derive_timing(long_clips, by_clip).window_duration == 2.0
+    timed = derive_timing(short, by_clip)
     assert timed.window_duration == pytest.approx(0.5 * 1.6, abs=0.21)
     assert timed.min_frames == 3 and timed.train_hop == pytest.approx(timed.window_duration / 4)
     assert derive_timing(short, TrainOptions(window_duration=1.0)).window_duration == 1.0
+    by_time = derive_timing(long_clips, TrainOptions())  # 5 clips: split by time
+    assert by_time.split == 'time'
+    assert by_time.window_duration == pytest.approx(VAL_FRACTION * 6.0, abs=0.05)
+    assert derive_timing(short, TrainOptions()).window_duration == 0.5
+
+
+def test_few_clips_per_class_are_split_in_time():
+    clips = [generate_clip(label, seed=s, duration=8.0, fps=15.0)
+             for s in range(3) for label in CLASSES]
+    assert split_mode(clips) == 'time' and split_mode(clips * 4) == 'clips'
+    with pytest.raises(ValueError, match='split must be one of'):
+        split_mode(clips, 'window')
+    early, later = time_parts(clips[0])
+    assert len(early) + len(later) == len(clips[0])
+    assert later.stamps[0] - clips[0].stamps[0] == pytest.approx(
+        (1 - VAL_FRACTION) * clips[0].duration, abs=0.1)
+    options = derive_timing(clips, TrainOptions(n_frames=10))
+    data = dataset_windows(clips, CLASSES, options, speed_variants(options))
+    assert set(data.split) == {0, 1} and np.all(data.speeds[data.split == 1] == 1.0)
+    for clip in range(len(clips)):  # the parts' windows keep the clip's index
+        assert set(data.labels[data.clips == clip]) == {data.clip_labels[clip]}
+    assert np.array_equal(data.window_split(seed=5), data.split)
 
 
 def test_clips_become_labelled_windows_of_the_window_duration(windows):
     assert sorted(set(windows.speeds)) == pytest.approx([1 / 1.2, 1.0, 1.2])
     windows = windows.subset(windows.speeds == 1.0)
-    assert windows.joints.shape[1:] == (10, 25, 4)
+    assert windows.joints.shape[1:] == (fine_length(10), 25, 4)  # the grid features low-pass
     assert set(windows.labels) == {0, 1, 2}
     span = windows.stamps[:, -1] - windows.stamps[:, 0]  # dropped frames shorten some windows
     assert np.all(span <= 2.0 + 1e-3) and np.median(span) > 1.9
