@@ -42,8 +42,9 @@ DEFAULT_TPR = 0.985
 DEFAULT_SHARPNESS = 4.0
 # Weight, in example windows, of the median base radius in an enrolled class's radius.
 RADIUS_PRIOR_WINDOWS = 5
-# Share of the remembered known windows an enrolled class may take over (sets its offset).
-ABSORBED = 0.01
+# Share of the remembered known windows an enrolled class may take over (sets its offset): the
+# 3-point budget of the old-class accuracy drop goal.
+ABSORBED = 0.03
 MEMORY_PER_CLASS = 30  # calibration windows per class the head keeps (for enrolment offsets)
 # Logit gain per unit of squared Mahalanobis distance per feature (enrolled classes).
 MAHALANOBIS_GAIN = 1.0

@@ -146,7 +146,7 @@ def test_an_enrolled_class_gets_its_mean_and_is_accepted_by_mahalanobis():
     assert added.accepted(logits[5:], new[5:], new_summaries[5:]).mean() >= 0.9
     old = added.logits(z, e, summaries)
     np.testing.assert_allclose(old[:, :3], z)
-    assert (old.argmax(1) == z.argmax(1)).mean() >= 0.99  # ABSORBED: 1 % may switch
+    assert (old.argmax(1) == z.argmax(1)).mean() >= 0.97  # ABSORBED: 3 % may switch
     back = OpenSetHead.from_json(added.to_json(), CLASSES, 16)
     np.testing.assert_allclose(back.scores(logits, new, new_summaries),
                                added.scores(logits, new, new_summaries), atol=1e-3)
