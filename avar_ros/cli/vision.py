@@ -134,6 +134,8 @@ def evaluate_vision(args) -> int:
     options = TrainOptions(**{k: v for k, v in trained.items()
                               if k in {f.name for f in fields(TrainOptions)}})
     options.n_frames, options.window_duration = model.n_frames, model.window_duration
+    if args.split == 'all':
+        options.split = 'clips'  # every window of every clip, none lost to a time cut
     classes, data, info = _load(args.data, options)
     if list(classes) != list(model.classes):
         raise ValueError(f'dataset classes {classes} differ from the model classes '
