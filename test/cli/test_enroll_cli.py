@@ -12,6 +12,7 @@ from avar_ros.cli.main import main
 from avar_ros.core.data.dataset import write_dataset
 from avar_ros.core.data.synthetic import generate_clips
 from avar_ros.core.vision.enrollment import OpenWorldClassifier
+from avar_ros.core.vision.openset import SCORES
 
 DEFAULT = Path(__file__).resolve().parents[2] / 'models' / 'vision_default.npz'
 
@@ -27,7 +28,7 @@ def fitted(tmp_path_factory):
 
 def test_train_openset_stores_score_threshold_and_its_data(fitted, capsys):
     header = json.loads(fitted.with_suffix('.json').read_text())['open_set']
-    assert header['score'] in ('msp', 'energy', 'prototype', 'combined')
+    assert header['score'] in SCORES
     assert header['fit']['tpr'] == 0.985 and 'SYNTHETIC' in header['fit']['known']
     assert len(header['prototypes']) == len(header['base_classes']) == 7
 
@@ -62,9 +63,10 @@ def test_evaluate_vision_reports_the_open_set_figures(fitted, tmp_path, capsys):
     assert re.search(r'known accuracy rejection off [\d.]+%, on [\d.]+%', printed)
 
 
-def test_evaluate_enroll_prints_the_summary_line(capsys):
+def test_evaluate_enroll_prints_the_summary_line(capsys, tmp_path):
     assert main(['evaluate', 'enroll', '--shots', '1,5', '--classes', 'roll', '--train-clips',
-                 '3', '--epochs', '1']) == 0
+                 '3', '--epochs', '1', '--cache', str(tmp_path)]) == 0
+    assert len(list(tmp_path.glob('*.npz'))) == 1  # the model without roll, kept for a rerun
     lines = capsys.readouterr().out.strip().splitlines()
     assert 'SYNTHETIC' in lines[0] and lines[1].strip().startswith('roll:')
     assert re.fullmatch(r'enroll: shots=5 new_class_recall=[01]\.\d\d '
