@@ -142,6 +142,9 @@ def evaluate_vision(args) -> int:
                          f'{model.classes}')
     if args.split != 'all':
         data = data.subset(data.window_split(options.seed) == SPLITS.index(args.split))
+        if not len(data.labels):
+            raise ValueError(f'no {args.split} windows in {args.data}: a model split by time '
+                             '(few clips per class) has no test split; use --split val or all')
     from avar_ros.core.vision.classifier import normalised_features, softmax
     features = normalised_features(model, data.stamps, data.joints)
     logits = np.concatenate([classifier.logits(features[i:i + 256])

@@ -20,7 +20,8 @@ def dataset(tmp_path_factory):
 def test_train_then_evaluate_reproduces_the_recorded_test_figures(dataset, tmp_path, capsys):
     model = tmp_path / 'vision_tiny.npz'
     assert main(['train', 'vision', '--data', str(dataset), '--conf', 'conf1', '--epochs', '2',
-                 '--threads', '1', '--out', str(model), '--figures', str(tmp_path / 'fig')]) == 0
+                 '--threads', '1', '--split', 'clips', '--out', str(model),
+                 '--figures', str(tmp_path / 'fig')]) == 0
     assert {p.name for p in (tmp_path / 'fig').iterdir()} == {
         'curves.png', 'confusion.png', 'tsne.png'}
     loaded = load_model(model)
@@ -30,6 +31,17 @@ def test_train_then_evaluate_reproduces_the_recorded_test_figures(dataset, tmp_p
     printed = capsys.readouterr().out
     recorded = json.loads(model.with_suffix('.json').read_text())['info']['test']
     assert f"accuracy {recorded['accuracy']:.1%}" in printed and 'SYNTHETIC' in printed
+
+
+def test_few_clips_are_split_in_time_and_have_no_test_split(dataset, tmp_path, capsys):
+    model = tmp_path / 'vision_time.npz'
+    assert main(['train', 'vision', '--data', str(dataset), '--epochs', '1', '--out', str(model),
+                 '--figures', str(tmp_path / 'fig')]) == 0
+    assert 'validation split (the later part of each clip' in capsys.readouterr().out
+    loaded = load_model(model)
+    assert loaded.info['options']['split'] == 'time' and loaded.info['test'] == {}
+    assert main(['evaluate', 'vision', '--model', str(model), '--data', str(dataset)]) == 2
+    assert 'no test split' in capsys.readouterr().err
 
 
 def test_evaluate_refuses_a_missing_model(dataset, tmp_path, capsys):

@@ -74,8 +74,8 @@ def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) 
 
     The split is by time when a class has fewer than CLIP_SPLIT_MIN clips (`split_mode`). The
     window is 2 s, or less when the shorter clips (20th percentile) are short: half their
-    duration for the clip split, their validation part (the later VAL_FRACTION) for the time
-    split, so that short real clips still give several windows; at least 0.5 s. min_frames is
+    duration for the clip split, 0.8 of their validation part (the later VAL_FRACTION) for the
+    time split, so that short real clips still give several windows; at least 0.5 s. min_frames is
     half the frames such a window holds at the lower frame rates (10th percentile), 3 to 8.
     """
     out = copy.copy(options)
@@ -86,7 +86,7 @@ def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) 
     if not len(durations):
         raise ValueError('no clip with two or more frames')
     if not out.window_duration:
-        share = VAL_FRACTION if out.split == 'time' else 0.5
+        share = 0.8 * VAL_FRACTION if out.split == 'time' else 0.5  # margin: dropped frames
         out.window_duration = float(np.clip(share * np.percentile(durations, 20), 0.5, 2.0))
         out.window_duration = round(out.window_duration, 2)
     if not out.train_hop:

@@ -32,7 +32,7 @@ def test_timing_follows_the_clips_when_they_are_short():
     assert derive_timing(short, TrainOptions(window_duration=1.0)).window_duration == 1.0
     by_time = derive_timing(long_clips, TrainOptions())  # 5 clips: split by time
     assert by_time.split == 'time'
-    assert by_time.window_duration == pytest.approx(VAL_FRACTION * 6.0, abs=0.05)
+    assert by_time.window_duration == pytest.approx(0.8 * VAL_FRACTION * 6.0, abs=0.05)
     assert derive_timing(short, TrainOptions()).window_duration == 0.5
 
 
