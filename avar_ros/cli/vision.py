@@ -110,23 +110,26 @@ def train_vision(args) -> int:
     result.model.info['total_seconds'] = round(time.perf_counter() - start, 1)
     save_model(args.out, result.model)
     kind = 'SYNTHETIC data' if info['synthetic'] else 'data'
-    paths = write_figures(result, classes, args.figures,
-                          f'{options.conf}, {options.steps} steps, {kind}')
+    name = 'ST-GCN' if options.arch == 'stgcn' else f'{options.conf}, {options.steps} steps'
+    paths = write_figures(result, classes, args.figures, f'{name}, {kind}')
     print(f'wrote {args.out} and {Path(args.out).with_suffix(".json")}; figures: '
           + ', '.join(str(p) for p in paths))
     print(f"trained on {kind} in {result.seconds:.0f} s ({result.model.info['epochs_run']} "
           f"epochs, best {result.model.info['best_epoch'] + 1}); windows "
           f"{result.model.info['windows']}")
     print('test split: ' + _report(result.test_metrics, classes))
+    from avar_ros.core.vision.seeds import baseline_report
+    print(baseline_report(data, len(classes), options.seed))
     return 0
 
 
 def evaluate_vision(args) -> int:
     """Evaluate a model file on a dataset (the model's own windowing and refiner)."""
     from avar_ros.core.vision.classifier import VisionClassifier
+    from avar_ros.core.vision.model_file import load_model
     from avar_ros.core.vision.train import metrics, SPLITS, split_clips, TrainOptions
-    classifier = VisionClassifier.load(args.model, args.backend)
-    model = classifier.model
+    model = load_model(args.model)
+    classifier = VisionClassifier(model, 'torch' if model.arch == 'stgcn' else args.backend)
     trained = model.info.get('options', {})
     options = TrainOptions(**{k: v for k, v in trained.items()
                               if k in {f.name for f in fields(TrainOptions)}})

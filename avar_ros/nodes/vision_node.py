@@ -140,6 +140,10 @@ class VisionNode(GuardedNode):
     def load_classifier(self, path: str) -> OpenWorldClassifier:
         """Load `path`, or the enrolled model file when it exists and has the same network."""
         classifier, note = load_with_enrolled(path, self.enrolled_path(), self.params['backend'])
+        if classifier.model.arch != 'gn':
+            raise ValueError(f'vision model {path}: an ST-GCN model (arch stgcn) is for offline '
+                             'comparison (avar evaluate vision); vision_node runs graph-network '
+                             'models (arch gn) only')
         if note:
             self.get_logger().warning(note)
         return classifier

@@ -1,103 +1,27 @@
 """`avar bench vision`: per-window latency of conf1..conf4 (numpy, torch) against an ST-GCN.
 
+The ST-GCN (stgcn.py, the usual size) reads the same 9 node features as the graph network.
+
 Everything runs on one thread (torch.set_num_threads(1), BLAS limited to 1) at batch 1 on the same
 windows: SYNTHETIC clips refined and windowed as in training. conf1..conf4 other than the model
 file's own configuration get random weights (latency does not depend on the values).
 """
 import time
-from collections import deque
 from typing import Dict, List
 
 import numpy as np
 import torch
 from torch import nn
 
-from avar_ros.core.skeleton.body25 import BODY_25, NUM_JOINTS
+from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.vision.classifier import VisionClassifier, window_features
 from avar_ros.core.vision.config import CONFIG_NAMES, resolve_config
+from avar_ros.core.vision.graph import NUM_NODE_FEATURES
 from avar_ros.core.vision.graph_network import build_network
 from avar_ros.core.vision.model_file import load_model, VisionModel
 from avar_ros.core.vision.numpy_model import NumpyGraphNetwork
+from avar_ros.core.vision.stgcn import STGCN
 from avar_ros.core.vision.torch_backend import network_arrays
-
-
-def spatial_adjacency() -> np.ndarray:
-    """BODY_25 adjacency in ST-GCN's 'spatial' partitioning: (3, 25, 25), column-normalised.
-
-    Subsets: the joint itself, neighbours nearer the centre (Neck), neighbours farther away
-    (Yan et al. 2018, section 3.2).
-    """
-    neighbours = {j: set() for j in range(NUM_JOINTS)}
-    for a, b in BODY_25.bones:
-        neighbours[a].add(b)
-        neighbours[b].add(a)
-    hops, queue = {BODY_25.centre[0]: 0}, deque([BODY_25.centre[0]])
-    while queue:
-        j = queue.popleft()
-        for k in neighbours[j]:
-            if k not in hops:
-                hops[k] = hops[j] + 1
-                queue.append(k)
-    adjacency = np.zeros((3, NUM_JOINTS, NUM_JOINTS), np.float32)
-    for j in range(NUM_JOINTS):
-        adjacency[0, j, j] = 1.0
-        for k in neighbours[j]:
-            adjacency[1 if hops[k] < hops[j] else 2, k, j] = 1.0
-    degree = adjacency.sum((0, 1))
-    return adjacency / degree[None, None, :]
-
-
-class _STGCNBlock(nn.Module):
-    def __init__(self, c_in: int, c_out: int, adjacency: torch.Tensor, stride: int = 1,
-                 residual: bool = True):
-        super().__init__()
-        self.register_buffer('adjacency', adjacency)
-        self.importance = nn.Parameter(torch.ones_like(adjacency))
-        self.gcn = nn.Conv2d(c_in, c_out * len(adjacency), 1)
-        self.tcn = nn.Sequential(nn.BatchNorm2d(c_out), nn.ReLU(), nn.Conv2d(
-            c_out, c_out, (9, 1), (stride, 1), (4, 0)), nn.BatchNorm2d(c_out), nn.Dropout(0.5))
-        if not residual:
-            self.residual = None
-        elif c_in == c_out and stride == 1:
-            self.residual = nn.Identity()
-        else:
-            self.residual = nn.Sequential(nn.Conv2d(c_in, c_out, 1, (stride, 1)),
-                                          nn.BatchNorm2d(c_out))
-
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        res = 0 if self.residual is None else self.residual(x)
-        n, _, t, v = x.shape
-        x = self.gcn(x).view(n, len(self.adjacency), -1, t, v)
-        x = torch.einsum('nkctv,kvw->nctw', x, self.adjacency * self.importance)
-        return torch.relu(self.tcn(x) + res)
-
-
-class STGCN(nn.Module):
-    """ST-GCN (Yan et al. 2018) at its usual size: 10 blocks, 64 (x4), 128 (x3), 256 (x3) channels.
-
-    Input (N, 3, T, 25) joint positions; temporal kernel 9, stride 2 at blocks 5 and 8; global
-    average pooling and a 1x1 convolution to the class logits.
-    """
-
-    def __init__(self, num_classes: int, in_channels: int = 3):
-        """Build the network over the BODY_25 adjacency."""
-        super().__init__()
-        adjacency = torch.from_numpy(spatial_adjacency())
-        self.data_bn = nn.BatchNorm1d(in_channels * NUM_JOINTS)
-        plan = [(in_channels, 64, 1, False), (64, 64, 1, True), (64, 64, 1, True),
-                (64, 64, 1, True), (64, 128, 2, True), (128, 128, 1, True), (128, 128, 1, True),
-                (128, 256, 2, True), (256, 256, 1, True), (256, 256, 1, True)]
-        self.blocks = nn.ModuleList(_STGCNBlock(a, b, adjacency, s, r) for a, b, s, r in plan)
-        self.fc = nn.Conv2d(256, num_classes, 1)
-
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        """Map (N, C, T, V) to (N, num_classes) logits."""
-        n, c, t, v = x.shape
-        x = self.data_bn(x.permute(0, 3, 1, 2).reshape(n, v * c, t))
-        x = x.reshape(n, v, c, t).permute(0, 2, 3, 1)
-        for block in self.blocks:
-            x = block(x)
-        return self.fc(x.mean((2, 3), keepdim=True)).flatten(1)
 
 
 def _timed(fn, inputs: List, warmup: int = 20) -> np.ndarray:
@@ -188,8 +112,8 @@ def run_benchmark(model_path: str, count: int = 300, memory=None) -> str:
     classifier = VisionClassifier(model)
     t_total = _timed(lambda w: classifier.probabilities([w]), windows)
     for frames in (model.n_frames, int(round(model.window_duration * 30))):
-        baseline = STGCN(len(model.classes)).eval()
-        x = torch.randn(1, 3, frames, NUM_JOINTS)
+        baseline = STGCN(len(model.classes)).eval()   # as `avar train vision --arch stgcn`
+        x = torch.randn(1, NUM_NODE_FEATURES, frames, NUM_JOINTS)
         with torch.no_grad():
             t_base = _timed(lambda _: baseline(x), [None] * min(count, 100))
         rows.append((f'ST-GCN, T={frames}', sum(p.numel() for p in baseline.parameters()),

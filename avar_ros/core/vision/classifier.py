@@ -55,7 +55,7 @@ class VisionClassifier:
         """Build the backend.
 
         Raises:
-            ValueError: unknown backend.
+            ValueError: unknown backend, or an ST-GCN model on a backend other than torch.
         """
         if backend not in BACKENDS:
             raise ValueError(f'backend must be one of {list(BACKENDS)}, got {backend!r}')
@@ -64,7 +64,13 @@ class VisionClassifier:
         self.model = model
         self.backend = backend
         self._zeros = np.zeros((1, len(model.classes)), np.float32)
-        if backend == 'numpy':
+        if model.arch == 'stgcn':
+            if backend != 'torch':
+                raise ValueError('an ST-GCN model (arch stgcn) runs on the torch backend only; '
+                                 'vision_node runs graph-network models (arch gn) only')
+            from avar_ros.core.vision.stgcn import TorchSTGCN
+            self._network = TorchSTGCN(model)
+        elif backend == 'numpy':
             from avar_ros.core.vision.numpy_model import NumpyGraphNetwork
             self._network = NumpyGraphNetwork(model.config, len(model.classes), model.weights)
         else:
@@ -74,7 +80,11 @@ class VisionClassifier:
     @classmethod
     def load(cls, path, backend: str = 'numpy') -> 'VisionClassifier':
         """Load a model file (see `model_file.load_model`) and build the backend."""
-        return cls(load_model(path), backend)
+        model = load_model(path)
+        try:
+            return cls(model, backend)
+        except ValueError as err:
+            raise ValueError(f'vision model {path}: {err}') from None
 
     @property
     def classes(self):

@@ -18,6 +18,7 @@ from avar_ros.core.vision.graph import NUM_NODE_FEATURES
 
 FORMAT = 'avar_vision_model'
 FORMAT_VERSION = 1
+ARCHS = ('gn', 'stgcn')   # graph network (default; files without 'arch'), ST-GCN (stgcn.py)
 
 
 @dataclass
@@ -36,6 +37,7 @@ class VisionModel:
         info: training record (seed, data, metrics, times); free-form JSON.
         open_set: open-set head (prototypes, score, threshold, enrolled classes) as written by
             `openset.OpenSetHead.to_json`; empty when none was fitted. Optional in the file.
+        arch: 'gn' (graph network) or 'stgcn' (the ST-GCN anchor, torch only).
     """
 
     config: dict
@@ -49,6 +51,7 @@ class VisionModel:
     weights: Dict[str, np.ndarray]
     info: dict = field(default_factory=dict)
     open_set: dict = field(default_factory=dict)
+    arch: str = 'gn'
 
 
 def config_path(path) -> Path:
@@ -67,7 +70,7 @@ def save_model(path, model: VisionModel) -> None:
     with open(path, 'wb') as f:
         np.savez(f, **{k: np.asarray(v, np.float32) for k, v in sorted(model.weights.items())})
     header = {
-        'format': FORMAT, 'version': FORMAT_VERSION,
+        'format': FORMAT, 'version': FORMAT_VERSION, 'arch': model.arch,
         'classes': list(model.classes), 'n_frames': int(model.n_frames),
         'window_duration': float(model.window_duration), 'hop': float(model.hop),
         'is_3d': bool(model.is_3d),
@@ -108,9 +111,15 @@ def _check_header(h: dict) -> None:
             raise ValueError(f'normalisation.{key} must be {NUM_NODE_FEATURES} finite numbers')
     if not np.all(np.asarray(norm['std']) > 0):
         raise ValueError('normalisation.std must be > 0')
+    if h.get('arch', 'gn') not in ARCHS:
+        raise ValueError(f'arch is {h.get("arch")!r}, this package reads {list(ARCHS)}')
     if not isinstance(h.get('configuration'), dict):
         raise ValueError('configuration missing')
-    validate_config(h['configuration'])
+    if h.get('arch') == 'stgcn':
+        from avar_ros.core.vision.stgcn import validate_stgcn_config
+        validate_stgcn_config(h['configuration'])
+    else:
+        validate_config(h['configuration'])
 
 
 def load_model(path) -> VisionModel:
@@ -136,8 +145,12 @@ def load_model(path) -> VisionModel:
         raise ValueError(f'vision model {path}: file missing ({err.filename})') from None
     except (OSError, json.JSONDecodeError, KeyError, TypeError, ValueError) as err:
         raise ValueError(f'vision model {path}: {err}') from None
-    config, classes = header['configuration'], header['classes']
-    expected = parameter_shapes(config, len(classes))
+    config, classes, arch = header['configuration'], header['classes'], header.get('arch', 'gn')
+    if arch == 'stgcn':
+        from avar_ros.core.vision.stgcn import parameter_shapes as stgcn_shapes
+        expected = stgcn_shapes(config, len(classes))
+    else:
+        expected = parameter_shapes(config, len(classes))
     missing = sorted(set(expected) - set(weights))
     extra = sorted(set(weights) - set(expected))
     if missing or extra:
@@ -156,4 +169,4 @@ def load_model(path) -> VisionModel:
         window_duration=float(header['window_duration']), hop=float(header['hop']),
         is_3d=header['is_3d'], feature_mean=np.asarray(norm['mean'], np.float32),
         feature_std=np.asarray(norm['std'], np.float32), weights=weights,
-        info=header.get('info', {}), open_set=header.get('open_set') or {})
+        info=header.get('info', {}), open_set=header.get('open_set') or {}, arch=arch)

@@ -43,6 +43,7 @@ class TrainOptions:
     the model file records the values used.
     """
 
+    arch: str = 'gn'               # 'gn' graph network (conf, steps) or 'stgcn' (stgcn.py)
     conf: str = 'conf1'
     steps: int = 2
     n_frames: int = 10
@@ -256,8 +257,16 @@ class Trainer:
         if options.dropout is not None:
             overrides.update(nmlp={'dropout': options.dropout},
                              tabcnn={'dropout': options.dropout})
-        self.config = resolve_config(options.conf, overrides)
-        self.network = build_network(self.config, len(classes))
+        if options.arch == 'stgcn':
+            from avar_ros.core.vision.stgcn import build_stgcn, stgcn_config
+            self.config = stgcn_config({} if options.dropout is None
+                                       else {'dropout': options.dropout})
+            self.network = build_stgcn(self.config, len(classes))
+        elif options.arch == 'gn':
+            self.config = resolve_config(options.conf, overrides)
+            self.network = build_network(self.config, len(classes))
+        else:
+            raise ValueError(f"arch must be 'gn' or 'stgcn', got {options.arch!r}")
         self.optimiser = torch.optim.Adam(self.network.parameters(), lr=options.lr,
                                           betas=(options.beta1, options.beta2))
         self.history: Dict[str, list] = {k: [] for k in (
@@ -414,5 +423,6 @@ def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
     model = VisionModel(config=trainer.config, classes=list(classes), n_frames=options.n_frames,
                         window_duration=options.window_duration, hop=options.window_duration,
                         is_3d=is_3d, feature_mean=mean, feature_std=std,
-                        weights=network_arrays(trainer.network), info=info)
+                        weights=network_arrays(trainer.network), info=info,
+                        arch=options.arch)
     return TrainResult(model, trainer, test, val, feats['test'], parts['test'].labels, seconds)

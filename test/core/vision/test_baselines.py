@@ -1,0 +1,83 @@
+"""LR / RF baselines: summary features, fit / predict shapes, the seeds arithmetic."""
+import numpy as np
+import pytest
+
+from avar_ros.core.data.synthetic import generate_clip
+from avar_ros.core.vision.baselines import (baseline_probabilities, BASELINES, fit_baselines,
+                                            make_baseline, summary_features)
+from avar_ros.core.vision.features import node_features
+from avar_ros.core.vision.seeds import (accuracy_record, clip_votes, split_parts, t_interval,
+                                        wilson_interval)
+from avar_ros.core.vision.train import clip_windows, speed_variants, TrainOptions
+
+CLASSES = ['sweep', 'cut', 'roll']
+
+
+@pytest.fixture(scope='module')
+def windows():
+    """SYNTHETIC clips of three activities, 5 per class, windowed as for training."""
+    clips = [generate_clip(label, seed=20 * i + k, duration=3.0)
+             for i in range(5) for k, label in enumerate(CLASSES)]
+    options = TrainOptions(n_frames=10, window_duration=2.0, train_hop=0.5, min_frames=8)
+    return clip_windows(clips, CLASSES, options, speed_variants(options))
+
+
+def test_summary_features_are_mean_std_range_per_joint_and_body(windows):
+    x = summary_features(windows.stamps, windows.joints, windows.is_3d)
+    assert x.shape == (len(windows.labels), 25 * 6 * 3 + 3 * 3) and np.all(np.isfinite(x))
+    grid = node_features(windows.stamps[:1], windows.joints[:1], True).reshape(10, 25, 9)
+    nose_x = grid[:, 0, 0]  # joint 0, position x: the first column of every block
+    np.testing.assert_allclose(x[0, 0], nose_x.mean(), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(x[0, 150], nose_x.std(), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(x[0, 300], np.ptp(nose_x), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(x[0, 450], grid[:, 7, 3].mean(), rtol=1e-5, atol=1e-6)
+
+
+def test_baselines_fit_and_give_probabilities_for_every_class(windows):
+    parts = split_parts(windows, seed=0)
+    train = parts['train']
+    x = summary_features(train.stamps, train.joints, True)
+    fitted = fit_baselines(x, train.labels, seed=0)
+    assert set(fitted) == set(BASELINES)
+    test = parts['test']
+    x_test = summary_features(test.stamps, test.joints, True)
+    for model in fitted.values():
+        p = baseline_probabilities(model, x_test, len(CLASSES) + 1)  # a class never trained on
+        assert p.shape == (len(test.labels), 4)
+        np.testing.assert_allclose(p.sum(1), 1.0)
+        assert np.all(p[:, 3] == 0)
+        assert np.mean(p.argmax(1) == test.labels) > 0.5  # chance: 1/3
+
+
+def test_unknown_baseline_is_named():
+    with pytest.raises(ValueError, match="unknown baseline 'svm'"):
+        make_baseline('svm', 0)
+
+
+def test_split_parts_keep_speed_variants_in_training_only(windows):
+    parts = split_parts(windows, seed=1)
+    assert set(np.unique(parts['train'].speeds)) == {1 / 1.2, 1.0, 1.2}
+    assert set(np.unique(parts['test'].speeds)) == {1.0}
+    assert not set(parts['train'].clips) & set(parts['test'].clips)
+
+
+def test_wilson_interval_matches_the_textbook_value():
+    low, high = wilson_interval(8, 10)
+    assert low == pytest.approx(0.4902, abs=1e-4) and high == pytest.approx(0.9433, abs=1e-4)
+    assert wilson_interval(10, 10)[1] == pytest.approx(1.0)
+
+
+def test_t_interval_over_three_seeds():
+    mean, half = t_interval([0.90, 0.92, 0.94])
+    assert mean == pytest.approx(0.92)
+    assert half == pytest.approx(4.302653 * 0.02 / np.sqrt(3), rel=1e-5)
+    assert np.isnan(t_interval([0.9])[1])
+
+
+def test_clip_vote_is_the_majority_ties_by_summed_probability():
+    p = np.array([[0.9, 0.1], [0.6, 0.4], [0.2, 0.8],   # clip 0: two votes for class 0
+                  [0.45, 0.55], [0.9, 0.1]])             # clip 1: a tie, class 0 sums higher
+    ids, voted = clip_votes(p, np.array([0, 0, 0, 1, 1]))
+    assert list(ids) == [0, 1] and list(voted) == [0, 0]
+    record = accuracy_record(p, np.array([0, 0, 0, 1, 1]), np.array([0, 0, 0, 1, 1]))
+    assert record['window']['correct'] == 3 and record['clip']['correct'] == 1
