@@ -23,6 +23,13 @@ def register(commands, bench) -> None:
                         help='JSON summary; the seed<k>.npz model files go beside it')
     parser.set_defaults(handler=train_seeds)
 
+    parser = train.add_parser('vision-seeds-combine', help='one summary with intervals from '
+                              'vision-seeds summaries of the same configuration (seeds run in '
+                              'parallel)')
+    parser.add_argument('summaries', nargs='+', help='summary.json files')
+    parser.add_argument('--out', required=True, help='combined JSON summary')
+    parser.set_defaults(handler=combine_seeds)
+
     evaluate = command_group(commands, 'evaluate', 'evaluations whose figures go into the README')
     parser = evaluate.add_parser('vision-compare', help='vision models and LR / RF baselines on '
                                  'the same windows: accuracy, parameters, ms per window')
@@ -65,6 +72,16 @@ def train_seeds(args) -> int:
     return 0
 
 
+def combine_seeds(args) -> int:
+    """Merge the runs of several summaries and recompute the intervals over all their seeds."""
+    from avar_ros.core.vision.seeds import combine, markdown
+    summary = combine([json.loads(Path(p).read_text()) for p in args.summaries])
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(json.dumps(summary, indent=1) + '\n')
+    print(f'wrote {args.out}\n' + markdown(summary))
+    return 0
+
+
 def compare_vision(args) -> int:
     """Print (and write) the comparison table of the models and baselines."""
     from dataclasses import fields
@@ -75,32 +92,42 @@ def compare_vision(args) -> int:
     from avar_ros.core.vision.seeds import split_parts
     from avar_ros.core.vision.train import speed_variants, TrainOptions
     paths = [p for p in args.models.split(',') if p]
-    models = {p: load_model(p) for p in paths}
-    reference = models[paths[0]]
-    trained = reference.info.get('options', {})
-    options = TrainOptions(**{k: v for k, v in trained.items()
-                              if k in {f.name for f in fields(TrainOptions)}})
-    options.n_frames, options.window_duration = reference.n_frames, reference.window_duration
-    classes, data, info = _load(args.data, options)
-    if classes != list(reference.classes):
-        raise ValueError(f'{args.data}: classes {classes} differ from {reference.classes}')
-    sets = {Path(args.data).name: data}
-    if args.session:
-        sets[Path(args.session).stem] = session_windows(
-            SkeletonSequence.load(args.session), classes, reference, options.min_frames,
-            options.max_missing_fraction)
+    cache, models = {}, {}
+    for path in paths:
+        model = load_model(path)
+        trained = model.info.get('options', {})
+        options = TrainOptions(**{k: v for k, v in trained.items()
+                                  if k in {f.name for f in fields(TrainOptions)}})
+        options.n_frames, options.window_duration = model.n_frames, model.window_duration
+        key = (options.n_frames, options.window_duration, options.train_hop,
+               options.min_frames, model.hop)
+        if key not in cache:
+            classes, data, info = _load(args.data, options)
+            if classes != list(model.classes):
+                raise ValueError(f'{args.data}: classes {classes} differ from {model.classes}')
+            sets = {Path(args.data).name: data}
+            if args.session:
+                sets[Path(args.session).stem] = session_windows(
+                    SkeletonSequence.load(args.session), classes, model, options.min_frames,
+                    options.max_missing_fraction)
+            cache[key] = sets
+        models[path] = (model, cache[key])
+        if len(models) == 1:
+            reference, reference_options = model, options
     train_dir = args.train_data or reference.info.get('data', {}).get('root')
     if not train_dir:
         raise ValueError(f'{paths[0]} records no training data: give --train-data')
-    train_classes, train_data, _ = _load(train_dir, options, speed_variants(options))
-    if train_classes != classes:
-        raise ValueError(f'{train_dir}: classes {train_classes} differ from {classes}')
-    rows = compare(models, sets, split_parts(train_data, options.seed)['train'], options.seed,
-                   args.timing_windows)
+    train_classes, train_data, _ = _load(train_dir, reference_options,
+                                         speed_variants(reference_options))
+    if train_classes != list(reference.classes):
+        raise ValueError(f'{train_dir}: classes {train_classes} differ from {reference.classes}')
+    seed = reference_options.seed
+    rows = compare(models, split_parts(train_data, seed)['train'], seed, args.timing_windows)
     kind = 'SYNTHETIC ' if info['synthetic'] else ''
-    text = (f'{kind}windows; baselines fitted on the training split of {train_dir} (seed '
-            f'{options.seed}); accuracy with its Wilson 95 % interval; ms: model only, batch 1, '
-            'one thread, same process\n\n' + table(rows, list(sets)))
+    text = (f'{kind}windows, each model with its own timing; baselines fitted on the training '
+            f'split of {train_dir} (seed {seed}); accuracy with its Wilson 95 % interval; ms: '
+            'model only, batch 1, one thread, same process\n\n'
+            + table(rows, list(next(iter(cache.values())))))
     print(text)
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)

@@ -65,3 +65,17 @@ def test_compare_prints_every_model_and_baseline(dataset, summary, tmp_path, cap
     assert [r['model'] for r in rows][2:] == ['logistic regression', 'random forest']
     assert all(r['ms_per_window'] > 0 and r[dataset.name]['window']['total'] > 0 for r in rows)
     assert rows[0]['session']['window']['total'] == rows[2]['session']['window']['total'] > 0
+
+
+def test_combine_merges_seed_runs_into_the_same_intervals(summary, tmp_path, capsys):
+    data = json.loads(summary.read_text())
+    parts = []
+    for k, runs in enumerate((data['runs'][:1], data['runs'][1:])):
+        parts.append(tmp_path / f'part{k}.json')
+        parts[-1].write_text(json.dumps({**data, 'runs': runs}))
+    out = tmp_path / 'combined.json'
+    assert main(['train', 'vision-seeds-combine', *map(str, parts), '--out', str(out)]) == 0
+    assert json.loads(out.read_text())['intervals'] == data['intervals']
+    assert main(['train', 'vision-seeds-combine', str(parts[0]), str(parts[0]),
+                 '--out', str(out)]) == 2
+    assert 'a seed appears twice' in capsys.readouterr().err

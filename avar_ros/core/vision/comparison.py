@@ -1,13 +1,14 @@
 """The comparison table: vision models and the LR / RF baselines on the same windows.
 
-Every model is evaluated on the same window sets: every window of a dataset (e.g. freshly generated
-performers) and the windows of a session recording that lie wholly inside one activity, cut as
-vision_node cuts them (hop = the model's hop). The baselines are fitted on the training split of
-the reference model's own training run (its data, timing and seed). Speed: model only (features
+Every model is evaluated on the same recordings, cut with its own timing: every window of a dataset
+(e.g. freshly generated performers) and the windows of a session recording that lie wholly inside
+one activity, cut as vision_node cuts them (hop = the model's hop). The baselines are fitted on the
+training split of the first model's own training run (its data, timing and seed) and see its
+windows. Speed: model only (features
 precomputed), batch 1, one thread, every model in the same process, so ratios are comparable.
 """
 import time
-from typing import Dict, List, Sequence
+from typing import Dict, List, Sequence, Tuple
 
 import numpy as np
 
@@ -79,36 +80,26 @@ def _median_ms(fn, inputs: List, warmup: int = 10) -> float:
     return float(np.median(times) * 1e3)
 
 
-def compare(models: Dict[str, VisionModel], sets: Dict[str, WindowData],
+def compare(models: Dict[str, Tuple[VisionModel, Dict[str, WindowData]]],
             train_windows: WindowData, seed: int, timing_windows: int = 200) -> List[dict]:
-    """Evaluate every model and both baselines on every window set; time each at batch 1.
+    """Evaluate every model and both baselines on the same named window sets; time each.
 
     Args:
-        models: name -> model file (graph network or ST-GCN); all with the same classes.
-        sets: name -> windows resampled to the models' n_frames (all models share classes,
-            n_frames and window duration).
-        train_windows: the baselines' training windows (the reference model's training split).
+        models: name -> (model file, name -> its windows): the graph network or ST-GCN with the
+            window sets cut and resampled with that model's timing. Every model has the same
+            set names; the first model's windows also serve the baselines.
+        train_windows: the baselines' training windows (the first model's training split).
         seed: the random forest's seed.
-        timing_windows: windows timed per model.
-
-    Raises:
-        ValueError: the models differ in classes, n_frames or window duration.
+        timing_windows: windows of the first set timed per model, batch 1.
     """
     from threadpoolctl import threadpool_limits
     import torch
     threadpool_limits(1)
     torch.set_num_threads(1)
-    reference = next(iter(models.values()))
-    for name, model in models.items():
-        if (model.classes, model.n_frames, model.window_duration) != (
-                reference.classes, reference.n_frames, reference.window_duration):
-            raise ValueError(f'{name}: classes, n_frames or window duration differ from the '
-                             'first model; compare models on the same windows only')
-    classes = reference.classes
     rows = []
-    timing_set = next(iter(sets.values()))
-    for name, model in models.items():
+    for name, (model, sets) in models.items():
         classifier = VisionClassifier(model, 'torch' if model.arch == 'stgcn' else 'numpy')
+        timing_set = next(iter(sets.values()))
         features = normalised_features(model, timing_set.stamps[:timing_windows],
                                        timing_set.joints[:timing_windows])
         rows.append({
@@ -118,10 +109,12 @@ def compare(models: Dict[str, VisionModel], sets: Dict[str, WindowData],
                                         [features[i:i + 1] for i in range(len(features))]),
             **{key: accuracy_record(model_probabilities(model, w), w.labels, w.clips)
                for key, w in sets.items()}})
+    reference, sets = next(iter(models.values()))
     start = time.perf_counter()
     fitted = fit_baselines(summary_features(train_windows.stamps, train_windows.joints,
                                             train_windows.is_3d), train_windows.labels, seed)
     fit_seconds = time.perf_counter() - start
+    timing_set = next(iter(sets.values()))
     x_time = summary_features(timing_set.stamps[:timing_windows],
                               timing_set.joints[:timing_windows], timing_set.is_3d)
     for name in BASELINES:
@@ -132,7 +125,7 @@ def compare(models: Dict[str, VisionModel], sets: Dict[str, WindowData],
             'ms_per_window': _median_ms(base.predict_proba,
                                         [x_time[i:i + 1] for i in range(len(x_time))]),
             **{key: accuracy_record(baseline_probabilities(
-                base, summary_features(w.stamps, w.joints, w.is_3d), len(classes)),
+                base, summary_features(w.stamps, w.joints, w.is_3d), len(reference.classes)),
                 w.labels, w.clips) for key, w in sets.items()}})
     return rows
 

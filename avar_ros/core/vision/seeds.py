@@ -9,6 +9,7 @@ per-window one is too narrow); over the seeds mean +- t(0.975, n-1) * sd / sqrt(
 """
 import copy
 import time
+from dataclasses import asdict
 from pathlib import Path
 from typing import Dict, Optional, Sequence
 
@@ -196,10 +197,31 @@ def run_seeds(data: WindowData, classes: Sequence[str], options: TrainOptions,
         runs.append(record)
         log(one_line(record))
     name = f'graph network {options.conf}' if options.arch == 'gn' else 'ST-GCN'
-    return {'model': name, 'arch': options.arch, 'seeds': [int(s) for s in seeds],
+    recorded = {k: v for k, v in asdict(options).items() if k != 'seed'}
+    return {'model': name, 'arch': options.arch, 'options': recorded,
+            'seeds': [int(s) for s in seeds],
             'classes': list(classes), 'data': data_info or {},
             'each_seed_draws': 'split, initialisation, augmentation, batch order',
             'runs': runs, 'intervals': summarise(runs, name)}
+
+
+def combine(summaries: Sequence[dict]) -> dict:
+    """Return one summary of the runs of several (same model, options and data; distinct seeds).
+
+    Raises:
+        ValueError: the summaries differ in model, classes or data, or repeat a seed.
+    """
+    first = summaries[0]
+    for other in summaries[1:]:
+        for key in ('model', 'options', 'classes', 'data', 'fresh_data'):
+            if other.get(key) != first.get(key):
+                raise ValueError(f'summaries differ in {key}: {first.get(key)!r} vs '
+                                 f'{other.get(key)!r}')
+    runs = sorted((r for s in summaries for r in s['runs']), key=lambda r: r['seed'])
+    seeds = [r['seed'] for r in runs]
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f'a seed appears twice: {seeds}')
+    return {**first, 'seeds': seeds, 'runs': runs, 'intervals': summarise(runs, first['model'])}
 
 
 def one_line(record: dict) -> str:
