@@ -1,5 +1,6 @@
 """`avar train vision-seeds` (intervals over seeds), `avar evaluate vision-compare` (the table)."""
 import json
+from dataclasses import replace
 from pathlib import Path
 
 from avar_ros.cli.main import command_group
@@ -57,7 +58,7 @@ def train_seeds(args) -> int:
     classes, data, info = _load(args.data, options, speed_variants(options))
     others = {}
     if args.fresh:
-        fresh_classes, fresh, _ = _load(args.fresh, options)
+        fresh_classes, fresh, _ = _load(args.fresh, replace(options, split='clips'))
         if fresh_classes != classes:
             raise ValueError(f'{args.fresh}: classes {fresh_classes} differ from {classes}')
         others['fresh'] = fresh
@@ -102,7 +103,7 @@ def compare_vision(args) -> int:
         key = (options.n_frames, options.window_duration, options.train_hop,
                options.min_frames, model.hop)
         if key not in cache:
-            classes, data, info = _load(args.data, options)
+            classes, data, info = _load(args.data, replace(options, split='clips'))
             if classes != list(model.classes):
                 raise ValueError(f'{args.data}: classes {classes} differ from {model.classes}')
             sets = {Path(args.data).name: data}

@@ -23,7 +23,8 @@ def dataset(tmp_path_factory):
 def summary(dataset, tmp_path_factory):
     out = tmp_path_factory.mktemp('seeds') / 'summary.json'
     assert main(['train', 'vision-seeds', '--data', str(dataset), '--seeds', '0,1,2',
-                 '--epochs', '1', '--epoch-windows', '32', '--fresh', str(dataset),
+                 '--epochs', '1', '--epoch-windows', '32', '--split', 'clips',
+                 '--fresh', str(dataset),
                  '--out', str(out)]) == 0
     return out
 

@@ -1,10 +1,9 @@
 """Simple baselines beside the learnt vision models, trained on the same split.
 
 A window becomes a fixed vector of summary statistics of its body-frame node features
-(`features.node_features`, the graph network's input): per joint, the mean, standard deviation and
-range over the window's steps of its position and joint velocity, and the same three statistics of
-the body velocity (shared by all joints, counted once). A logistic regression (standardised inputs)
-and a random forest classify these vectors. They see the training split's windows (speed variants
+(`features.node_features`, the graph network's input): per joint and feature, the mean, standard
+deviation and range over the window's steps. A logistic regression (standardised inputs) and a
+random forest classify these vectors. They see the training split's windows (speed variants
 included) but none of the on-the-fly augmentation.
 """
 from typing import Dict, Sequence
@@ -15,12 +14,13 @@ from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.vision.features import node_features
 
 BASELINES = ('logistic regression', 'random forest')
-JOINT_CHANNELS = (0, 1, 2, 6, 7, 8)   # position, joint velocity (node feature columns)
-BODY_CHANNELS = (3, 4, 5)              # body velocity, the same at every joint
 
 
 def summary_features(stamps: np.ndarray, joints: np.ndarray, is_3d: bool) -> np.ndarray:
-    """Return (W, 25 * 6 * 3 + 3 * 3) summary statistics of resampled windows.
+    """Return (W, 3 * 25 * F) summary statistics of resampled windows (F node features).
+
+    Layout: all means, then all standard deviations, then all ranges; each block joint-major
+    (joint j, feature k at j * F + k).
 
     Args:
         stamps: (W, T) seconds.
@@ -30,9 +30,7 @@ def summary_features(stamps: np.ndarray, joints: np.ndarray, is_3d: bool) -> np.
     features = node_features(stamps, joints, is_3d)
     w, n, c = features.shape
     grid = features.reshape(w, n // NUM_JOINTS, NUM_JOINTS, c).astype(np.float64)
-    parts = []
-    for values in (grid[..., list(JOINT_CHANNELS)], grid[:, :, :1, list(BODY_CHANNELS)]):
-        parts += [values.mean(1), values.std(1), values.max(1) - values.min(1)]
+    parts = [grid.mean(1), grid.std(1), grid.max(1) - grid.min(1)]
     return np.concatenate([p.reshape(w, -1) for p in parts], 1).astype(np.float32)
 
 

@@ -1,8 +1,9 @@
 """Seeds and intervals: one configuration trained with several seeds, beside the baselines.
 
-Each seed is its own split draw (`train.split_clips`) and its own initialisation, augmentation and
-batch order: `TrainOptions.seed` drives all of them. Selection stays on validation (early stopping
-inside `train.train`); the test split of each seed is evaluated once, per window and per clip
+Each seed is its own split draw (`train.split_clips`; a time split does not depend on the seed) and
+its own initialisation, augmentation and batch order: `TrainOptions.seed` drives all of them.
+Selection stays on validation (early stopping inside `train.train`); the test split of each seed
+(the validation split where a time split has none) is evaluated once, per window and per clip
 (majority vote of the clip's windows, ties broken by the summed probabilities). Intervals: per run
 the Wilson score interval of its test accuracy (windows of one clip are not independent, so the
 per-window one is too narrow); over the seeds mean +- t(0.975, n-1) * sd / sqrt(n).
@@ -19,7 +20,7 @@ from avar_ros.core.vision.baselines import (baseline_probabilities, fit_baseline
                                             summary_features)
 from avar_ros.core.vision.classifier import normalised_features, softmax, VisionClassifier
 from avar_ros.core.vision.model_file import save_model, VisionModel
-from avar_ros.core.vision.train import SPLITS, split_clips, train, TrainOptions, WindowData
+from avar_ros.core.vision.train import SPLITS, train, TrainOptions, WindowData
 
 Z95 = 1.959963984540054   # two-sided 95 % normal quantile
 
@@ -78,7 +79,7 @@ def split_parts(data: WindowData, seed: int) -> Dict[str, WindowData]:
 
     Training keeps every speed variant; validation and test only the recorded speed.
     """
-    split = split_clips(data.clip_labels, seed)[data.clips]
+    split = data.window_split(seed)
     recorded = data.speeds == 1.0
     return {name: data.subset((split == i) & (recorded | (i == 0)))
             for i, name in enumerate(SPLITS)}
@@ -93,21 +94,23 @@ def model_probabilities(model: VisionModel, data: WindowData, batch: int = 256) 
 
 
 def baseline_records(parts: Dict[str, WindowData], num_classes: int, seed: int,
-                     others: Optional[Dict[str, WindowData]] = None) -> dict:
-    """Fit LR and RF on the training windows; return name -> {'test': record, ...}.
+                     others: Optional[Dict[str, WindowData]] = None,
+                     held_out: str = 'test') -> dict:
+    """Fit LR and RF on the training windows; return name -> {held_out: record, ...}.
 
     Args:
         parts: `split_parts` output.
         num_classes: number of classes.
         seed: the random forest's seed.
         others: more named window sets to evaluate on (every window), e.g. fresh performers.
+        held_out: the split reported ('val' where a time split has no test split).
     """
     start = time.perf_counter()
     train_part = parts['train']
     fitted = fit_baselines(summary_features(train_part.stamps, train_part.joints,
                                             train_part.is_3d), train_part.labels, seed)
     seconds = time.perf_counter() - start
-    sets = {'test': parts['test'], **(others or {})}
+    sets = {held_out: parts[held_out], **(others or {})}
     out = {}
     for name, model in fitted.items():
         out[name] = {'fit_seconds_all_baselines': round(seconds, 1)}
@@ -118,13 +121,16 @@ def baseline_records(parts: Dict[str, WindowData], num_classes: int, seed: int,
     return out
 
 
-def baseline_report(data: WindowData, num_classes: int, seed: int) -> str:
-    """Return one line per baseline: its test accuracy on the split of `seed` (windows, clips)."""
+def baseline_report(data: WindowData, num_classes: int, seed: int,
+                    held_out: str = 'test') -> str:
+    """Return one line per baseline: its accuracy on the held-out split of `seed`."""
     lines = []
-    for name, record in baseline_records(split_parts(data, seed), num_classes, seed).items():
-        w, c = record['test']['window'], record['test']['clip']
-        lines.append(f"{name} on the same test split (summary features): {w['accuracy']:.1%} "
-                     f"of {w['total']} windows, {c['accuracy']:.1%} of {c['total']} clips")
+    for name, record in baseline_records(split_parts(data, seed), num_classes, seed, None,
+                                         held_out).items():
+        w, c = record[held_out]['window'], record[held_out]['clip']
+        lines.append(f"{name} on the same {held_out} split (summary features): "
+                     f"{w['accuracy']:.1%} of {w['total']} windows, {c['accuracy']:.1%} of "
+                     f"{c['total']} clips")
     return '\n'.join(lines)
 
 
@@ -184,12 +190,13 @@ def run_seeds(data: WindowData, classes: Sequence[str], options: TrainOptions,
                   'epochs_run': result.model.info['epochs_run'],
                   'best_epoch': result.model.info['best_epoch'],
                   'val_window_accuracy': result.val_metrics['accuracy']}
-        sets = {'test': parts['test'], **(others or {})}
+        held = result.held_out
+        sets = {held: parts[held], **(others or {})}
         for key, windows in sets.items():
             record[key] = accuracy_record(model_probabilities(result.model, windows),
                                           windows.labels, windows.clips)
         if baselines:
-            record['baselines'] = baseline_records(parts, len(classes), opts.seed, others)
+            record['baselines'] = baseline_records(parts, len(classes), opts.seed, others, held)
         if save_dir is not None:
             path = Path(save_dir) / f'seed{opts.seed}.npz'
             save_model(path, result.model)

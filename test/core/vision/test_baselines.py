@@ -22,15 +22,14 @@ def windows():
     return clip_windows(clips, CLASSES, options, speed_variants(options))
 
 
-def test_summary_features_are_mean_std_range_per_joint_and_body(windows):
+def test_summary_features_are_mean_std_range_per_joint_and_feature(windows):
     x = summary_features(windows.stamps, windows.joints, windows.is_3d)
-    assert x.shape == (len(windows.labels), 25 * 6 * 3 + 3 * 3) and np.all(np.isfinite(x))
+    assert x.shape == (len(windows.labels), 3 * 25 * 9) and np.all(np.isfinite(x))
     grid = node_features(windows.stamps[:1], windows.joints[:1], True).reshape(10, 25, 9)
-    nose_x = grid[:, 0, 0]  # joint 0, position x: the first column of every block
-    np.testing.assert_allclose(x[0, 0], nose_x.mean(), rtol=1e-5, atol=1e-6)
-    np.testing.assert_allclose(x[0, 150], nose_x.std(), rtol=1e-5, atol=1e-6)
-    np.testing.assert_allclose(x[0, 300], np.ptp(nose_x), rtol=1e-5, atol=1e-6)
-    np.testing.assert_allclose(x[0, 450], grid[:, 7, 3].mean(), rtol=1e-5, atol=1e-6)
+    wrist = grid[:, 7, 4]  # joint 7 (LWrist), feature 4
+    np.testing.assert_allclose(x[0, 7 * 9 + 4], wrist.mean(), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(x[0, 225 + 7 * 9 + 4], wrist.std(), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(x[0, 450 + 7 * 9 + 4], np.ptp(wrist), rtol=1e-5, atol=1e-6)
 
 
 def test_baselines_fit_and_give_probabilities_for_every_class(windows):
