@@ -137,12 +137,17 @@ def evaluate_vision(args) -> int:
     options = TrainOptions(**{k: v for k, v in trained.items()
                               if k in {f.name for f in fields(TrainOptions)}})
     options.n_frames, options.window_duration = model.n_frames, model.window_duration
+    if args.split == 'all':
+        options.split = 'clips'  # every window of every clip, none lost to a time cut
     classes, data, info = _load(args.data, options)
     if list(classes) != list(model.classes):
         raise ValueError(f'dataset classes {classes} differ from the model classes '
                          f'{model.classes}')
     if args.split != 'all':
         data = data.subset(data.window_split(options.seed) == SPLITS.index(args.split))
+        if not len(data.labels):
+            raise ValueError(f'no {args.split} windows in {args.data}: a model split by time '
+                             '(few clips per class) has no test split; use --split val or all')
     from avar_ros.core.vision.classifier import normalised_features, softmax
     features = normalised_features(model, data.stamps, data.joints)
     logits = np.concatenate([classifier.logits(features[i:i + 256])
