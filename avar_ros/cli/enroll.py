@@ -36,7 +36,7 @@ def register(commands, bench) -> None:
                         'clips); default: fresh SYNTHETIC clips')
     parser.add_argument('--unknown', default='', help='dataset of motions that are none of the '
                         'classes (choose the score); default: SYNTHETIC non-kitchen fit types')
-    parser.add_argument('--clips-per-class', type=int, default=20,
+    parser.add_argument('--clips-per-class', type=int, default=40,
                         help='synthetic clips per class when --data is not given')
     parser.add_argument('--tpr', type=float, default=None,
                         help='share of known validation windows to accept (default 0.985)')
