@@ -6,7 +6,6 @@ Everything runs on one thread (torch.set_num_threads(1), BLAS limited to 1) at b
 windows: SYNTHETIC clips refined and windowed as in training. conf1..conf4 other than the model
 file's own configuration get random weights (latency does not depend on the values).
 """
-import time
 from typing import Dict, List
 
 import numpy as np
@@ -17,22 +16,12 @@ from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.vision.classifier import VisionClassifier, window_features
 from avar_ros.core.vision.config import CONFIG_NAMES, resolve_config
 from avar_ros.core.vision.graph import NUM_NODE_FEATURES
+from avar_ros.core.vision.comparison import timed_ms
 from avar_ros.core.vision.graph_network import build_network
 from avar_ros.core.vision.model_file import load_model, VisionModel
 from avar_ros.core.vision.numpy_model import NumpyGraphNetwork
 from avar_ros.core.vision.stgcn import STGCN
 from avar_ros.core.vision.torch_backend import network_arrays
-
-
-def _timed(fn, inputs: List, warmup: int = 20) -> np.ndarray:
-    for x in inputs[:warmup]:
-        fn(x)
-    times = []
-    for x in inputs:
-        start = time.perf_counter()
-        fn(x)
-        times.append(time.perf_counter() - start)
-    return np.asarray(times) * 1e3
 
 
 def _flops(module: nn.Module, *inputs) -> int:
@@ -49,7 +38,7 @@ def peak_gflops(size: int = 2048, repeats: int = 5) -> Dict[str, float]:
     out = {}
     for name, fn in (('torch', lambda: ta @ ta), ('numpy', lambda: a @ a)):
         fn()
-        best = min(_timed(lambda _: fn(), [None] * repeats, warmup=1))
+        best = min(timed_ms(lambda _: fn(), [None] * repeats, warmup=1))
         out[name] = 2 * size ** 3 / (best * 1e-3) / 1e9
     return out
 
@@ -103,19 +92,19 @@ def run_benchmark(model_path: str, count: int = 300, memory=None) -> str:
         numpy_net = NumpyGraphNetwork(config, len(model.classes), weights)
         flops = _flops(network, torch.from_numpy(inputs[0]), torch.from_numpy(zeros))
         params = sum(p.numel() for p in network.parameters())
-        t_numpy = _timed(lambda x: numpy_net(x, zeros), inputs)
+        t_numpy = timed_ms(lambda x: numpy_net(x, zeros), inputs)
         with torch.no_grad():
-            t_torch = _timed(lambda x: network(torch.from_numpy(x), torch.from_numpy(zeros)),
-                             inputs)
+            t_torch = timed_ms(lambda x: network(torch.from_numpy(x), torch.from_numpy(zeros)),
+                               inputs)
         rows.append((f'{conf} numpy', params, flops, t_numpy, peak['numpy']))
         rows.append((f'{conf} torch', params, flops, t_torch, peak['torch']))
     classifier = VisionClassifier(model)
-    t_total = _timed(lambda w: classifier.probabilities([w]), windows)
+    t_total = timed_ms(lambda w: classifier.probabilities([w]), windows)
     for frames in (model.n_frames, int(round(model.window_duration * 30))):
         baseline = STGCN(len(model.classes)).eval()   # as `avar train vision --arch stgcn`
         x = torch.randn(1, NUM_NODE_FEATURES, frames, NUM_JOINTS)
         with torch.no_grad():
-            t_base = _timed(lambda _: baseline(x), [None] * min(count, 100))
+            t_base = timed_ms(lambda _: baseline(x), [None] * min(count, 100))
         rows.append((f'ST-GCN, T={frames}', sum(p.numel() for p in baseline.parameters()),
                      _flops(baseline, x), t_base, peak['torch']))
     base_median = float(np.median(rows[-2][3]))

@@ -69,7 +69,8 @@ def parameter_count(model: VisionModel) -> int:
     return int(sum(v.size for k, v in model.weights.items() if not k.endswith(STATISTICS)))
 
 
-def _median_ms(fn, inputs: List, warmup: int = 10) -> float:
+def timed_ms(fn, inputs: List, warmup: int = 20) -> np.ndarray:
+    """Return the milliseconds `fn(x)` takes for each x of `inputs`, after `warmup` calls."""
     for x in inputs[:warmup]:
         fn(x)
     times = []
@@ -77,7 +78,7 @@ def _median_ms(fn, inputs: List, warmup: int = 10) -> float:
         start = time.perf_counter()
         fn(x)
         times.append(time.perf_counter() - start)
-    return float(np.median(times) * 1e3)
+    return np.asarray(times) * 1e3
 
 
 def compare(models: Dict[str, Tuple[VisionModel, Dict[str, WindowData]]],
@@ -105,8 +106,8 @@ def compare(models: Dict[str, Tuple[VisionModel, Dict[str, WindowData]]],
         rows.append({
             'model': name, 'arch': model.arch, 'parameters': parameter_count(model),
             'training_seconds': model.info.get('training_seconds'),
-            'ms_per_window': _median_ms(classifier.logits,
-                                        [features[i:i + 1] for i in range(len(features))]),
+            'ms_per_window': float(np.median(timed_ms(
+                classifier.logits, [features[i:i + 1] for i in range(len(features))], 10))),
             **{key: accuracy_record(model_probabilities(model, w), w.labels, w.clips)
                for key, w in sets.items()}})
     reference, sets = next(iter(models.values()))
@@ -122,8 +123,8 @@ def compare(models: Dict[str, Tuple[VisionModel, Dict[str, WindowData]]],
         rows.append({
             'model': name, 'arch': 'baseline', 'parameters': None,
             'training_seconds': round(fit_seconds, 1),
-            'ms_per_window': _median_ms(base.predict_proba,
-                                        [x_time[i:i + 1] for i in range(len(x_time))]),
+            'ms_per_window': float(np.median(timed_ms(
+                base.predict_proba, [x_time[i:i + 1] for i in range(len(x_time))], 10))),
             **{key: accuracy_record(baseline_probabilities(
                 base, summary_features(w.stamps, w.joints, w.is_3d), len(reference.classes)),
                 w.labels, w.clips) for key, w in sets.items()}})
