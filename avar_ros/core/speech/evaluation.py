@@ -6,6 +6,7 @@ from typing import List, Sequence
 import numpy as np
 
 from avar_ros.core.speech.audio import add_noise, resample, RECOGNISER_RATE, speech_power, to_int16
+from avar_ros.core.speech.rescoring import edit_distance
 from avar_ros.core.speech.synthesis import speak, Voice
 
 LEAD, TAIL = 0.6, 0.8  # s of noise before and after each spoken line
@@ -42,13 +43,7 @@ def words(text: str) -> List[str]:
 
 def word_errors(reference: str, hypothesis: str) -> int:
     """Return the word-level edit distance (substitutions + insertions + deletions)."""
-    ref, hyp = words(reference), words(hypothesis)
-    row = list(range(len(hyp) + 1))
-    for i, r in enumerate(ref, 1):
-        prev, row[0] = row[0], i
-        for j, h in enumerate(hyp, 1):
-            prev, row[j] = row[j], min(row[j] + 1, row[j - 1] + 1, prev + (r != h))
-    return row[-1]
+    return edit_distance(words(reference), words(hypothesis))
 
 
 def names_activity(text: str, activity) -> bool:

@@ -30,7 +30,8 @@ def phonetic_key(text: str) -> str:
     return re.sub(r'[aeiou]+', 'a', key)
 
 
-def _edit_distance(a: str, b: str) -> int:
+def edit_distance(a: Sequence, b: Sequence) -> int:
+    """Return the edit distance of two sequences (substitutions + insertions + deletions)."""
     row = list(range(len(b) + 1))
     for i, x in enumerate(a, 1):
         prev, row[0] = row[0], i
@@ -42,7 +43,7 @@ def _edit_distance(a: str, b: str) -> int:
 def similarity(a: str, b: str) -> float:
     """Return 1 - edit distance / length of the longer phonetic key (1 = they sound alike)."""
     ka, kb = phonetic_key(a), phonetic_key(b)
-    return 1.0 - _edit_distance(ka, kb) / max(len(ka), len(kb), 1)
+    return 1.0 - edit_distance(ka, kb) / max(len(ka), len(kb), 1)
 
 
 def activity_forms(words: Iterable[Tuple[str, Sequence[str]]]) -> Dict[str, str]:
