@@ -1,14 +1,13 @@
 """LR / RF baselines: summary features, fit / predict shapes, the seeds arithmetic."""
 import numpy as np
 import pytest
+from vision_helpers import training_windows
 
-from avar_ros.core.data.synthetic import generate_clip
 from avar_ros.core.vision.baselines import (baseline_probabilities, BASELINES, fit_baselines,
                                             make_baseline, summary_features)
 from avar_ros.core.vision.features import node_features
 from avar_ros.core.vision.seeds import (accuracy_record, clip_votes, split_parts, t_interval,
                                         wilson_interval)
-from avar_ros.core.vision.train import clip_windows, speed_variants, TrainOptions
 
 CLASSES = ['sweep', 'cut', 'roll']
 
@@ -16,10 +15,7 @@ CLASSES = ['sweep', 'cut', 'roll']
 @pytest.fixture(scope='module')
 def windows():
     """SYNTHETIC clips of three activities, 5 per class, windowed as for training."""
-    clips = [generate_clip(label, seed=20 * i + k, duration=3.0)
-             for i in range(5) for k, label in enumerate(CLASSES)]
-    options = TrainOptions(n_frames=10, window_duration=2.0, train_hop=0.5, min_frames=8)
-    return clip_windows(clips, CLASSES, options, speed_variants(options))
+    return training_windows(CLASSES, 5, 3.0, 20)
 
 
 def test_summary_features_are_mean_std_range_per_joint_and_feature(windows):

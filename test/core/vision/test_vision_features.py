@@ -1,6 +1,7 @@
 """Anti-aliased resampling, the body frame and the node features, against hand-computed values."""
 import numpy as np
 import pytest
+from vision_helpers import linear_stream
 
 from avar_ros.core.data.synthetic import generate_clip
 from avar_ros.core.pose.refiner import PoseRefiner
@@ -10,16 +11,6 @@ from avar_ros.core.vision.augment import augment
 from avar_ros.core.vision.features import body_frame, fine_length, node_features, resample
 
 WRIST, NECK, MID_HIP = JOINT_INDEX['RWrist'], JOINT_INDEX['Neck'], JOINT_INDEX['MidHip']
-
-
-def linear_stream(fps: float, seconds: float, speed=(1.0, 0.5, 0.0)):
-    """Skeleton whose joints all move at `speed` units/s from x = joint index."""
-    stamps = np.arange(0.0, seconds + 1e-9, 1.0 / fps)
-    joints = np.zeros((len(stamps), 25, 4), np.float32)
-    joints[..., 0] = np.arange(25)
-    joints[..., :3] += stamps[:, None, None] * np.asarray(speed)
-    joints[..., 3] = 0.9
-    return stamps, joints
 
 
 def window(seed: int = 0, fps: float = 30.0):

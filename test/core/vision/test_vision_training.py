@@ -1,10 +1,11 @@
 """Training: split, augmentation, determinism, and a short run on synthetic clips that learns."""
 import numpy as np
 import pytest
+from vision_helpers import training_windows
 
 from avar_ros.core.data.synthetic import generate_clip
 from avar_ros.core.vision.features import fine_length
-from avar_ros.core.vision.train import (balance_augment, clip_windows, dataset_windows,
+from avar_ros.core.vision.train import (balance_augment, dataset_windows,
                                         derive_timing, metrics, speed_variants, split_clips,
                                         split_mode, time_parts, train, TrainOptions, VAL_FRACTION,
                                         WindowData, window_nose)
@@ -15,10 +16,7 @@ CLASSES = ['sweep', 'cut', 'roll']
 @pytest.fixture(scope='module')
 def windows():
     """Synthetic clips of three activities, refined and windowed as for training."""
-    clips = [generate_clip(label, seed=10 * i + k, duration=4.0)
-             for i in range(12) for k, label in enumerate(CLASSES)]
-    options = TrainOptions(n_frames=10, window_duration=2.0, train_hop=0.5, min_frames=8)
-    return clip_windows(clips, CLASSES, options, speed_variants(options))
+    return training_windows(CLASSES, 12, 4.0, 10)
 
 
 def test_timing_follows_the_clips_when_they_are_short():

@@ -1,21 +1,12 @@
 """Ring buffer, hop scheduling and skip rules of vision windows."""
 import numpy as np
 import pytest
+from vision_helpers import linear_stream
 
 from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
 from avar_ros.core.vision.window import skip_reason, SlidingWindows
 
 EPOCH = 1_780_000_000 * NS_PER_S + 123_456_789  # ns: today's epoch with odd nanoseconds
-
-
-def linear_stream(fps: float, seconds: float, speed=(1.0, 0.5, 0.0)):
-    """Synthetic skeleton whose joints all move at `speed` m/s from x = joint index."""
-    stamps = np.arange(0.0, seconds + 1e-9, 1.0 / fps)
-    joints = np.zeros((len(stamps), 25, 4), np.float32)
-    joints[..., 0] = np.arange(25)
-    joints[..., :3] += stamps[:, None, None] * np.asarray(speed)
-    joints[..., 3] = 0.9
-    return stamps, joints
 
 
 def test_windows_come_every_hop_of_stamp_time_and_hold_the_window_duration():
