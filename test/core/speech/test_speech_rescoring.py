@@ -57,13 +57,22 @@ def knead_recogniser():
     return WhisperRecogniser(prompt=build_prompt(words), words=words)
 
 
-def test_rescoring_hears_an_enrolled_homophone(knead_recogniser):
-    samples, rate = speak('I knead the dough', Voice('en-gb', 140))
+def spoken_without_rescoring(recogniser, text, voice):
+    """Speak `text`; return (audio, its transcript without rescoring, the rescored count).
+
+    Rescoring is switched back on (margin 6) for the calls that follow.
+    """
+    samples, rate = speak(text, voice)
     audio = resample(samples.astype(np.float32) / 32768, rate)
-    knead_recogniser.rescore_margin = 0.0
-    plain = knead_recogniser.transcribe(audio)
-    knead_recogniser.rescore_margin = 6.0
-    before = knead_recogniser.rescored
+    recogniser.rescore_margin = 0.0
+    plain = recogniser.transcribe(audio)
+    recogniser.rescore_margin = 6.0
+    return audio, plain, recogniser.rescored
+
+
+def test_rescoring_hears_an_enrolled_homophone(knead_recogniser):
+    audio, plain, before = spoken_without_rescoring(knead_recogniser, 'I knead the dough',
+                                                    Voice('en-gb', 140))
     second = knead_recogniser.transcribe(audio)
     assert 'need' in plain.text.lower().split()  # Whisper alone writes the common word
     assert 'knead' in second.text.lower() and knead_recogniser.rescored == before + 1
@@ -75,11 +84,7 @@ def test_rescoring_hears_an_enrolled_homophone(knead_recogniser):
 
 
 def test_rescoring_leaves_a_line_without_a_near_verb_alone(knead_recogniser):
-    samples, rate = speak('where did I put the salt', Voice('en-us', 160))
-    audio = resample(samples.astype(np.float32) / 32768, rate)
-    knead_recogniser.rescore_margin = 0.0
-    plain = knead_recogniser.transcribe(audio)
-    knead_recogniser.rescore_margin = 6.0
-    before = knead_recogniser.rescored
+    audio, plain, before = spoken_without_rescoring(
+        knead_recogniser, 'where did I put the salt', Voice('en-us', 160))
     assert knead_recogniser.transcribe(audio) == plain and knead_recogniser.rescored == before
     assert plain.text.lower().startswith('where did i put')
