@@ -19,6 +19,7 @@ from mcap_ros2.writer import Writer
 
 from avar_ros.core.data.sequence import NO_LABEL, SkeletonSequence, Utterance
 from avar_ros.core.skeleton.body25 import NUM_JOINTS
+from avar_ros.ros import topics
 
 SKELETON_ARRAY = 'avar_msgs/msg/SkeletonArray'
 TRANSCRIPT = 'avar_msgs/msg/Transcript'
@@ -31,11 +32,11 @@ _REPO_MSGS = Path(__file__).resolve().parents[3] / 'msg_defs' / 'msg'
 
 @dataclass(frozen=True)
 class BagTopics:
-    """Topic names of a recording (the pipeline's defaults, see avar_ros.ros.topics)."""
+    """Topic names of a recording: the pipeline's defaults in the root namespace."""
 
-    skeletons: str = '/openpose/skeletons'
-    transcript: str = '/speech/transcript'
-    ground_truth: str = '/avar/ground_truth'
+    skeletons: str = '/' + topics.OPENPOSE_SKELETONS
+    transcript: str = '/' + topics.SPEECH_TRANSCRIPT
+    ground_truth: str = '/' + topics.GROUND_TRUTH
 
 
 def _msg_file(package: str, name: str) -> Path:
