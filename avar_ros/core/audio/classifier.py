@@ -5,6 +5,13 @@ the softmax has a temperature (cosines lie in [-1, 1], so a plain softmax over t
 uniform), a class may list synonyms (its similarity is the maximum over its words), and the
 answer is "unknown" when the best similarity stays below `min_similarity`.
 
+A class word anywhere: when the content verb is no class word, a class word (verb or synonym, in
+any inflection: "diced", "sweeping") that may be a verb wherever it stands in the utterance takes
+its place, the first in text order (`VerbExtraction.mentions`): speech transcripts are noisy
+("Alright, type a gun, dice, and miss in." -> dice, "I'm not calling on needing sweeping." ->
+sweep). Such words heading a noun phrase or modifying a noun ("the sweeping brush", "a bread
+roll", "is it clean") do not count. One-word class words only.
+
 Verbs no class lists (with `cues`, WordNet's tables of wordnet.py): an unlisted verb's similarity
 with a class is the larger of its cosine and its WordNet score (julienne is a manner of cutting).
 When the verb still resembles no class (or there is none), a tool or object noun of the parse
@@ -31,6 +38,7 @@ import numpy as np
 from avar_ros.core.activities import UNKNOWN, ActivityClass, Prediction
 from avar_ros.core.audio.verbs import VerbExtractor
 from avar_ros.core.audio.wordnet import WordNetCues
+from avar_ros.core.data.spoken_lines import verb_forms
 from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE
 
 REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid bytes
@@ -114,6 +122,8 @@ class AudioClassifier:
         self._class_vectors = [np.stack([vectors.vector(w) for w in words])
                                for words in self._class_words]
         self._listed = frozenset(w for words in self._class_words for w in words)
+        self._forms = {form: word for word in sorted(self._listed) if ' ' not in word
+                       for form in verb_forms(word).values()}
         if cues is not None and cues.labels != self.labels:
             raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
         self.cues = cues
@@ -128,6 +138,14 @@ class AudioClassifier:
         sims = np.array([float(np.max(m @ v)) for m in self._class_vectors])
         related = self.cues.verb(verb) if self.cues and verb not in self._listed else None
         return sims if related is None else np.maximum(sims, related)
+
+    def class_word(self, mentions) -> Optional[str]:
+        """Return the class word of the first of `mentions` ((form, lemma) pairs) that is one."""
+        for form, lemma in mentions:
+            word = self._forms.get(form) or self._forms.get(lemma)
+            if word:
+                return word
+        return None
 
     def object_similarities(self, verb: Optional[str],
                             objects) -> Tuple[Optional[np.ndarray], Optional[str]]:
@@ -182,6 +200,8 @@ class AudioClassifier:
             return AudioResult(None, reason='empty', notes=tuple(notes))
         extraction = self.extractor.extract(text)
         verb = extraction.verb
+        if verb not in self._listed:
+            verb = self.class_word(extraction.mentions) or verb
         sims = None if verb is None else self.similarities(verb)
         cue = None
         if sims is None or sims.max() < self.min_similarity:

@@ -29,6 +29,13 @@ floor with the sponge"); without any verb only a noun that is the sentence root 
 pin") or follows "with" / "using". Tools ("with" / "using") come first; each is given as its
 terms, compound first ("rolling_pin", "pin"), for the classifier's WordNet cues.
 
+Every word that may be a verb wherever it stands is returned too (`mentions`, in text order, as
+(form, lemma)): a word tagged as a verb, or a noun / interjection that does not head a noun phrase
+(no determiner, possessive, number or adjective before it), modifies no noun ("the sweeping
+brush", "cake mix") and is no predicate ("is the processor clean"). A speech transcript is noisy
+("Alright, type a gun, dice, and miss in"): the classifier takes a class word among them when the
+content verb names no class.
+
 Text that is mostly not English (fewer than `min_english` of its words are in spaCy's English
 lemma tables or stop words: "Ich schneide die Zwiebeln") yields None as well, with reason
 'not_english', since the English parser would otherwise turn a German pronoun into a verb.
@@ -74,6 +81,7 @@ class VerbExtraction:
     candidates: Tuple[str, ...] = ()
     reason: Optional[str] = None  # 'no_words' | 'not_english' | 'no_verb' when verb is None
     objects: Tuple[Tuple[str, ...], ...] = ()  # tool / object nouns, each as its terms
+    mentions: Tuple[Tuple[str, str], ...] = ()  # (form, lemma) of every word that may be a verb
 
 
 class VerbExtractor:
@@ -121,10 +129,22 @@ class VerbExtractor:
             if verb:
                 candidates.append(verb)
                 first = first or sentence
+        mentions = tuple((t.lower_, t.lemma_.lower()) for t in words if self._may_be_verb(t))
         if not candidates:
             objects = tuple(o for sentence in doc.sents for o in _objects(sentence, False))
-            return VerbExtraction(None, reason='no_verb', objects=objects)
-        return VerbExtraction(candidates[0], tuple(candidates), objects=_objects(first, True))
+            return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions)
+        return VerbExtraction(candidates[0], tuple(candidates), objects=_objects(first, True),
+                              mentions=mentions)
+
+    def _may_be_verb(self, token) -> bool:
+        """Whether `token` may be a verb wherever it stands (module docstring)."""
+        if token.pos_ == 'AUX':
+            return False
+        if token.pos_ == 'VERB' or token.tag_.startswith('VB'):
+            return not (token.dep_ in _MODIFIERS and token.head.pos_ in ('NOUN', 'PROPN'))
+        if token.pos_ not in ('NOUN', 'PROPN', 'INTJ') or token.dep_ in _MODIFIERS + _PREDICATE:
+            return False
+        return not any(c.dep_ in _NOUN_PHRASE for c in token.children)
 
     def _sentence_verb(self, sentence) -> Optional[str]:
         """Return the content verb of one sentence (module docstring, steps 1-3), or None."""
@@ -202,6 +222,10 @@ class VerbExtractor:
         return lemmas[0].lower() if lemmas else word
 
 
+# A word in these relations modifies a noun; with such a child it heads a noun phrase.
+_MODIFIERS = ('compound', 'amod', 'nmod', 'poss')
+_NOUN_PHRASE = ('det', 'poss', 'nummod', 'amod', 'compound')
+_PREDICATE = ('appos', 'attr', 'acomp', 'oprd')  # "is the processor clean", "it is a mix"
 _OBJECT_DEPS = ('dobj', 'pobj', 'nsubjpass', 'conj', 'attr', 'oprd', 'npadvmod', 'appos', 'ROOT')
 _INSTRUMENT = ('with', 'using')
 

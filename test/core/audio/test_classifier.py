@@ -133,3 +133,31 @@ def test_the_default_temperature_is_the_fusion_models_one(vectors):
     from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE, FusionModel
     assert AudioClassifier(vectors, load_activities()).temperature == DEFAULT_AUDIO_TEMPERATURE
     assert FusionModel.unit(['a', 'b']).audio_temperature == DEFAULT_AUDIO_TEMPERATURE
+
+
+CLASS_WORD_ELSEWHERE = [  # noisy transcripts: the parse's main verb names no class
+    ('Alright, type a gun, dice, and miss in.', 'type', 'dice', 'cut'),
+    ("I'm not calling on needing sweeping.", 'call', 'sweep', 'sweep'),
+    ('Rise, Rise, Rise, Please stir and rethink here first.', 'rise', 'stir', 'stir'),
+    ('I typed it and then peeled', 'type', 'peel', 'peel'),
+]
+
+
+@pytest.mark.parametrize('text,main_verb,verb,label', CLASS_WORD_ELSEWHERE,
+                         ids=[t for t, *_ in CLASS_WORD_ELSEWHERE])
+def test_a_class_word_anywhere_beats_a_main_verb_of_no_class(classifier, text, main_verb, verb,
+                                                             label):
+    assert classifier.extractor.extract(text).verb == main_verb
+    result = classifier.classify(text)
+    assert (result.verb, result.prediction.label) == (verb, label)
+
+
+@pytest.mark.parametrize('text', ['I bought a bread roll', 'is the food processor clean',
+                                  'my skin is dry today', 'I love this cake mix'])
+def test_a_class_word_in_a_noun_phrase_names_no_activity(classifier, text):
+    result = classifier.classify(text)
+    assert result.prediction is None or result.prediction.label == UNKNOWN
+
+
+def test_a_listed_main_verb_is_kept_over_a_later_class_word(classifier):
+    assert classifier.classify('I cut the bread and then wipe the table').verb == 'cut'

@@ -120,3 +120,10 @@ OBJECTS = [
 def test_tool_and_object_nouns_come_with_the_verb(text, verb, objects):
     found = VerbExtractor().extract(text)
     assert found.verb == verb and found.objects == objects
+
+
+def test_words_that_may_be_verbs_anywhere_are_mentioned(resolving):
+    mentions = resolving.extract('Alright, type a gun, dice, and miss in.').mentions
+    assert [form for form, _ in mentions] == ['type', 'dice', 'miss']
+    assert resolving.extract('the sweeping brush is in the cupboard').mentions == ()
+    assert resolving.extract('is the food processor clean').mentions == ()
