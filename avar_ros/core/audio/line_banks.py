@@ -8,6 +8,13 @@ Two banks beside the generated ones of `avar_ros.core.data.spoken_lines.unlisted
   banks, but for a few compounds that share a head with them (speed peeler, paper towel).
 - `DEV`: written afterwards to tune on, beside the generated 'tune' bank, with other words again
   (but for a few heads: potato peeler, pizza dough).
+- `KITCHEN`: written in one go in the second round (issue 11), before any of its lines or of
+  `DEV2` was measured, in the way people talk while they cook ("there's rice all over the floor,
+  let me deal with it", "giving the risotto a swirl"), and committed before the first
+  measurement: reported, never tuned on, read only as totals.
+- `DEV2`: written with `KITCHEN`, right after it, to tune on in the second round; its manner
+  verbs are others than those of `KITCHEN` (common tools and objects, broom, knife, spoon, pin,
+  dough, recur).
 
 Each activity line names its activity by a manner or near-synonym verb, a tool, or only the thing
 worked on; `*_NEUTRAL` lines name tools and objects in talk that names no activity. Labels are
@@ -176,4 +183,169 @@ DEV_NEUTRAL = (
     'I bought a stand mixer', 'the curry smells great', 'hand me the tea towel',
     'the pizza cutter is in the drawer', 'my potato peeler is new', 'the pastry is in the fridge',
     'is the smoothie cold', 'where are the peas', 'I love this balloon whisk',
+)
+
+KITCHEN = (
+    # sweep
+    ("I'm getting all the crumbs off the floor", 'sweep'),
+    ('just doing the floor with the broom', 'sweep'),
+    ("there's rice all over the floor, let me deal with it", 'sweep'),
+    ("I'll get the dustpan out for this mess", 'sweep'),
+    ('pushing the broom around the kitchen', 'sweep'),
+    ('collecting the dust into the pan', 'sweep'),
+    ("let me tidy the floor, it's covered in flour", 'sweep'),
+    ("the floor's a state, broom time", 'sweep'),
+    ('getting the bits out from under the cupboards', 'sweep'),
+    ('scooping the crumbs into the dustpan', 'sweep'),
+    # wipe
+    ('giving the counter a quick once-over with a cloth', 'wipe'),
+    ('mopping up the milk I spilled', 'wipe'),
+    ('let me dab the table dry', 'wipe'),
+    ("I'm sponging down the worktop", 'wipe'),
+    ('getting the sauce off the hob with a cloth', 'wipe'),
+    ('just drying the bench with a tea towel', 'wipe'),
+    ('rubbing the stains off the table', 'wipe'),
+    ("the table's sticky, I'll get a damp cloth on it", 'wipe'),
+    ('degreasing the stove top', 'wipe'),
+    ('let me get the spill up with some kitchen paper', 'wipe'),
+    # cut
+    ("I'm cubing the potatoes", 'cut'),
+    ('mincing the garlic now', 'cut'),
+    ('halving the peppers', 'cut'),
+    ('shredding the cabbage', 'cut'),
+    ('just trimming the fat off the chicken', 'cut'),
+    ('carving the roast', 'cut'),
+    ("I'll get the knife into these carrots", 'cut'),
+    ('hacking the pumpkin in half', 'cut'),
+    ('getting the onions into rings', 'cut'),
+    ('taking the big knife to the melon', 'cut'),
+    # stir
+    ("keeping the sauce moving so it doesn't burn", 'stir'),
+    ('giving the risotto a swirl', 'stir'),
+    ('going round the pot with the wooden spoon', 'stir'),
+    ('swirling the milk in the pan', 'stir'),
+    ('just circling the spoon through the porridge', 'stir'),
+    ('let me get the spoon into the stew', 'stir'),
+    ('the sauce needs a turn with the spoon', 'stir'),
+    ('moving the onions around the pan', 'stir'),
+    ("churning the soup so it doesn't catch", 'stir'),
+    ('keeping an eye on the gravy and giving it a swish', 'stir'),
+    # roll
+    ("I'm getting the dough nice and thin with the pin", 'roll'),
+    ('spreading the pastry out on the counter', 'roll'),
+    ('pressing the dough out into a big circle', 'roll'),
+    ('working the pin over the pastry', 'roll'),
+    ('let me get the rolling pin on this dough', 'roll'),
+    ('making the pizza base thinner', 'roll'),
+    ('stretching the pasta sheet out', 'roll'),
+    ('shaping the dough into a long sausage', 'roll'),
+    ('evening out the pie crust', 'roll'),
+    ('the pastry needs to be a lot thinner', 'roll'),
+    # mix
+    ('combining the eggs with the sugar', 'mix'),
+    ('folding in the flour', 'mix'),
+    ('tossing the salad', 'mix'),
+    ('whipping the cream', 'mix'),
+    ('getting the lumps out of the batter', 'mix'),
+    ('creaming the butter and sugar', 'mix'),
+    ('putting everything in the mixer', 'mix'),
+    ('throwing it all in the blender', 'mix'),
+    ('incorporating the cocoa into the batter', 'mix'),
+    ('working the eggs into the flour', 'mix'),
+    # peel
+    ('pulling the rind off the orange', 'peel'),
+    ('shelling the boiled eggs', 'peel'),
+    ('zesting the lemon', 'peel'),
+    ('getting the papery bits off the garlic', 'peel'),
+    ('using the peeler on the cucumber', 'peel'),
+    ('hulling the strawberries', 'peel'),
+    ('paring the apples', 'peel'),
+    ('stripping the mango', 'peel'),
+    ('removing the outer layer of the onion', 'peel'),
+    ('scraping the new potatoes', 'peel'),
+)
+
+KITCHEN_NEUTRAL = (
+    "the broom's behind the door", 'did you buy more kitchen roll', 'pass me the peeler please',
+    'the dough has to rest for an hour', "I'm waiting for the oven to heat up",
+    'where did the big knife go', 'the potatoes are in the bottom drawer',
+    'can you put the whisk in the dishwasher', 'the soup smells amazing', 'is the kettle on',
+    "we're out of eggs", 'the floor is still wet', "open the window, it's hot",
+    'my phone is ringing', 'the pastry came out too thick last time',
+    'I put the onions in the fridge', 'the dustpan is under the sink',
+    'this cutting board is too small', 'turn the music down a bit',
+    'the mixing bowl is in the cupboard',
+)
+
+DEV2 = (
+    # sweep
+    ("I'm clearing the tiles of crumbs", 'sweep'),
+    ('let me do a quick go round the floor with the broom', 'sweep'),
+    ('getting the sand up off the lino', 'sweep'),
+    ("I'm herding the dust bunnies into a pile", 'sweep'),
+    ("dustpan and broom, the floor's filthy", 'sweep'),
+    ('raking the crumbs together on the floor', 'sweep'),
+    ("the floor under the table needs doing, it's all crumbs", 'sweep'),
+    ('let me get the flour up off the floor', 'sweep'),
+    # wipe
+    ("I'm washing down the table", 'wipe'),
+    ('going over the worktop with a wet rag', 'wipe'),
+    ('drying off the draining board', 'wipe'),
+    ('getting the grease off the cooker with a sponge', 'wipe'),
+    ('let me mop the counter', 'wipe'),
+    ('soaking up the spilled wine with paper towels', 'wipe'),
+    ('doing the surfaces with the spray and a cloth', 'wipe'),
+    ('the hob needs a rub with the cloth', 'wipe'),
+    # cut
+    ("I'm chunking the pineapple", 'cut'),
+    ('shaving the parmesan', 'cut'),
+    ('jointing the chicken', 'cut'),
+    ("I'm doing the carrots into sticks", 'cut'),
+    ('trimming the ends off the beans', 'cut'),
+    ('lopping the tops off the leeks', 'cut'),
+    ('the knife on the cucumber please', 'cut'),
+    ("I'm making wedges out of the potatoes", 'cut'),
+    # stir
+    ('rotating the spoon through the soup', 'stir'),
+    ('keeping the porridge going with a spoon', 'stir'),
+    ('going round and round the pot with the ladle', 'stir'),
+    ('the wooden spoon in the custard, slowly', 'stir'),
+    ('turning over the onions in the pan', 'stir'),
+    ('whirling the spoon in the cocoa', 'stir'),
+    ('giving the chili a quick go round with the spoon', 'stir'),
+    ('agitating the stock', 'stir'),
+    # roll
+    ("working the dough out till it's thin", 'roll'),
+    ('the pin over the fondant, nice and even', 'roll'),
+    ('getting the gingerbread dough to a quarter inch', 'roll'),
+    ('making the shortbread dough flat for the cutters', 'roll'),
+    ('lengthening the dough into a rope', 'roll'),
+    ("I'm sheeting out the dough for the croissants", 'roll'),
+    ('going over the pastry with the pin a few more times', 'roll'),
+    ('making the tortillas thin and round', 'roll'),
+    # mix
+    ('coating the pasta in the sauce', 'mix'),
+    ('marrying the oil and vinegar', 'mix'),
+    ('aerating the batter', 'mix'),
+    ('bringing the dough together', 'mix'),
+    ('putting the ingredients through the food mixer', 'mix'),
+    ('getting the flour and the water together into a batter', 'mix'),
+    ('scrambling the eggs', 'mix'),
+    ('the electric mixer on the cake batter', 'mix'),
+    # peel
+    ('podding the broad beans', 'peel'),
+    ('stripping the husks off the corn', 'peel'),
+    ('de-shelling the prawns', 'peel'),
+    ('taking the rind off the mandarin', 'peel'),
+    ('grating the rind off the lime', 'peel'),
+    ('taking the outer leaves off the sprouts', 'peel'),
+    ('the peeler on the parsnips', 'peel'),
+    ('stripping the peel off the mango', 'peel'),
+)
+
+DEV2_NEUTRAL = (
+    'the broom is in the garage', "where's the ladle", 'the pin is dusty', 'we need new sponges',
+    'the pineapple is ripe', 'the pizza dough is from the shop', 'the blender is too loud',
+    'who used my good knife', 'the rug is new', 'the cream is off', 'the prawns are frozen',
+    'dinner is at seven', "I can't find the rolling pin", 'the sauce is too salty',
 )
