@@ -17,4 +17,3 @@ def test_every_class_has_its_lines_in_every_bank():
 def test_the_banks_share_no_line_and_repeat_none():
     lines = [t for bank, neutral in BANKS.values() for t in [t for t, _ in bank] + list(neutral)]
     assert len(lines) == len(set(lines)) == (70 + 20) + (56 + 12) + (70 + 20) + (56 + 14)
-
