@@ -8,7 +8,7 @@
     # empty = the installed share/avar_ros/models/fusion_default.npz.
     fusion_model_path: ''
     # Answer "unknown" when the verb's best cosine similarity with a class is below this (fitted).
-    min_similarity: 0.56
+    min_similarity: 0.5
     # Transcripts longer than this many characters are cut (at a word boundary) before parsing.
     max_chars: 2000
     # Resolve light verbs ("I am going to / want to / let me X") down to the content verb X.

@@ -208,23 +208,30 @@ def _evaluate_unlisted(args, activities, splits, model):
     from avar_ros.core.data.spoken_lines import unlisted_set
     labels = [a.label for a in activities]
     known = set(labels)
+
+    def bank(lines, neutral):
+        return [(t, k) for t, k in lines if k in known] + [(t, None) for t in neutral]
     banks = {
         'tune': unlisted_set(activities, args.seed + 2, args.unlisted_per_class, 'tune'),
-        'dev': [(t, k) for t, k in line_banks.DEV if k in known]
-        + [(t, None) for t in line_banks.DEV_NEUTRAL],
+        'dev': bank(line_banks.DEV, line_banks.DEV_NEUTRAL),
+        'dev2': bank(line_banks.DEV2, line_banks.DEV2_NEUTRAL),
         'report': unlisted_set(activities, args.seed + 3, args.unlisted_per_class, 'report'),
-        'fresh': [(t, k) for t, k in line_banks.FRESH if k in known]
-        + [(t, None) for t in line_banks.FRESH_NEUTRAL],
+        'fresh': bank(line_banks.FRESH, line_banks.FRESH_NEUTRAL),
+        'kitchen': bank(line_banks.KITCHEN, line_banks.KITCHEN_NEUTRAL),
     }
+    tuned = ('tune', 'dev', 'dev2')
     print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on; synthetic '
           "lines, not real speech). Tuned on: the generated 'tune' bank and the hand-written "
-          "DEV lines (min_similarity is fitted on them + the train lines). Not tuned on: the "
-          "generated 'report' bank (words and templates disjoint from 'tune') and the "
-          'hand-written FRESH lines (written before the rules were tuned, read only as totals). '
-          'Listed and neutral: the test lines above. [95 % Wilson interval]\n')
-    print('| WordNet cues | min_similarity | tune (tuned on) | DEV (tuned on) | report | FRESH | '
-          'listed verbs and forms | neutral rejection | FRESH neutral rejection |\n'
-          + '|---' * 9 + '|')
+          "DEV and DEV2 lines (min_similarity is fitted on them + the train lines). Not tuned "
+          "on: the generated 'report' bank (words and templates disjoint from 'tune') and the "
+          'hand-written FRESH and KITCHEN lines (read only as totals). Listed and neutral: the '
+          'test lines above; neutral rejection of the hand-written banks: their neutral lines. '
+          '[95 % Wilson interval]\n')
+    hand_written = [name for name in banks if name not in ('tune', 'report')]
+    print('| WordNet cues | min_similarity | tune (tuned on) | DEV (tuned on) | DEV2 (tuned on) '
+          '| report | FRESH | KITCHEN | listed verbs and forms | neutral rejection | '
+          + ' | '.join(f'{name.upper()} neutral rejection' for name in hand_written)
+          + ' |\n' + '|---' * (len(banks) + 4 + len(hand_written)) + '|')
     extractor, out = VerbExtractor(True), []
     for cues in (None, WordNetCues.load(activities)):
         classifier = _make_classifier(args, model, True, extractor, True, cues)
@@ -232,15 +239,16 @@ def _evaluate_unlisted(args, activities, splits, model):
         threshold = args.unlisted_min_similarity
         if threshold is None:
             threshold = evaluation.fit_min_similarity(
-                evaluation.score(classifier, splits['train']) + scored['tune'] + scored['dev'],
-                labels)
+                evaluation.score(classifier, splits['train'])
+                + [item for name in tuned for item in scored[name]], labels)
         m = {name: evaluation.metrics(s, labels, threshold) for name, s in scored.items()}
         listed = evaluation.metrics(evaluation.score(classifier, splits['test']), labels,
                                     threshold)
         row = {'model': model, 'wordnet_cues': cues is not None, 'min_similarity': threshold,
                'listed_accuracy': listed['accuracy'],
-               'neutral_rejection': listed['neutral_rejection'],
-               'fresh_neutral_rejection': m['fresh']['neutral_rejection']}
+               'neutral_rejection': listed['neutral_rejection']}
+        row.update({f'{name}_neutral_rejection': m[name]['neutral_rejection']
+                    for name in hand_written})
         row.update({f'{name}_accuracy': m[name]['accuracy'] for name in banks})
         row.update({f'{name}_lines': m[name]['n_activity'] for name in banks})
         out.append(row)
@@ -249,8 +257,8 @@ def _evaluate_unlisted(args, activities, splits, model):
         print(f"| {'on' if cues else 'off'} | {threshold:.2f} | " + ' | '.join(cells) + ' | '
               + evaluation.share(listed['accuracy'], listed['n_activity']) + ' | '
               + evaluation.share(listed['neutral_rejection'], listed['n_neutral']) + ' | '
-              + evaluation.share(m['fresh']['neutral_rejection'], m['fresh']['n_neutral'])
-              + ' |')
+              + ' | '.join(evaluation.share(m[name]['neutral_rejection'], m[name]['n_neutral'])
+                           for name in hand_written) + ' |')
     return out
 
 

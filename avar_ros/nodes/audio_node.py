@@ -31,7 +31,7 @@ PARAMETERS = (
     Param('fusion_model_path', '', 'fusion model file whose fitted audio temperature the softmax '
           'uses (the fusion node\'s model_path); empty = the installed '
           'share/avar_ros/models/fusion_default.npz', read_only=True),
-    Param('min_similarity', 0.56, 'answer "unknown" when the best cosine similarity is below this',
+    Param('min_similarity', 0.5, 'answer "unknown" when the best cosine similarity is below this',
           in_range(-1.0, 1.0)),
     Param('max_chars', 2000, 'longer transcripts are cut to this many characters', at_least(1)),
     Param('light_verb_resolution', True, 'resolve "going to / want to / let me X" down to X'),

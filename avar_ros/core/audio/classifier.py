@@ -14,10 +14,14 @@ roll", "is it clean") do not count. One-word class words only.
 
 Verbs no class lists (with `cues`, WordNet's tables of wordnet.py): an unlisted verb's similarity
 with a class is the larger of its cosine and its WordNet score (julienne is a manner of cutting).
-When the verb still resembles no class (or there is none), a tool or object noun of the parse
-decides ("I'm working with the rolling pin", "now the peeler"), but only after a verb that acts
-on things or a generic one (`GENERIC_VERBS`: use, work, do, ...) or with no verb at all: "pass
-me the knife" names no activity. A listed verb always wins, since it scores 1. The recogniser's
+The tool and object nouns of the parse add their evidence to an unlisted verb's, per class as a
+noisy-or, 1 - (1 - verb) (1 - `noun_weight` * nouns) ("twirl the spoon in the soup": twirl is
+no manner of stirring, the spoon is a stirring tool); after a generic verb (`GENERIC_VERBS`:
+use, work, do, make, keep, ...) or with no verb at all they alone decide ("I'm working with the
+rolling pin", "now the peeler"). Nouns count only after a verb that acts on or moves things (or
+a generic one): "buy a knife", "love this whisk" name no activity, nor do "pass me the knife",
+"who used my knife" (verbs.py gives no nouns there). A listed verb always wins, since it scores
+1. The recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
 probability 1 - c the transcript was misheard and says nothing (`weigh_by_confidence`).
 
@@ -44,8 +48,10 @@ from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE
 REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid bytes
 # Verbs that say one works on something without saying how: their tool or object may decide.
 GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'finish', 'continue',
-                           'start', 'get', 'go', 'prepare', 'take care', 'be', 'time'})
+                           'start', 'get', 'go', 'prepare', 'take care', 'be', 'time', 'make',
+                           'keep'})
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
+NOUN_WEIGHT = 1.0  # weight of the nouns' scores beside an unlisted verb's (noisy-or; tuned)
 
 
 @dataclass(frozen=True)
@@ -79,6 +85,11 @@ def weigh_by_confidence(probabilities, confidence):
     return confidence * probabilities + (1.0 - confidence) / probabilities.shape[-1]
 
 
+def combine(verb: np.ndarray, nouns: np.ndarray, weight: float) -> np.ndarray:
+    """Return the noisy-or of verb and (weighted) noun scores per class: either may name it."""
+    return 1.0 - (1.0 - np.clip(verb, 0.0, 1.0)) * (1.0 - weight * np.clip(nouns, 0.0, 1.0))
+
+
 def clip_confidence(confidence: float) -> Tuple[float, bool]:
     """Return the confidence clipped to [0, 1] (NaN -> 1: unknown) and whether it was invalid."""
     if math.isnan(confidence):
@@ -91,10 +102,10 @@ class AudioClassifier:
 
     def __init__(self, vectors, activities: Sequence[ActivityClass],
                  temperature: float = DEFAULT_AUDIO_TEMPERATURE,
-                 min_similarity: float = 0.56, max_chars: int = 2000,
+                 min_similarity: float = 0.5, max_chars: int = 2000,
                  resolve_light_verbs: bool = True, use_synonyms: bool = True,
                  extractor: Optional[VerbExtractor] = None,
-                 cues: Optional[WordNetCues] = None):
+                 cues: Optional[WordNetCues] = None, noun_weight: float = NOUN_WEIGHT):
         """Precompute the class-word vectors.
 
         Args:
@@ -127,6 +138,7 @@ class AudioClassifier:
         if cues is not None and cues.labels != self.labels:
             raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
         self.cues = cues
+        self.noun_weight = float(noun_weight)
 
     def similarities(self, verb: str) -> np.ndarray:
         """Return the similarity of `verb` with each class.
@@ -170,12 +182,14 @@ class AudioClassifier:
             best = scores if best is None else np.maximum(best, scores)
         return best, term
 
+    def _answer(self, sims: np.ndarray) -> str:
+        best = int(np.argmax(sims))
+        return self.labels[best] if sims[best] >= self.min_similarity else UNKNOWN
+
     def predict(self, sims: np.ndarray, confidence: float = 1.0) -> Prediction:
         """Return the prediction from class similarities, heard with `confidence`."""
         p = weigh_by_confidence(softmax(sims, self.temperature), confidence)
-        best = int(np.argmax(p))
-        label = self.labels[best] if sims[best] >= self.min_similarity else UNKNOWN
-        return Prediction(self.labels, p, label, float(p[best]))
+        return Prediction(self.labels, p, self._answer(sims), float(p.max()))
 
     def classify(self, text: str, confidence: float = 1.0) -> AudioResult:
         """Return the answer for one transcribed utterance (see the module docstring).
@@ -204,11 +218,13 @@ class AudioClassifier:
             verb = self.class_word(extraction.mentions) or verb
         sims = None if verb is None else self.similarities(verb)
         cue = None
-        if sims is None or sims.max() < self.min_similarity:
+        if verb not in self._listed:
             found, cue = self.object_similarities(verb, extraction.objects)
             if found is not None:  # a generic verb says nothing: its nouns alone decide
-                sims = (found if sims is None or verb in GENERIC_VERBS
-                        else np.maximum(sims, found))
+                alone = None if verb in GENERIC_VERBS else sims
+                sims = found if alone is None else combine(alone, found, self.noun_weight)
+                if alone is not None and self._answer(alone) == self._answer(sims):
+                    cue = None  # the verb alone gives the same answer
         if sims is None:
             return AudioResult(None, reason=extraction.reason, notes=tuple(notes))
         return AudioResult(self.predict(sims, confidence), verb,

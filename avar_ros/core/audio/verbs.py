@@ -26,7 +26,9 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
 Beside the verb, the nouns that may name a tool or the thing worked on are returned (`objects`):
 in the sentence of the content verb its objects, prepositional objects and conjuncts ("mop the
 floor with the sponge"); without any verb only a noun that is the sentence root ("now the rolling
-pin") or follows "with" / "using". Tools ("with" / "using") come first; each is given as its
+pin") or follows "with" / "using"; none in a sentence that names a recipient ("pass me the
+knife"), asks with a wh-word ("who used my knife", "where did you put the whisk") or is passive
+("the pasta machine is broken"). Tools ("with" / "using") come first; each is given as its
 terms, compound first ("rolling_pin", "pin"), for the classifier's WordNet cues.
 
 Every word that may be a verb wherever it stands is returned too (`mentions`, in text order, as
@@ -133,8 +135,8 @@ class VerbExtractor:
         if not candidates:
             objects = tuple(o for sentence in doc.sents for o in _objects(sentence, False))
             return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions)
-        return VerbExtraction(candidates[0], tuple(candidates), objects=_objects(first, True),
-                              mentions=mentions)
+        objects = () if _hands_over_or_asks(first) else _objects(first, True)
+        return VerbExtraction(candidates[0], tuple(candidates), objects=objects, mentions=mentions)
 
     def _may_be_verb(self, token) -> bool:
         """Whether `token` may be a verb wherever it stands (module docstring)."""
@@ -234,6 +236,13 @@ def _after_root_noun(token) -> bool:
     """Whether `token` is the object of a preposition on a noun root ("the grit on the floor")."""
     head = token.head.head
     return token.dep_ == 'pobj' and head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
+
+
+def _hands_over_or_asks(sentence) -> bool:
+    """Whether the sentence names a recipient ("pass me the knife"), asks ("who used it") or is
+    passive ("the pasta machine is broken")."""
+    return any(t.dep_ in ('dative', 'auxpass', 'nsubjpass')
+               or t.tag_ in ('WP', 'WP$', 'WRB', 'WDT') for t in sentence)
 
 
 def _objects(sentence, has_verb: bool) -> Tuple[Tuple[str, ...], ...]:

@@ -11,8 +11,9 @@ synonyms) this module builds one small table per class list:
   `VERB_BASE * SENSE_DECAY**rank * DEPTH_DECAY**depth`; or when the sense's gloss holds one
   ("mop: to wash or wipe with a mop"), scored as in a noun's gloss.
 - `nouns`: noun lemma (compounds joined by '_') -> score per class, from its first `NOUN_SENSES`
-  senses and their direct hypernyms: a verb sense derived from it (peeler -> peel, broom -> the
-  verb broom, a manner of sweeping), a class word in a compound ("rolling_pin"), or a class word
+  senses and their direct hypernyms: a verb sense derived from it that is its use (its gloss
+  names the noun, or the noun is its agent: peeler -> peel, broom -> the verb broom, a manner of
+  sweeping; not floor -> "knock down"), a class word in a compound ("rolling_pin"), or a class word
   in the gloss, stronger in a purpose clause ("for sweeping", "used to roll").
 - association (`association_tables`), for the nouns and verbs left without a score: how much more
   often than chance a form of the word shares a dictionary paragraph (GCIDE entries, WordNet
@@ -24,8 +25,10 @@ synonyms) this module builds one small table per class list:
   A word without any takes, times `ASSOC_GLOSS`, the best association of a noun in the gloss of
   its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir).
 - `activity_verbs`: verbs whose first sense acts on a thing (lexicographer files verb.contact,
-  verb.change, verb.creation) without being a manner of moving it ("put" is not); only with such a
-  verb (or none) does a tool or object decide the activity ("pass me the knife" does not).
+  verb.change, verb.creation) without placing it ("put", "bring" are not), or turns it in place
+  (verb.motion below move.v.03: "twirl the spoon"; not "pass", a way of travelling); only with
+  such a verb (or none) does a tool or object decide the activity ("buy a knife", "love this
+  whisk" do not; "pass me the knife" neither: its recipient says so).
 
 nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
@@ -56,6 +59,7 @@ ASSOC_BASE, ASSOC_COUNT, ASSOC_LIFT, ASSOC_KEEP, ASSOC_GLOSS = 1.0, 2.0, 5.0, 0.
 DERIVED, COMPOUND, PURPOSE, GLOSS, HYPERNYM_DECAY = 0.85, 0.85, 0.8, 0.7, 0.85
 ACTIVITY_LEXNAMES = ('verb.contact', 'verb.change', 'verb.creation')
 PLACING = 'move.v.02'  # "cause to move or shift into a new position": put, place, set, ...
+HANDLING = 'move.v.03'  # "perform a nontranslational motion": turn, twirl, shake (verb.motion)
 _PURPOSE_WORDS = ('for', 'to', 'in')  # "for sweeping", "used to roll", "used in paring"
 _PARTICLES = ('up', 'down', 'out', 'off', 'away', 'over')  # wipe_up, roll_out, peel_off
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
@@ -176,7 +180,7 @@ def noun_scores(wn, noun: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
         decay = SENSE_DECAY ** rank
         for lemma in sense.lemmas():
             for related in lemma.derivationally_related_forms():
-                if related.synset().pos() == 'v':  # that verb sense and its hypernyms
+                if _names_its_noun(related.synset(), noun):  # that verb sense, its hypernyms
                     add(synset_scores(related.synset(), owner), decay * DERIVED)
             for part in lemma.name().split('_')[:-1]:
                 part = part if part in owner else wn.morphy(part, 'v')
@@ -186,6 +190,17 @@ def noun_scores(wn, noun: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
         for hypernym in sense.hypernyms():
             add(_gloss_scores(wn, hypernym, owner, prefixes), decay * HYPERNYM_DECAY)
     return scores
+
+
+def _names_its_noun(verb, noun: str) -> bool:
+    """Whether a verb sense derived from `noun` is its use: "broom: sweep with a broom", "peeler".
+
+    Not "floor" -> "knock down with force" (deck, floor), a sense of the verb form only.
+    """
+    if verb.pos() != 'v':
+        return False
+    return (noun in _WORD.findall(verb.definition().lower())
+            or any(noun in (name + 'er', name + 'r', name + 'or') for name in verb.lemma_names()))
 
 
 def build_tables(class_words: Dict[str, Sequence[str]], cache: Path) -> dict:
@@ -283,10 +298,12 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
 
 def _acts_on_things(wn, verb: str) -> bool:
     senses = wn.synsets(verb, 'v')
-    if not senses or senses[0].lexname() not in ACTIVITY_LEXNAMES:
+    if not senses:
         return False
     ancestors = {s.name() for path in senses[0].hypernym_paths() for s in path}
-    return PLACING not in ancestors
+    if senses[0].lexname() == 'verb.motion':
+        return HANDLING in ancestors  # twirl, not walk or pass (travel.v.01)
+    return senses[0].lexname() in ACTIVITY_LEXNAMES and PLACING not in ancestors
 
 
 class WordNetCues:

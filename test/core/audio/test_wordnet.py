@@ -109,9 +109,10 @@ def test_a_tool_that_is_only_handled_names_no_activity(classifier, text):
     assert result.prediction is None or result.prediction.label == UNKNOWN, result
 
 
-def test_without_cues_such_lines_stay_unknown(vectors):
+def test_without_cues_such_lines_score_lower_or_not_at_all(vectors, classifier):
     plain = AudioClassifier(vectors, ACTIVITIES)
-    assert plain.classify('I will julienne the carrots').prediction.label == UNKNOWN
+    text = 'I will julienne the carrots'
+    assert plain.classify(text).similarities['cut'] < classifier.classify(text).similarities['cut']
     assert plain.classify("I'm busy with the broom").prediction is None
 
 
