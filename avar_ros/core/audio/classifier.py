@@ -119,6 +119,7 @@ class AudioClassifier:
             use_synonyms: score a class by the max over its verb and synonyms, else its verb only.
             extractor: a VerbExtractor to share (its own setting wins over resolve_light_verbs).
             cues: WordNet cues of these activities, for verbs no class lists (None: cosine only).
+            noun_weight: weight of the tool / object nouns beside an unlisted verb (noisy-or).
         """
         if temperature <= 0:
             raise ValueError(f'temperature must be > 0, got {temperature}')

@@ -239,8 +239,7 @@ def _after_root_noun(token) -> bool:
 
 
 def _hands_over_or_asks(sentence) -> bool:
-    """Whether the sentence names a recipient ("pass me the knife"), asks ("who used it") or is
-    passive ("the pasta machine is broken")."""
+    """Whether the sentence names a recipient, asks with a wh-word or is passive."""
     return any(t.dep_ in ('dative', 'auxpass', 'nsubjpass')
                or t.tag_ in ('WP', 'WP$', 'WRB', 'WDT') for t in sentence)
 
