@@ -18,10 +18,10 @@ The tool and object nouns of the parse add their evidence to an unlisted verb's,
 noisy-or, 1 - (1 - verb) (1 - `noun_weight` * nouns) ("twirl the spoon in the soup": twirl is
 no manner of stirring, the spoon is a stirring tool); after a generic verb (`GENERIC_VERBS`:
 use, work, do, make, keep, ...) or with no verb at all they alone decide ("I'm working with the
-rolling pin", "now the peeler"). Nouns count only after a verb that acts on or moves things (or
-a generic one): "buy a knife", "love this whisk" name no activity, nor do "pass me the knife",
-"who used my knife" (verbs.py gives no nouns there). A listed verb always wins, since it scores
-1. The recogniser's
+rolling pin", "now the peeler"), and a generic verb without them scores 0 ("it is getting
+late"). Nouns count only after a verb that acts on or turns things (or a generic one): "buy a
+knife", "love this whisk" name no activity, nor do "pass me the knife", "who used my knife"
+(verbs.py gives no nouns there). A listed verb always wins, since it scores 1. The recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
 probability 1 - c the transcript was misheard and says nothing (`weigh_by_confidence`).
 
@@ -218,11 +218,13 @@ class AudioClassifier:
         if verb not in self._listed:
             verb = self.class_word(extraction.mentions) or verb
         sims = None if verb is None else self.similarities(verb)
+        if verb in GENERIC_VERBS and verb not in self._listed:
+            sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing
         cue = None
         if verb not in self._listed:
             found, cue = self.object_similarities(verb, extraction.objects)
             if found is not None:  # a generic verb says nothing: its nouns alone decide
-                alone = None if verb in GENERIC_VERBS else sims
+                alone = None if verb is None or verb in GENERIC_VERBS else sims
                 sims = found if alone is None else combine(alone, found, self.noun_weight)
                 if alone is not None and self._answer(alone) == self._answer(sims):
                     cue = None  # the verb alone gives the same answer

@@ -23,7 +23,8 @@ synonyms) this module builds one small table per class list:
   (lift, log-scaled: 1 at `ASSOC_LIFT`, 0 at chance) and damped when there are few: score
   `ASSOC_BASE * share * min(1, log(lift) / log(ASSOC_LIFT)) * (1 - exp(-co_total / ASSOC_COUNT))`.
   A word without any takes, times `ASSOC_GLOSS`, the best association of a noun in the gloss of
-  its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir).
+  its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir). Stop
+  words take no part: as nouns ("a": vitamin A, "be": beryllium) they joined every gloss.
 - `activity_verbs`: verbs whose first sense acts on a thing (lexicographer files verb.contact,
   verb.change, verb.creation) without placing it ("put", "bring" are not), or turns it in place
   (verb.motion below move.v.03: "twirl the spoon"; not "pass", a way of travelling); only with
@@ -242,6 +243,7 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
     Every one-word WordNet lemma that is no class word, scored as the module docstring says.
     """
     import scipy.sparse as sparse
+    from spacy.lang.en.stop_words import STOP_WORDS
 
     from avar_ros.core.audio.fasttext_model import GCIDE_FILE, gcide_lines, wordnet_lines
     lines = list(wordnet_lines()) + (list(gcide_lines()) if GCIDE_FILE.is_file() else [])
@@ -269,7 +271,8 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
     per_class = np.asarray(classes.sum(0)).ravel()
     out = {}
     for pos in ('n', 'v'):
-        lemmas = sorted({w for w in wn.all_lemma_names(pos) if '_' not in w and w not in owner})
+        lemmas = sorted({w for w in wn.all_lemma_names(pos)
+                         if '_' not in w and w not in owner and w not in STOP_WORDS})
         found = occurs(lemmas, pos)
         counts = np.asarray(found.sum(0)).ravel()
         shared = np.asarray((found.T @ classes).todense())
@@ -283,7 +286,8 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
                             for k in np.flatnonzero(row >= ASSOC_KEEP)}
                     for lemma, row in zip(lemmas, scores) if row.max() >= ASSOC_KEEP}
     for pos in ('n', 'v'):  # second order: through the words of the gloss ("ladle: a spoon ...")
-        lemmas = {w for w in wn.all_lemma_names(pos) if '_' not in w and w not in owner}
+        lemmas = {w for w in wn.all_lemma_names(pos)
+                  if '_' not in w and w not in owner and w not in STOP_WORDS}
         for lemma in sorted(lemmas - set(out[pos])):
             found: Dict[str, float] = {}
             for sense in wn.synsets(lemma, pos)[:NOUN_SENSES]:
