@@ -215,23 +215,26 @@ def _evaluate_unlisted(args, activities, splits, model):
         'tune': unlisted_set(activities, args.seed + 2, args.unlisted_per_class, 'tune'),
         'dev': bank(line_banks.DEV, line_banks.DEV_NEUTRAL),
         'dev2': bank(line_banks.DEV2, line_banks.DEV2_NEUTRAL),
+        'dev3': bank((), line_banks.DEV3_NEUTRAL),
         'report': unlisted_set(activities, args.seed + 3, args.unlisted_per_class, 'report'),
         'fresh': bank(line_banks.FRESH, line_banks.FRESH_NEUTRAL),
         'kitchen': bank(line_banks.KITCHEN, line_banks.KITCHEN_NEUTRAL),
     }
-    tuned = ('tune', 'dev', 'dev2')
+    tuned = ('tune', 'dev', 'dev2', 'dev3')
     print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on; synthetic '
           "lines, not real speech). Tuned on: the generated 'tune' bank and the hand-written "
-          "DEV and DEV2 lines (min_similarity is fitted on them + the train lines). Not tuned "
+          "DEV and DEV2 lines, and the neutral DEV3 lines (other kitchen work: 'I'm frying the "
+          "onions'); min_similarity is fitted on them + the train lines. Not tuned "
           "on: the generated 'report' bank (words and templates disjoint from 'tune') and the "
           'hand-written FRESH and KITCHEN lines (read only as totals). Listed and neutral: the '
           'test lines above; neutral rejection of the hand-written banks: their neutral lines. '
           '[95 % Wilson interval]\n')
     hand_written = [name for name in banks if name not in ('tune', 'report')]
+    activity = [name for name in banks if name != 'dev3']
     print('| WordNet cues | min_similarity | tune (tuned on) | DEV (tuned on) | DEV2 (tuned on) '
           '| report | FRESH | KITCHEN | listed verbs and forms | neutral rejection | '
           + ' | '.join(f'{name.upper()} neutral rejection' for name in hand_written)
-          + ' |\n' + '|---' * (len(banks) + 4 + len(hand_written)) + '|')
+          + ' |\n' + '|---' * (len(activity) + 4 + len(hand_written)) + '|')
     extractor, out = VerbExtractor(True), []
     for cues in (None, WordNetCues.load(activities)):
         classifier = _make_classifier(args, model, True, extractor, True, cues)
@@ -249,11 +252,11 @@ def _evaluate_unlisted(args, activities, splits, model):
                'neutral_rejection': listed['neutral_rejection']}
         row.update({f'{name}_neutral_rejection': m[name]['neutral_rejection']
                     for name in hand_written})
-        row.update({f'{name}_accuracy': m[name]['accuracy'] for name in banks})
-        row.update({f'{name}_lines': m[name]['n_activity'] for name in banks})
+        row.update({f'{name}_accuracy': m[name]['accuracy'] for name in activity})
+        row.update({f'{name}_lines': m[name]['n_activity'] for name in activity})
         out.append(row)
         cells = [evaluation.share(m[name]['accuracy'], m[name]['n_activity'])
-                 for name in banks]
+                 for name in activity]
         print(f"| {'on' if cues else 'off'} | {threshold:.2f} | " + ' | '.join(cells) + ' | '
               + evaluation.share(listed['accuracy'], listed['n_activity']) + ' | '
               + evaluation.share(listed['neutral_rejection'], listed['n_neutral']) + ' | '

@@ -14,14 +14,15 @@ roll", "is it clean") do not count. One-word class words only.
 
 Verbs no class lists (with `cues`, WordNet's tables of wordnet.py): an unlisted verb's similarity
 with a class is the larger of its cosine and its WordNet score (julienne is a manner of cutting).
-The tool and object nouns of the parse add their evidence to an unlisted verb's, per class as a
-noisy-or, 1 - (1 - verb) (1 - `noun_weight` * nouns) ("twirl the spoon in the soup": twirl is
-no manner of stirring, the spoon is a stirring tool); after a generic verb (`GENERIC_VERBS`:
-use, work, do, make, keep, ...) or with no verb at all they alone decide ("I'm working with the
-rolling pin", "now the peeler"), and a generic verb without them scores 0 ("it is getting
-late"). Nouns count only after a verb that acts on or turns things (or a generic one): "buy a
-knife", "love this whisk" name no activity, nor do "pass me the knife", "who used my knife"
-(verbs.py gives no nouns there). A listed verb always wins, since it scores 1. The recogniser's
+The tool and object nouns of the parse count beside an unlisted verb, per class the larger of
+the two ("twirl the spoon in the soup": twirl is no manner of stirring, the spoon is a stirring
+tool; a noisy-or that added them up let "open the fridge", "fill the pot" through); after a
+generic verb (`GENERIC_VERBS`: use, work, do, make, keep, ...) or with no verb at all they alone
+decide ("I'm working with the rolling pin", "now the peeler"), and a generic verb without them
+scores 0 ("it is getting late"). Nouns count only after a verb that acts on or turns things (or
+a generic one): "buy a knife", "love this whisk" name no activity, nor do "pass me the knife",
+"who used my knife" (verbs.py gives no nouns there). A listed verb always wins, since it scores
+1. The recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
 probability 1 - c the transcript was misheard and says nothing (`weigh_by_confidence`).
 
@@ -51,7 +52,6 @@ GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'fin
                            'start', 'get', 'go', 'prepare', 'take care', 'be', 'time', 'make',
                            'keep'})
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
-NOUN_WEIGHT = 1.0  # weight of the nouns' scores beside an unlisted verb's (noisy-or; tuned)
 
 
 @dataclass(frozen=True)
@@ -85,11 +85,6 @@ def weigh_by_confidence(probabilities, confidence):
     return confidence * probabilities + (1.0 - confidence) / probabilities.shape[-1]
 
 
-def combine(verb: np.ndarray, nouns: np.ndarray, weight: float) -> np.ndarray:
-    """Return the noisy-or of verb and (weighted) noun scores per class: either may name it."""
-    return 1.0 - (1.0 - np.clip(verb, 0.0, 1.0)) * (1.0 - weight * np.clip(nouns, 0.0, 1.0))
-
-
 def clip_confidence(confidence: float) -> Tuple[float, bool]:
     """Return the confidence clipped to [0, 1] (NaN -> 1: unknown) and whether it was invalid."""
     if math.isnan(confidence):
@@ -105,7 +100,7 @@ class AudioClassifier:
                  min_similarity: float = 0.5, max_chars: int = 2000,
                  resolve_light_verbs: bool = True, use_synonyms: bool = True,
                  extractor: Optional[VerbExtractor] = None,
-                 cues: Optional[WordNetCues] = None, noun_weight: float = NOUN_WEIGHT):
+                 cues: Optional[WordNetCues] = None):
         """Precompute the class-word vectors.
 
         Args:
@@ -119,7 +114,6 @@ class AudioClassifier:
             use_synonyms: score a class by the max over its verb and synonyms, else its verb only.
             extractor: a VerbExtractor to share (its own setting wins over resolve_light_verbs).
             cues: WordNet cues of these activities, for verbs no class lists (None: cosine only).
-            noun_weight: weight of the tool / object nouns beside an unlisted verb (noisy-or).
         """
         if temperature <= 0:
             raise ValueError(f'temperature must be > 0, got {temperature}')
@@ -139,7 +133,6 @@ class AudioClassifier:
         if cues is not None and cues.labels != self.labels:
             raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
         self.cues = cues
-        self.noun_weight = float(noun_weight)
 
     def similarities(self, verb: str) -> np.ndarray:
         """Return the similarity of `verb` with each class.
@@ -218,14 +211,14 @@ class AudioClassifier:
         if verb not in self._listed:
             verb = self.class_word(extraction.mentions) or verb
         sims = None if verb is None else self.similarities(verb)
-        if verb in GENERIC_VERBS and verb not in self._listed:
+        if self.cues is not None and verb in GENERIC_VERBS and verb not in self._listed:
             sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing
         cue = None
         if verb not in self._listed:
             found, cue = self.object_similarities(verb, extraction.objects)
             if found is not None:  # a generic verb says nothing: its nouns alone decide
                 alone = None if verb is None or verb in GENERIC_VERBS else sims
-                sims = found if alone is None else combine(alone, found, self.noun_weight)
+                sims = found if alone is None else np.maximum(alone, found)
                 if alone is not None and self._answer(alone) == self._answer(sims):
                     cue = None  # the verb alone gives the same answer
         if sims is None:

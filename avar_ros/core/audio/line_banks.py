@@ -349,3 +349,18 @@ DEV2_NEUTRAL = (
     'who used my good knife', 'the rug is new', 'the cream is off', 'the prawns are frozen',
     'dinner is at seven', "I can't find the rolling pin", 'the sauce is too salty',
 )
+
+# Other kitchen work and talk with verbs and objects, none of the activities: written after the
+# first measurement of this round, to tune the rejection on (neutral lines only).
+DEV3_NEUTRAL = (
+    "I'm looking for the sieve", "she's washing her hands", 'turn the oven on',
+    'I opened the fridge', 'we are eating at eight', 'he dropped the plate',
+    "I'm boiling water for tea", 'could you shut the drawer', "I'll check the recipe",
+    "I'm heating the oil", 'let me taste the sauce', "I'm filling the pot with water",
+    "I'm opening a tin of tomatoes", "I'm setting the table", "I'm putting the kettle on",
+    'the timer is beeping, switch it off', "I'm washing the lettuce", 'rinse the rice',
+    'pour the milk into the jug', "I'm frying the onions", 'bake it for twenty minutes',
+    'let me weigh the flour', "I'm grilling the fish", "I'm toasting the bread",
+    'throw the scraps in the bin', "I'm counting the eggs", 'fill the sink with hot water',
+    "I'm heating up the soup", "I'm melting the butter in the pan", 'boil the potatoes',
+)

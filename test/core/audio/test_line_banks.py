@@ -1,19 +1,20 @@
 """The hand-written line banks of unlisted verbs, tools and objects."""
 from avar_ros.core.activities import load_activities
-from avar_ros.core.audio.line_banks import (DEV, DEV2, DEV2_NEUTRAL, DEV_NEUTRAL, FRESH,
-                                            FRESH_NEUTRAL, KITCHEN, KITCHEN_NEUTRAL)
+from avar_ros.core.audio.line_banks import (DEV, DEV2, DEV2_NEUTRAL, DEV3_NEUTRAL, DEV_NEUTRAL,
+                                            FRESH, FRESH_NEUTRAL, KITCHEN, KITCHEN_NEUTRAL)
 
 LABELS = [a.label for a in load_activities()]
 BANKS = {'FRESH': (FRESH, FRESH_NEUTRAL), 'DEV': (DEV, DEV_NEUTRAL),
-         'KITCHEN': (KITCHEN, KITCHEN_NEUTRAL), 'DEV2': (DEV2, DEV2_NEUTRAL)}
+         'KITCHEN': (KITCHEN, KITCHEN_NEUTRAL), 'DEV2': (DEV2, DEV2_NEUTRAL),
+         'DEV3': ((), DEV3_NEUTRAL)}
 
 
 def test_every_class_has_its_lines_in_every_bank():
-    for lines, _ in BANKS.values():
+    for lines, _ in list(BANKS.values())[:-1]:  # DEV3 holds neutral lines only
         assert {label for _, label in lines} == set(LABELS)
         assert min(sum(label == k for _, label in lines) for k in LABELS) >= 8
 
 
 def test_the_banks_share_no_line_and_repeat_none():
     lines = [t for bank, neutral in BANKS.values() for t in [t for t, _ in bank] + list(neutral)]
-    assert len(lines) == len(set(lines)) == (70 + 20) + (56 + 12) + (70 + 20) + (56 + 14)
+    assert len(lines) == len(set(lines)) == (70 + 20) + (56 + 12) + (70 + 20) + (56 + 14) + 30

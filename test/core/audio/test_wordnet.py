@@ -79,6 +79,7 @@ UNLISTED = [
     ('I am working with the peeler', 'peel', 'peeler'),
     ('mop the floor with the sponge', 'wipe', None),
     ("I'm working on the crumbs", 'sweep', 'crumb'),
+    ('let me twirl the spoon in the soup', 'stir', 'spoon'),  # twirl turns it: the tool decides
 ]
 
 
@@ -100,7 +101,8 @@ def test_a_listed_verb_wins_over_tools_and_objects(classifier, text, label):
 
 
 NEUTRAL = ['pass me the knife', 'where is the spatula', 'I forgot the peeler',
-           'the broom is in the corner', 'put the rolling pin away']
+           'the broom is in the corner', 'put the rolling pin away', 'who used my good knife',
+           'the pasta machine was broken by the kids', 'I opened the fridge']
 
 
 @pytest.mark.parametrize('text', NEUTRAL)
@@ -119,3 +121,9 @@ def test_without_cues_such_lines_score_lower_or_not_at_all(vectors, classifier):
 def test_cues_of_another_class_list_are_refused(vectors, cues):
     with pytest.raises(ValueError, match='WordNet cues'):
         AudioClassifier(vectors, (ActivityClass('sweep', 'sweep'),), cues=cues)
+
+
+def test_a_generic_verb_without_tool_or_object_says_nothing(classifier):
+    result = classifier.classify('it is getting late')
+    assert result.verb == 'get' and result.prediction.label == UNKNOWN
+    assert set(result.similarities.values()) == {0.0}
