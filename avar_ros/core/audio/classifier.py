@@ -10,7 +10,9 @@ any inflection: "diced", "sweeping") that may be a verb wherever it stands in th
 its place, the first in text order (`VerbExtraction.mentions`): speech transcripts are noisy
 ("Alright, type a gun, dice, and miss in." -> dice, "I'm not calling on needing sweeping." ->
 sweep). Such words heading a noun phrase or modifying a noun ("the sweeping brush", "a bread
-roll", "is it clean") do not count. One-word class words only.
+roll", "is it clean") do not count. One-word class words only. A class word that modifies the
+noun of a tool ("the peeling knife", "a wiping cloth") names its class as a tool noun does, as in
+a WordNet compound (`COMPOUND`), also where WordNet lacks the compound.
 
 Verbs no class lists (with `cues`, WordNet's tables of wordnet.py): an unlisted verb's similarity
 with a class is the larger of its cosine and its WordNet score (julienne is a manner of cutting).
@@ -42,7 +44,7 @@ import numpy as np
 
 from avar_ros.core.activities import UNKNOWN, ActivityClass, Prediction
 from avar_ros.core.audio.verbs import VerbExtractor
-from avar_ros.core.audio.wordnet import WordNetCues
+from avar_ros.core.audio.wordnet import COMPOUND, WordNetCues
 from avar_ros.core.data.spoken_lines import verb_forms
 from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE
 
@@ -128,6 +130,7 @@ class AudioClassifier:
         self._class_vectors = [np.stack([vectors.vector(w) for w in words])
                                for words in self._class_words]
         self._listed = frozenset(w for words in self._class_words for w in words)
+        self._word_class = {w: i for i, words in enumerate(self._class_words) for w in words}
         self._forms = {form: word for word in sorted(self._listed) if ' ' not in word
                        for form in verb_forms(word).values()}
         if cues is not None and cues.labels != self.labels:
@@ -153,6 +156,16 @@ class AudioClassifier:
                 return word
         return None
 
+    def _compound_class(self, term: str) -> Optional[np.ndarray]:
+        """Return COMPOUND for the class whose word is part of a compound ("peeling_knife")."""
+        for part in term.split('_')[:-1]:
+            word = self._forms.get(part)
+            if word is not None:
+                scores = np.zeros(len(self.labels), np.float32)
+                scores[self._word_class[word]] = COMPOUND
+                return scores
+        return None
+
     def object_similarities(self, verb: Optional[str],
                             objects) -> Tuple[Optional[np.ndarray], Optional[str]]:
         """Return the scores of the tool / object nouns, and the term of the strongest one.
@@ -167,6 +180,9 @@ class AudioClassifier:
         best, term, place = None, None, 0
         for terms in objects:
             scores = self.cues.noun(terms)
+            named = self._compound_class(terms[0])
+            if named is not None:
+                scores = named if scores is None else np.maximum(scores, named)
             if scores is None:
                 continue
             scores = scores * NOUN_DECAY ** place

@@ -15,9 +15,10 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
 3. A verb (not an auxiliary, not a light verb) or event noun found this way is the sentence's
    content verb. Otherwise the first other verb of the sentence that is not a light verb ("this
    needs a bit of mixing"), else the first "-ing" word ("time for some sweeping", lemmatised as a
-   verb), else the light verb itself ("I need the salt" -> need), else a noun or proper noun root
-   or interjection root that opens the sentence or has an object and is a known verb lemma: an
-   imperative spaCy mis-tagged ("Brush the floor", "peel", "okay dice the onions").
+   verb), neither of them modifying a noun ("the mixing bowl is in the cupboard": a kind of
+   bowl), else the light verb itself ("I need the salt" -> need), else a noun or proper noun
+   root or interjection root that opens the sentence or has an object and is a known verb lemma:
+   an imperative spaCy mis-tagged ("Brush the floor", "peel", "okay dice the onions").
 4. Several verbs: the main clause wins over conjuncts and subordinate clauses ("I cut the bread and
    then wipe the table" -> cut), and across sentences the first sentence with a content verb wins
    ("Okay. Now I am going to stir." -> stir). All candidates are returned for inspection.
@@ -143,7 +144,7 @@ class VerbExtractor:
         if token.pos_ == 'AUX':
             return False
         if token.pos_ == 'VERB' or token.tag_.startswith('VB'):
-            return not (token.dep_ in _MODIFIERS and token.head.pos_ in ('NOUN', 'PROPN'))
+            return not _names_a_kind_of_thing(token)
         if token.pos_ not in ('NOUN', 'PROPN', 'INTJ') or token.dep_ in _MODIFIERS + _PREDICATE:
             return False
         return not any(c.dep_ in _NOUN_PHRASE for c in token.children)
@@ -160,10 +161,12 @@ class VerbExtractor:
         if token.pos_ in _VERB_POS and not light:
             return token.lemma_.lower()
         for candidate in sentence:
-            if candidate.pos_ in _VERB_POS and candidate.lemma_.lower() not in LIGHT_VERBS:
+            if (candidate.pos_ in _VERB_POS and candidate.lemma_.lower() not in LIGHT_VERBS
+                    and not _names_a_kind_of_thing(candidate)):
                 return candidate.lemma_.lower()
         for candidate in sentence:
-            if candidate.lower_.endswith('ing') and candidate.pos_ in ('NOUN', 'ADJ', 'VERB'):
+            if (candidate.lower_.endswith('ing') and candidate.pos_ in ('NOUN', 'ADJ', 'VERB')
+                    and not _names_a_kind_of_thing(candidate)):
                 return self.verb_lemma(candidate.lower_)
         if token.pos_ in _VERB_POS:
             return token.lemma_.lower()  # only a light verb: "I need the salt" -> need
@@ -238,6 +241,11 @@ def _after_root_noun(token) -> bool:
     return token.dep_ == 'pobj' and head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
 
 
+def _names_a_kind_of_thing(token) -> bool:
+    """Whether `token` modifies a noun ("the mixing bowl", "a cutting board"): no verb there."""
+    return token.dep_ in _MODIFIERS and token.head.pos_ in ('NOUN', 'PROPN')
+
+
 def _hands_over_or_asks(sentence) -> bool:
     """Whether the sentence names a recipient, asks with a wh-word or is passive."""
     return any(t.dep_ in ('dative', 'auxpass', 'nsubjpass')
@@ -257,7 +265,8 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[str, ...], ...]:
         elif not (token.dep_ == 'ROOT' or tool or _after_root_noun(token)):
             continue
         parts = [c.lower_ for c in token.children if c.i < token.i
-                 and (c.dep_ == 'compound' or (c.dep_ == 'amod' and c.tag_ == 'VBG'))]
+                 and (c.dep_ == 'compound'
+                      or (c.dep_ == 'amod' and (c.tag_ == 'VBG' or c.lower_.endswith('ing'))))]
         head = token.lemma_.lower()
         terms = ('_'.join(parts + [head]), head) if parts else (head,)
         (tools if tool else out).append(terms)

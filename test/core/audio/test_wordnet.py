@@ -80,6 +80,7 @@ UNLISTED = [
     ('mop the floor with the sponge', 'wipe', None),
     ("I'm working on the crumbs", 'sweep', 'crumb'),
     ('let me twirl the spoon in the soup', 'stir', 'spoon'),  # twirl turns it: the tool decides
+    ('time for the peeling knife', 'peel', 'peeling_knife'),  # no WordNet compound, a class word
 ]
 
 
@@ -102,7 +103,9 @@ def test_a_listed_verb_wins_over_tools_and_objects(classifier, text, label):
 
 NEUTRAL = ['pass me the knife', 'where is the spatula', 'I forgot the peeler',
            'the broom is in the corner', 'put the rolling pin away', 'who used my good knife',
-           'the pasta machine was broken by the kids', 'I opened the fridge']
+           'the pasta machine was broken by the kids', 'I opened the fridge',
+           'the mixing bowl is in the cupboard', 'this cutting board is too small',
+           'the sweeping brush is in the cupboard']
 
 
 @pytest.mark.parametrize('text', NEUTRAL)
