@@ -5,12 +5,26 @@ the softmax has a temperature (cosines lie in [-1, 1], so a plain softmax over t
 uniform), a class may list synonyms (its similarity is the maximum over its words), and the
 answer is "unknown" when the best similarity stays below `min_similarity`.
 
+A class word anywhere: when the content verb is no class word, a class word (verb or synonym, in
+any inflection: "diced", "sweeping") that may be a verb wherever it stands in the utterance takes
+its place, the first in text order (`VerbExtraction.mentions`): speech transcripts are noisy
+("Alright, type a gun, dice, and miss in." -> dice, "I'm not calling on needing sweeping." ->
+sweep). Such words heading a noun phrase or modifying a noun ("the sweeping brush", "a bread
+roll", "is it clean") do not count. One-word class words only. A class word that modifies the
+noun of a tool ("the peeling knife", "a wiping cloth") names its class as a tool noun does, as in
+a WordNet compound (`COMPOUND`), also where WordNet lacks the compound.
+
 Verbs no class lists (with `cues`, WordNet's tables of wordnet.py): an unlisted verb's similarity
 with a class is the larger of its cosine and its WordNet score (julienne is a manner of cutting).
-When the verb still resembles no class (or there is none), a tool or object noun of the parse
-decides ("I'm working with the rolling pin", "now the peeler"), but only after a verb that acts
-on things or a generic one (`GENERIC_VERBS`: use, work, do, ...) or with no verb at all: "pass
-me the knife" names no activity. A listed verb always wins, since it scores 1. The recogniser's
+The tool and object nouns of the parse count beside an unlisted verb, per class the larger of
+the two ("twirl the spoon in the soup": twirl is no manner of stirring, the spoon is a stirring
+tool; a noisy-or that added them up let "open the fridge", "fill the pot" through); after a
+generic verb (`GENERIC_VERBS`: use, work, do, make, keep, ...) or with no verb at all they alone
+decide ("I'm working with the rolling pin", "now the peeler"), and a generic verb without them
+scores 0 ("it is getting late"). Nouns count only after a verb that acts on or turns things (or
+a generic one): "buy a knife", "love this whisk" name no activity, nor do "pass me the knife",
+"who used my knife" (verbs.py gives no nouns there). A listed verb always wins, since it scores
+1. The recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
 probability 1 - c the transcript was misheard and says nothing (`weigh_by_confidence`).
 
@@ -30,13 +44,15 @@ import numpy as np
 
 from avar_ros.core.activities import UNKNOWN, ActivityClass, Prediction
 from avar_ros.core.audio.verbs import VerbExtractor
-from avar_ros.core.audio.wordnet import WordNetCues
+from avar_ros.core.audio.wordnet import COMPOUND, WordNetCues
+from avar_ros.core.data.spoken_lines import verb_forms
 from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE
 
 REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid bytes
 # Verbs that say one works on something without saying how: their tool or object may decide.
 GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'finish', 'continue',
-                           'start', 'get', 'go', 'prepare', 'take care', 'be', 'time'})
+                           'start', 'get', 'go', 'prepare', 'take care', 'be', 'time', 'make',
+                           'keep'})
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
 
 
@@ -83,7 +99,7 @@ class AudioClassifier:
 
     def __init__(self, vectors, activities: Sequence[ActivityClass],
                  temperature: float = DEFAULT_AUDIO_TEMPERATURE,
-                 min_similarity: float = 0.56, max_chars: int = 2000,
+                 min_similarity: float = 0.5, max_chars: int = 2000,
                  resolve_light_verbs: bool = True, use_synonyms: bool = True,
                  extractor: Optional[VerbExtractor] = None,
                  cues: Optional[WordNetCues] = None):
@@ -114,6 +130,9 @@ class AudioClassifier:
         self._class_vectors = [np.stack([vectors.vector(w) for w in words])
                                for words in self._class_words]
         self._listed = frozenset(w for words in self._class_words for w in words)
+        self._word_class = {w: i for i, words in enumerate(self._class_words) for w in words}
+        self._forms = {form: word for word in sorted(self._listed) if ' ' not in word
+                       for form in verb_forms(word).values()}
         if cues is not None and cues.labels != self.labels:
             raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
         self.cues = cues
@@ -129,6 +148,24 @@ class AudioClassifier:
         related = self.cues.verb(verb) if self.cues and verb not in self._listed else None
         return sims if related is None else np.maximum(sims, related)
 
+    def class_word(self, mentions) -> Optional[str]:
+        """Return the class word of the first of `mentions` ((form, lemma) pairs) that is one."""
+        for form, lemma in mentions:
+            word = self._forms.get(form) or self._forms.get(lemma)
+            if word:
+                return word
+        return None
+
+    def _compound_class(self, term: str) -> Optional[np.ndarray]:
+        """Return COMPOUND for the class whose word is part of a compound ("peeling_knife")."""
+        for part in term.split('_')[:-1]:
+            word = self._forms.get(part)
+            if word is not None:
+                scores = np.zeros(len(self.labels), np.float32)
+                scores[self._word_class[word]] = COMPOUND
+                return scores
+        return None
+
     def object_similarities(self, verb: Optional[str],
                             objects) -> Tuple[Optional[np.ndarray], Optional[str]]:
         """Return the scores of the tool / object nouns, and the term of the strongest one.
@@ -143,6 +180,9 @@ class AudioClassifier:
         best, term, place = None, None, 0
         for terms in objects:
             scores = self.cues.noun(terms)
+            named = self._compound_class(terms[0])
+            if named is not None:
+                scores = named if scores is None else np.maximum(scores, named)
             if scores is None:
                 continue
             scores = scores * NOUN_DECAY ** place
@@ -152,12 +192,14 @@ class AudioClassifier:
             best = scores if best is None else np.maximum(best, scores)
         return best, term
 
+    def _answer(self, sims: np.ndarray) -> str:
+        best = int(np.argmax(sims))
+        return self.labels[best] if sims[best] >= self.min_similarity else UNKNOWN
+
     def predict(self, sims: np.ndarray, confidence: float = 1.0) -> Prediction:
         """Return the prediction from class similarities, heard with `confidence`."""
         p = weigh_by_confidence(softmax(sims, self.temperature), confidence)
-        best = int(np.argmax(p))
-        label = self.labels[best] if sims[best] >= self.min_similarity else UNKNOWN
-        return Prediction(self.labels, p, label, float(p[best]))
+        return Prediction(self.labels, p, self._answer(sims), float(p.max()))
 
     def classify(self, text: str, confidence: float = 1.0) -> AudioResult:
         """Return the answer for one transcribed utterance (see the module docstring).
@@ -182,13 +224,19 @@ class AudioClassifier:
             return AudioResult(None, reason='empty', notes=tuple(notes))
         extraction = self.extractor.extract(text)
         verb = extraction.verb
+        if verb not in self._listed:
+            verb = self.class_word(extraction.mentions) or verb
         sims = None if verb is None else self.similarities(verb)
+        if self.cues is not None and verb in GENERIC_VERBS and verb not in self._listed:
+            sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing
         cue = None
-        if sims is None or sims.max() < self.min_similarity:
+        if verb not in self._listed:
             found, cue = self.object_similarities(verb, extraction.objects)
             if found is not None:  # a generic verb says nothing: its nouns alone decide
-                sims = (found if sims is None or verb in GENERIC_VERBS
-                        else np.maximum(sims, found))
+                alone = None if verb is None or verb in GENERIC_VERBS else sims
+                sims = found if alone is None else np.maximum(alone, found)
+                if alone is not None and self._answer(alone) == self._answer(sims):
+                    cue = None  # the verb alone gives the same answer
         if sims is None:
             return AudioResult(None, reason=extraction.reason, notes=tuple(notes))
         return AudioResult(self.predict(sims, confidence), verb,

@@ -15,9 +15,10 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
 3. A verb (not an auxiliary, not a light verb) or event noun found this way is the sentence's
    content verb. Otherwise the first other verb of the sentence that is not a light verb ("this
    needs a bit of mixing"), else the first "-ing" word ("time for some sweeping", lemmatised as a
-   verb), else the light verb itself ("I need the salt" -> need), else a noun or proper noun root
-   or interjection root that opens the sentence or has an object and is a known verb lemma: an
-   imperative spaCy mis-tagged ("Brush the floor", "peel", "okay dice the onions").
+   verb), neither of them modifying a noun ("the mixing bowl is in the cupboard": a kind of
+   bowl), else the light verb itself ("I need the salt" -> need), else a noun or proper noun
+   root or interjection root that opens the sentence or has an object and is a known verb lemma:
+   an imperative spaCy mis-tagged ("Brush the floor", "peel", "okay dice the onions").
 4. Several verbs: the main clause wins over conjuncts and subordinate clauses ("I cut the bread and
    then wipe the table" -> cut), and across sentences the first sentence with a content verb wins
    ("Okay. Now I am going to stir." -> stir). All candidates are returned for inspection.
@@ -26,8 +27,17 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
 Beside the verb, the nouns that may name a tool or the thing worked on are returned (`objects`):
 in the sentence of the content verb its objects, prepositional objects and conjuncts ("mop the
 floor with the sponge"); without any verb only a noun that is the sentence root ("now the rolling
-pin") or follows "with" / "using". Tools ("with" / "using") come first; each is given as its
+pin") or follows "with" / "using"; none in a sentence that names a recipient ("pass me the
+knife"), asks with a wh-word ("who used my knife", "where did you put the whisk") or is passive
+("the pasta machine is broken"). Tools ("with" / "using") come first; each is given as its
 terms, compound first ("rolling_pin", "pin"), for the classifier's WordNet cues.
+
+Every word that may be a verb wherever it stands is returned too (`mentions`, in text order, as
+(form, lemma)): a word tagged as a verb, or a noun / interjection that does not head a noun phrase
+(no determiner, possessive, number or adjective before it), modifies no noun ("the sweeping
+brush", "cake mix") and is no predicate ("is the processor clean"). A speech transcript is noisy
+("Alright, type a gun, dice, and miss in"): the classifier takes a class word among them when the
+content verb names no class.
 
 Text that is mostly not English (fewer than `min_english` of its words are in spaCy's English
 lemma tables or stop words: "Ich schneide die Zwiebeln") yields None as well, with reason
@@ -74,6 +84,7 @@ class VerbExtraction:
     candidates: Tuple[str, ...] = ()
     reason: Optional[str] = None  # 'no_words' | 'not_english' | 'no_verb' when verb is None
     objects: Tuple[Tuple[str, ...], ...] = ()  # tool / object nouns, each as its terms
+    mentions: Tuple[Tuple[str, str], ...] = ()  # (form, lemma) of every word that may be a verb
 
 
 class VerbExtractor:
@@ -121,10 +132,22 @@ class VerbExtractor:
             if verb:
                 candidates.append(verb)
                 first = first or sentence
+        mentions = tuple((t.lower_, t.lemma_.lower()) for t in words if self._may_be_verb(t))
         if not candidates:
             objects = tuple(o for sentence in doc.sents for o in _objects(sentence, False))
-            return VerbExtraction(None, reason='no_verb', objects=objects)
-        return VerbExtraction(candidates[0], tuple(candidates), objects=_objects(first, True))
+            return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions)
+        objects = () if _hands_over_or_asks(first) else _objects(first, True)
+        return VerbExtraction(candidates[0], tuple(candidates), objects=objects, mentions=mentions)
+
+    def _may_be_verb(self, token) -> bool:
+        """Whether `token` may be a verb wherever it stands (module docstring)."""
+        if token.pos_ == 'AUX':
+            return False
+        if token.pos_ == 'VERB' or token.tag_.startswith('VB'):
+            return not _names_a_kind_of_thing(token)
+        if token.pos_ not in ('NOUN', 'PROPN', 'INTJ') or token.dep_ in _MODIFIERS + _PREDICATE:
+            return False
+        return not any(c.dep_ in _NOUN_PHRASE for c in token.children)
 
     def _sentence_verb(self, sentence) -> Optional[str]:
         """Return the content verb of one sentence (module docstring, steps 1-3), or None."""
@@ -138,10 +161,12 @@ class VerbExtractor:
         if token.pos_ in _VERB_POS and not light:
             return token.lemma_.lower()
         for candidate in sentence:
-            if candidate.pos_ in _VERB_POS and candidate.lemma_.lower() not in LIGHT_VERBS:
+            if (candidate.pos_ in _VERB_POS and candidate.lemma_.lower() not in LIGHT_VERBS
+                    and not _names_a_kind_of_thing(candidate)):
                 return candidate.lemma_.lower()
         for candidate in sentence:
-            if candidate.lower_.endswith('ing') and candidate.pos_ in ('NOUN', 'ADJ', 'VERB'):
+            if (candidate.lower_.endswith('ing') and candidate.pos_ in ('NOUN', 'ADJ', 'VERB')
+                    and not _names_a_kind_of_thing(candidate)):
                 return self.verb_lemma(candidate.lower_)
         if token.pos_ in _VERB_POS:
             return token.lemma_.lower()  # only a light verb: "I need the salt" -> need
@@ -202,6 +227,10 @@ class VerbExtractor:
         return lemmas[0].lower() if lemmas else word
 
 
+# A word in these relations modifies a noun; with such a child it heads a noun phrase.
+_MODIFIERS = ('compound', 'amod', 'nmod', 'poss')
+_NOUN_PHRASE = ('det', 'poss', 'nummod', 'amod', 'compound')
+_PREDICATE = ('appos', 'attr', 'acomp', 'oprd')  # "is the processor clean", "it is a mix"
 _OBJECT_DEPS = ('dobj', 'pobj', 'nsubjpass', 'conj', 'attr', 'oprd', 'npadvmod', 'appos', 'ROOT')
 _INSTRUMENT = ('with', 'using')
 
@@ -210,6 +239,17 @@ def _after_root_noun(token) -> bool:
     """Whether `token` is the object of a preposition on a noun root ("the grit on the floor")."""
     head = token.head.head
     return token.dep_ == 'pobj' and head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
+
+
+def _names_a_kind_of_thing(token) -> bool:
+    """Whether `token` modifies a noun ("the mixing bowl", "a cutting board"): no verb there."""
+    return token.dep_ in _MODIFIERS and token.head.pos_ in ('NOUN', 'PROPN')
+
+
+def _hands_over_or_asks(sentence) -> bool:
+    """Whether the sentence names a recipient, asks with a wh-word or is passive."""
+    return any(t.dep_ in ('dative', 'auxpass', 'nsubjpass')
+               or t.tag_ in ('WP', 'WP$', 'WRB', 'WDT') for t in sentence)
 
 
 def _objects(sentence, has_verb: bool) -> Tuple[Tuple[str, ...], ...]:
@@ -225,7 +265,8 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[str, ...], ...]:
         elif not (token.dep_ == 'ROOT' or tool or _after_root_noun(token)):
             continue
         parts = [c.lower_ for c in token.children if c.i < token.i
-                 and (c.dep_ == 'compound' or (c.dep_ == 'amod' and c.tag_ == 'VBG'))]
+                 and (c.dep_ == 'compound'
+                      or (c.dep_ == 'amod' and (c.tag_ == 'VBG' or c.lower_.endswith('ing'))))]
         head = token.lemma_.lower()
         terms = ('_'.join(parts + [head]), head) if parts else (head,)
         (tools if tool else out).append(terms)

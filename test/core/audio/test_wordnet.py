@@ -79,6 +79,8 @@ UNLISTED = [
     ('I am working with the peeler', 'peel', 'peeler'),
     ('mop the floor with the sponge', 'wipe', None),
     ("I'm working on the crumbs", 'sweep', 'crumb'),
+    ('let me twirl the spoon in the soup', 'stir', 'spoon'),  # twirl turns it: the tool decides
+    ('time for the peeling knife', 'peel', 'peeling_knife'),  # no WordNet compound, a class word
 ]
 
 
@@ -100,7 +102,10 @@ def test_a_listed_verb_wins_over_tools_and_objects(classifier, text, label):
 
 
 NEUTRAL = ['pass me the knife', 'where is the spatula', 'I forgot the peeler',
-           'the broom is in the corner', 'put the rolling pin away']
+           'the broom is in the corner', 'put the rolling pin away', 'who used my good knife',
+           'the pasta machine was broken by the kids', 'I opened the fridge',
+           'the mixing bowl is in the cupboard', 'this cutting board is too small',
+           'the sweeping brush is in the cupboard']
 
 
 @pytest.mark.parametrize('text', NEUTRAL)
@@ -109,12 +114,19 @@ def test_a_tool_that_is_only_handled_names_no_activity(classifier, text):
     assert result.prediction is None or result.prediction.label == UNKNOWN, result
 
 
-def test_without_cues_such_lines_stay_unknown(vectors):
+def test_without_cues_such_lines_score_lower_or_not_at_all(vectors, classifier):
     plain = AudioClassifier(vectors, ACTIVITIES)
-    assert plain.classify('I will julienne the carrots').prediction.label == UNKNOWN
+    text = 'I will julienne the carrots'
+    assert plain.classify(text).similarities['cut'] < classifier.classify(text).similarities['cut']
     assert plain.classify("I'm busy with the broom").prediction is None
 
 
 def test_cues_of_another_class_list_are_refused(vectors, cues):
     with pytest.raises(ValueError, match='WordNet cues'):
         AudioClassifier(vectors, (ActivityClass('sweep', 'sweep'),), cues=cues)
+
+
+def test_a_generic_verb_without_tool_or_object_says_nothing(classifier):
+    result = classifier.classify('it is getting late')
+    assert result.verb == 'get' and result.prediction.label == UNKNOWN
+    assert set(result.similarities.values()) == {0.0}
