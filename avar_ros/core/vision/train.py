@@ -58,6 +58,7 @@ class TrainOptions:
     patience: int = 8              # epochs without a better validation loss before stopping
     batch_size: int = 32
     lr: float = 2e-3
+    lr_decay: float = 1.0          # factor on the learning rate after every epoch
     beta1: float = 0.9
     beta2: float = 0.99
     l2: float = 1e-4               # weight of the sum of squared weights in the loss
@@ -376,6 +377,7 @@ class Trainer:
         opts = self.options
         vx, vy = torch.from_numpy(val_x), torch.from_numpy(val_y)
         generator = torch.Generator().manual_seed(opts.seed)
+        schedule = torch.optim.lr_scheduler.ExponentialLR(self.optimiser, opts.lr_decay)
         best, best_state, waited = float('inf'), None, 0
         bar = tqdm(range(opts.epochs), desc=f'train {self.config["name"]}', disable=not progress,
                    unit='epoch')
@@ -394,6 +396,7 @@ class Trainer:
                 self.optimiser.step()
                 losses.append(loss.item() * len(batch))
                 correct += int((outputs[-1].argmax(1) == y[batch]).sum())
+            schedule.step()
             val_loss, val_accuracy = self.evaluate_features(vx, vy)
             self.history['train_loss'].append(sum(losses) / len(x))
             self.history['train_accuracy'].append(correct / len(x))

@@ -114,3 +114,11 @@ def test_training_is_deterministic_given_a_seed(windows):
     first = train(windows, CLASSES, options, progress=False).model.weights
     second = train(windows, CLASSES, options, progress=False).model.weights
     assert all(np.array_equal(first[k], second[k]) for k in first)
+
+
+def test_learning_rate_decays_by_its_factor_every_epoch(windows):
+    options = TrainOptions(conf='conf1', epochs=3, patience=3, threads=1, window_duration=2.0,
+                           train_hop=0.5, min_frames=8, epoch_windows=32, lr=1e-3, lr_decay=0.5)
+    trainer = train(windows, CLASSES, options, progress=False).trainer
+    assert len(trainer.history['val_loss']) == 3
+    assert trainer.optimiser.param_groups[0]['lr'] == pytest.approx(1e-3 * 0.5 ** 3)
