@@ -59,6 +59,7 @@ class TrainOptions:
     batch_size: int = 32
     lr: float = 2e-3
     lr_decay: float = 1.0          # factor on the learning rate after every epoch
+    ema: float = 0.0               # decay of an average of the weights per step; 0 = none
     beta1: float = 0.9
     beta2: float = 0.99
     l2: float = 1e-4               # weight of the sum of squared weights in the loss
@@ -354,17 +355,22 @@ class Trainer:
     def _l2(self) -> torch.Tensor:
         return sum((p ** 2).sum() for p in self.network.parameters() if p.ndim > 1)
 
-    def evaluate_features(self, features: torch.Tensor, labels: torch.Tensor):
+    def evaluate_features(self, features: torch.Tensor, labels: torch.Tensor,
+                          network: Optional[torch.nn.Module] = None):
         """Return (loss averaged over steps, accuracy of the last step) in eval mode."""
-        self.network.eval()
+        network = self.network if network is None else network
+        network.eval()
         with torch.no_grad():
-            outputs = self.network(features, torch.zeros(len(features), len(self.classes)))
+            outputs = network(features, torch.zeros(len(features), len(self.classes)))
         return float(self._loss(outputs, labels)), float(
             (outputs[-1].argmax(1) == labels).float().mean())
 
     def fit(self, epoch_data: Callable[[int], Tuple[np.ndarray, np.ndarray]],
             val_x: np.ndarray, val_y: np.ndarray, progress: bool = True) -> None:
         """Train with early stopping on validation loss; keep the best epoch's weights.
+
+        With `ema` > 0 an exponential moving average of the weights (updated after every step)
+        is what is validated and kept.
 
         Args:
             epoch_data: epoch -> ((W, N, 9) normalised node features, (W,) class indices) of
@@ -379,6 +385,7 @@ class Trainer:
         generator = torch.Generator().manual_seed(opts.seed)
         schedule = torch.optim.lr_scheduler.ExponentialLR(self.optimiser, opts.lr_decay)
         best, best_state, waited = float('inf'), None, 0
+        average = copy.deepcopy(self.network) if opts.ema > 0 else None
         bar = tqdm(range(opts.epochs), desc=f'train {self.config["name"]}', disable=not progress,
                    unit='epoch')
         for epoch in bar:
@@ -394,10 +401,16 @@ class Trainer:
                 self.optimiser.zero_grad()
                 (loss + opts.l2 * self._l2()).backward()
                 self.optimiser.step()
+                if average is not None:
+                    with torch.no_grad():
+                        for kept, live in zip(average.parameters(), self.network.parameters()):
+                            kept.lerp_(live, 1.0 - opts.ema)
+                        for kept, live in zip(average.buffers(), self.network.buffers()):
+                            kept.copy_(live)
                 losses.append(loss.item() * len(batch))
                 correct += int((outputs[-1].argmax(1) == y[batch]).sum())
             schedule.step()
-            val_loss, val_accuracy = self.evaluate_features(vx, vy)
+            val_loss, val_accuracy = self.evaluate_features(vx, vy, average)
             self.history['train_loss'].append(sum(losses) / len(x))
             self.history['train_accuracy'].append(correct / len(x))
             self.history['val_loss'].append(val_loss)
@@ -405,7 +418,8 @@ class Trainer:
             bar.set_postfix(val_loss=f'{val_loss:.3f}', val_acc=f'{val_accuracy:.2f}')
             if val_loss < best:
                 best, waited, self.best_epoch = val_loss, 0, epoch
-                best_state = copy.deepcopy(self.network.state_dict())
+                best_state = copy.deepcopy(
+                    (self.network if average is None else average).state_dict())
             else:
                 waited += 1
                 if waited >= opts.patience:

@@ -122,3 +122,16 @@ def test_learning_rate_decays_by_its_factor_every_epoch(windows):
     trainer = train(windows, CLASSES, options, progress=False).trainer
     assert len(trainer.history['val_loss']) == 3
     assert trainer.optimiser.param_groups[0]['lr'] == pytest.approx(1e-3 * 0.5 ** 3)
+
+
+def test_weight_average_is_what_is_kept(windows):
+    from avar_ros.core.vision.torch_backend import network_arrays
+    from avar_ros.core.vision.train import Trainer
+    options = TrainOptions(conf='conf1', epochs=1, patience=1, threads=1, window_duration=2.0,
+                           train_hop=0.5, min_frames=8, epoch_windows=64, ema=1.0 - 1e-9)
+    initial = network_arrays(Trainer(CLASSES, options).network)
+    kept = train(windows, CLASSES, options, progress=False).model.weights
+    assert all(np.allclose(kept[k], initial[k], atol=1e-6) for k in initial)  # barely moved
+    options.ema = 0.0
+    trained = train(windows, CLASSES, options, progress=False).model.weights
+    assert not all(np.allclose(trained[k], initial[k], atol=1e-6) for k in initial)
