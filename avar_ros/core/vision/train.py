@@ -54,12 +54,12 @@ class TrainOptions:
     train_hop: float = 0.0         # s between training windows of a clip; 0 = a quarter window
     min_frames: int = 0            # fewest frames of a window; 0 = from the frame rate (<= 8)
     max_missing_fraction: float = 0.7
-    epochs: int = 45
+    epochs: int = 60
     patience: int = 8              # epochs without a better validation loss before stopping
     batch_size: int = 32
     lr: float = 2e-3
     lr_decay: float = 1.0          # factor on the learning rate after every epoch
-    ema: float = 0.0               # decay of an average of the weights per step; 0 = none
+    ema: float = 0.99              # decay of an average of the weights per step; 0 = none
     beta1: float = 0.9
     beta2: float = 0.99
     l2: float = 1e-4               # weight of the sum of squared weights in the loss
