@@ -11,7 +11,7 @@ import numpy as np
 from avar_ros.cli.main import command_group
 
 DEFAULT_MODEL = 'models/vision_default.npz'
-TIMED = ('split', 'window_duration', 'train_hop', 'min_frames')  # options derived from the data
+TIMED = ('split', 'window_duration', 'train_hop', 'min_frames', 'mirror')  # derived from the data
 
 
 def register(commands, bench) -> None:
@@ -63,7 +63,7 @@ def _training_arguments(parser) -> None:
             parser.add_argument('--no-augment', dest='augment', action='store_false',
                                 help='no class balancing, on-the-fly augmentation, speed variants')
             continue
-        kind = float if f.name == 'dropout' else type(getattr(defaults, f.name))
+        kind = float if f.name in ('dropout', 'mirror') else type(getattr(defaults, f.name))
         parser.add_argument(f'--{names.get(f.name, f.name).replace("_", "-")}', dest=f.name,
                             type=kind, default=getattr(defaults, f.name),
                             help=f'default {getattr(defaults, f.name)}')

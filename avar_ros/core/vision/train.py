@@ -21,7 +21,7 @@ from avar_ros.core.activities import load_activities
 from avar_ros.core.data.sequence import NO_LABEL, SkeletonSequence
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.skeleton.body25 import JOINT_INDEX
-from avar_ros.core.vision.augment import augment
+from avar_ros.core.vision.augment import augment, Augmentation
 from avar_ros.core.vision.classifier import softmax
 from avar_ros.core.vision.config import resolve_config
 from avar_ros.core.vision.features import node_features, resample
@@ -42,8 +42,8 @@ NOSE = JOINT_INDEX['Nose']
 class TrainOptions:
     """Everything a training run depends on (recorded in the model file).
 
-    window_duration, train_hop and min_frames of 0 are derived from the data (`derive_timing`);
-    the model file records the values used.
+    window_duration, train_hop and min_frames of 0 and mirror None are derived from the data
+    (`derive_timing`); the model file records the values used.
     """
 
     arch: str = 'gn'               # 'gn' graph network (conf, steps) or 'stgcn' (stgcn.py)
@@ -66,14 +66,27 @@ class TrainOptions:
     dropout: Optional[float] = None  # overrides the configuration's block dropouts
     augment: bool = True           # class balancing, on-the-fly augmentation, speed variants
     speed: float = 0.2             # speed variants at 1 / (1 + speed) and 1 + speed
+    mirror: Optional[float] = None  # left/right mirrored share; None = `mirror_probability`
     epoch_windows: int = 1000      # training windows drawn per epoch (with replacement if fewer)
     split: str = 'auto'            # 'clips' 70/20/10, 'time' (early/later part of each clip), auto
     seed: int = 0
     threads: int = 1               # torch threads; reproducible for a fixed count
 
 
+def mirror_probability(options: TrainOptions) -> float:
+    """Return the share of mirrored training windows: `options.mirror`, else from the split.
+
+    0 for the time split: a few recordings per class, whose classes may differ by side (right arm
+    up / left arm up); mirroring them cost 3-5 points on the 2D stand-ins (docs/vision.md). 0.5
+    otherwise (many clips: left-handed people do the same activities).
+    """
+    if options.mirror is not None:
+        return options.mirror
+    return 0.0 if options.split == 'time' else 0.5
+
+
 def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) -> TrainOptions:
-    """Fill split, window_duration, train_hop and min_frames that are 'auto' or 0 from the data.
+    """Fill split, window_duration, train_hop, min_frames and mirror ('auto', 0, None).
 
     The split is by time when a class has fewer than CLIP_SPLIT_MIN clips (`split_mode`). The
     window is 2 s, or less when the shorter clips (20th percentile) are short: half their
@@ -97,6 +110,7 @@ def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) 
     if not out.min_frames:
         frames = 0.5 * out.window_duration * np.percentile(rates, 10)
         out.min_frames = int(np.clip(np.floor(frames), 3, 8))
+    out.mirror = mirror_probability(out)
     return out
 
 
@@ -492,7 +506,7 @@ def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
         pick = rng.choice(total, options.epoch_windows, replace=total < options.epoch_windows)
         joints = train_part.joints[pick]
         if options.augment:
-            joints = augment(joints, is_3d, rng)
+            joints = augment(joints, is_3d, rng, Augmentation(mirror=mirror_probability(options)))
         x = (node_features(train_part.stamps[pick], joints, is_3d) - mean) / std
         return x.astype(np.float32), train_part.labels[pick]
 

@@ -32,6 +32,9 @@ def test_timing_follows_the_clips_when_they_are_short():
     assert by_time.split == 'time'
     assert by_time.window_duration == pytest.approx(0.8 * VAL_FRACTION * 6.0, abs=0.05)
     assert derive_timing(short, TrainOptions()).window_duration == 0.5
+    assert derive_timing(long_clips, by_clip).mirror == 0.5
+    assert by_time.mirror == 0.0  # few recordings: their classes may differ by side
+    assert derive_timing(long_clips, TrainOptions(mirror=0.25)).mirror == 0.25
 
 
 def test_few_clips_per_class_are_split_in_time():
