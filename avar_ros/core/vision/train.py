@@ -21,7 +21,7 @@ from avar_ros.core.activities import load_activities
 from avar_ros.core.data.sequence import NO_LABEL, SkeletonSequence
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.skeleton.body25 import JOINT_INDEX
-from avar_ros.core.vision.augment import augment
+from avar_ros.core.vision.augment import augment, Augmentation
 from avar_ros.core.vision.classifier import softmax
 from avar_ros.core.vision.config import resolve_config
 from avar_ros.core.vision.features import node_features, resample
@@ -42,8 +42,8 @@ NOSE = JOINT_INDEX['Nose']
 class TrainOptions:
     """Everything a training run depends on (recorded in the model file).
 
-    window_duration, train_hop and min_frames of 0 are derived from the data (`derive_timing`);
-    the model file records the values used.
+    window_duration, train_hop and min_frames of 0 and mirror None are derived from the data
+    (`derive_timing`); the model file records the values used.
     """
 
     arch: str = 'gn'               # 'gn' graph network (conf, steps) or 'stgcn' (stgcn.py)
@@ -54,24 +54,39 @@ class TrainOptions:
     train_hop: float = 0.0         # s between training windows of a clip; 0 = a quarter window
     min_frames: int = 0            # fewest frames of a window; 0 = from the frame rate (<= 8)
     max_missing_fraction: float = 0.7
-    epochs: int = 45
+    epochs: int = 60
     patience: int = 8              # epochs without a better validation loss before stopping
     batch_size: int = 32
     lr: float = 2e-3
+    lr_decay: float = 1.0          # factor on the learning rate after every epoch
+    ema: float = 0.99              # decay of an average of the weights per step; 0 = none
     beta1: float = 0.9
     beta2: float = 0.99
     l2: float = 1e-4               # weight of the sum of squared weights in the loss
     dropout: Optional[float] = None  # overrides the configuration's block dropouts
     augment: bool = True           # class balancing, on-the-fly augmentation, speed variants
     speed: float = 0.2             # speed variants at 1 / (1 + speed) and 1 + speed
+    mirror: Optional[float] = None  # left/right mirrored share; None = `mirror_probability`
     epoch_windows: int = 1000      # training windows drawn per epoch (with replacement if fewer)
     split: str = 'auto'            # 'clips' 70/20/10, 'time' (early/later part of each clip), auto
     seed: int = 0
     threads: int = 1               # torch threads; reproducible for a fixed count
 
 
+def mirror_probability(options: TrainOptions) -> float:
+    """Return the share of mirrored training windows: `options.mirror`, else from the split.
+
+    0 for the time split: a few recordings per class, whose classes may differ by side (right arm
+    up / left arm up); mirroring them cost 3-5 points on the 2D stand-ins (docs/vision.md). 0.5
+    otherwise (many clips: left-handed people do the same activities).
+    """
+    if options.mirror is not None:
+        return options.mirror
+    return 0.0 if options.split == 'time' else 0.5
+
+
 def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) -> TrainOptions:
-    """Fill split, window_duration, train_hop and min_frames that are 'auto' or 0 from the data.
+    """Fill split, window_duration, train_hop, min_frames and mirror ('auto', 0, None).
 
     The split is by time when a class has fewer than CLIP_SPLIT_MIN clips (`split_mode`). The
     window is 2 s, or less when the shorter clips (20th percentile) are short: half their
@@ -95,6 +110,7 @@ def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) 
     if not out.min_frames:
         frames = 0.5 * out.window_duration * np.percentile(rates, 10)
         out.min_frames = int(np.clip(np.floor(frames), 3, 8))
+    out.mirror = mirror_probability(out)
     return out
 
 
@@ -353,17 +369,22 @@ class Trainer:
     def _l2(self) -> torch.Tensor:
         return sum((p ** 2).sum() for p in self.network.parameters() if p.ndim > 1)
 
-    def evaluate_features(self, features: torch.Tensor, labels: torch.Tensor):
+    def evaluate_features(self, features: torch.Tensor, labels: torch.Tensor,
+                          network: Optional[torch.nn.Module] = None):
         """Return (loss averaged over steps, accuracy of the last step) in eval mode."""
-        self.network.eval()
+        network = self.network if network is None else network
+        network.eval()
         with torch.no_grad():
-            outputs = self.network(features, torch.zeros(len(features), len(self.classes)))
+            outputs = network(features, torch.zeros(len(features), len(self.classes)))
         return float(self._loss(outputs, labels)), float(
             (outputs[-1].argmax(1) == labels).float().mean())
 
     def fit(self, epoch_data: Callable[[int], Tuple[np.ndarray, np.ndarray]],
             val_x: np.ndarray, val_y: np.ndarray, progress: bool = True) -> None:
         """Train with early stopping on validation loss; keep the best epoch's weights.
+
+        With `ema` > 0 an exponential moving average of the weights (updated after every step)
+        is what is validated and kept.
 
         Args:
             epoch_data: epoch -> ((W, N, 9) normalised node features, (W,) class indices) of
@@ -376,7 +397,9 @@ class Trainer:
         opts = self.options
         vx, vy = torch.from_numpy(val_x), torch.from_numpy(val_y)
         generator = torch.Generator().manual_seed(opts.seed)
+        schedule = torch.optim.lr_scheduler.ExponentialLR(self.optimiser, opts.lr_decay)
         best, best_state, waited = float('inf'), None, 0
+        average = copy.deepcopy(self.network) if opts.ema > 0 else None
         bar = tqdm(range(opts.epochs), desc=f'train {self.config["name"]}', disable=not progress,
                    unit='epoch')
         for epoch in bar:
@@ -392,9 +415,16 @@ class Trainer:
                 self.optimiser.zero_grad()
                 (loss + opts.l2 * self._l2()).backward()
                 self.optimiser.step()
+                if average is not None:
+                    with torch.no_grad():
+                        for kept, live in zip(average.parameters(), self.network.parameters()):
+                            kept.lerp_(live, 1.0 - opts.ema)
+                        for kept, live in zip(average.buffers(), self.network.buffers()):
+                            kept.copy_(live)
                 losses.append(loss.item() * len(batch))
                 correct += int((outputs[-1].argmax(1) == y[batch]).sum())
-            val_loss, val_accuracy = self.evaluate_features(vx, vy)
+            schedule.step()
+            val_loss, val_accuracy = self.evaluate_features(vx, vy, average)
             self.history['train_loss'].append(sum(losses) / len(x))
             self.history['train_accuracy'].append(correct / len(x))
             self.history['val_loss'].append(val_loss)
@@ -402,7 +432,8 @@ class Trainer:
             bar.set_postfix(val_loss=f'{val_loss:.3f}', val_acc=f'{val_accuracy:.2f}')
             if val_loss < best:
                 best, waited, self.best_epoch = val_loss, 0, epoch
-                best_state = copy.deepcopy(self.network.state_dict())
+                best_state = copy.deepcopy(
+                    (self.network if average is None else average).state_dict())
             else:
                 waited += 1
                 if waited >= opts.patience:
@@ -475,7 +506,7 @@ def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
         pick = rng.choice(total, options.epoch_windows, replace=total < options.epoch_windows)
         joints = train_part.joints[pick]
         if options.augment:
-            joints = augment(joints, is_3d, rng)
+            joints = augment(joints, is_3d, rng, Augmentation(mirror=mirror_probability(options)))
         x = (node_features(train_part.stamps[pick], joints, is_3d) - mean) / std
         return x.astype(np.float32), train_part.labels[pick]
 
