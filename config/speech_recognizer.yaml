@@ -24,6 +24,11 @@
     # in place of a word that sounds alike ("feel" -> "peel"), scored by Whisper on the same
     # audio, when that rewrite is at most this much less likely (nats); 0 = off.
     rescore_margin: 6.0
+    # Beam hypotheses looked at: when the best names no activity, the first other one that does
+    # is taken if its total log-probability is at most nbest_margin (nats) below the best's
+    # (beam order is by mean token score, so a later hypothesis can be more likely in total).
+    hypotheses: 5
+    nbest_margin: 0.0
     # Activities YAML for the prompt until /avar/activities arrives; '' = the installed one.
     activities_file: ''
     # Endpointing: onset and continuation levels above the adaptive noise floor (dB), the level

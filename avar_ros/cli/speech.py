@@ -25,8 +25,8 @@ def register(commands, bench) -> None:
     parser.add_argument('--split', choices=('train', 'test'), default='test',
                         help="'test' = the reported lines; 'train' = the lines to tune on")
     parser.add_argument('--variants', action='store_true',
-                        help='also no rescoring, greedy, no prompt, 30 s window and no '
-                             'denoising at 15 dB (the choice)')
+                        help='also no rescoring, best hypothesis only, greedy, no prompt, 30 s '
+                             'window and no denoising at 15 dB (the choice)')
     parser.add_argument('--latency-lines', type=int, default=12,
                         help='lines spoken in real time to the installed speech_node (0 = skip)')
     parser.add_argument('--json', default=None, help='also write all figures to this file')
@@ -35,7 +35,7 @@ def register(commands, bench) -> None:
 
 
 def _recogniser_arguments(parser) -> None:
-    from avar_ros.core.speech.recogniser import RESCORE_MARGIN
+    from avar_ros.core.speech.recogniser import HYPOTHESES, NBEST_MARGIN, RESCORE_MARGIN
     parser.add_argument('--beam', type=int, default=5, help='beam width (1 = greedy)')
     parser.add_argument('--prompt', default=None,
                         help="decoder prompt (default: built from the activities; '' = none)")
@@ -48,9 +48,15 @@ def _recogniser_arguments(parser) -> None:
     parser.add_argument('--rescore-margin', type=float, default=RESCORE_MARGIN,
                         help='rewrites with an activity verb kept within this log-probability '
                              'of the transcript, nats (0 = no rescoring)')
+    parser.add_argument('--hypotheses', type=int, default=HYPOTHESES,
+                        help='beam hypotheses looked at for one naming an activity (1 = the best)')
+    parser.add_argument('--nbest-margin', type=float, default=NBEST_MARGIN,
+                        help='such a hypothesis is taken within this total log-probability of '
+                             'the best, nats')
 
 
-def _recogniser(args, beam=None, prompt=None, context_pad=None, denoise=None, margin=None):
+def _recogniser(args, beam=None, prompt=None, context_pad=None, denoise=None, margin=None,
+                hypotheses=None):
     from avar_ros.core.activities import load_activities
     from avar_ros.core.speech.recogniser import build_prompt, WhisperRecogniser
     words = [(a.verb, a.synonyms) for a in load_activities(args.activities)]
@@ -59,7 +65,9 @@ def _recogniser(args, beam=None, prompt=None, context_pad=None, denoise=None, ma
     return WhisperRecogniser(beam_size=beam or args.beam, threads=args.threads, prompt=prompt,
                              context_pad=args.context_pad if context_pad is None else context_pad,
                              denoise=args.denoise if denoise is None else denoise, words=words,
-                             rescore_margin=args.rescore_margin if margin is None else margin)
+                             rescore_margin=args.rescore_margin if margin is None else margin,
+                             hypotheses=args.hypotheses if hypotheses is None else hypotheses,
+                             nbest_margin=args.nbest_margin)
 
 
 def decode_samples(recogniser, samples, rate: int, channels: int = 1):
@@ -149,10 +157,14 @@ def evaluate_speech(args) -> int:
     recogniser = _recogniser(args)
     window = f'{args.context_pad:g} s pad' if args.context_pad else '30 s window'
     decoder = f"beam {args.beam} + prompt, {window}"
+    if args.hypotheses > 1 and args.beam > 1:
+        decoder += f', {min(args.hypotheses, args.beam)}-best {args.nbest_margin:g}'
     rescoring = f", rescoring {args.rescore_margin:g}" if args.rescore_margin else ''
     variants = [(decoder + rescoring, recogniser, s) for s in _snrs(args)]
     if args.variants:
         variants += [(f'{decoder}, no rescoring', _recogniser(args, margin=0.0), 15.0),
+                     (f'beam {args.beam} + prompt, {window}, best hypothesis only{rescoring}',
+                      _recogniser(args, hypotheses=1), 15.0),
                      (f'greedy + prompt, {window}{rescoring}', _recogniser(args, beam=1), 15.0),
                      (f'beam {args.beam}, no prompt, {window}{rescoring}',
                       _recogniser(args, prompt=''), 15.0),
@@ -163,8 +175,8 @@ def evaluate_speech(args) -> int:
     for name, rec, snr in variants:
         row = _score(rec, classifier, lines, snr, args.seed + int(snr), activities)
         row['decoder'] = name
-        row['rescored'] = rec.rescored
-        rec.rescored = 0
+        row['rescored'], row['nbest_picked'] = rec.rescored, rec.nbest_picked
+        rec.rescored = rec.nbest_picked = 0
         report['rows'].append(row)
         print(f"| {name} | {snr:g} dB | {row['lines']} | {row['wer']:.1%} | "
               f"{_share(row['word_heard'], row['activity_lines'])} | "

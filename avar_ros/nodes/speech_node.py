@@ -9,7 +9,7 @@ from avar_ros.core.activities import load_activities
 from avar_ros.core.speech.audio import SampleClock
 from avar_ros.core.speech.endpoint import EndpointConfig
 from avar_ros.core.speech.recogniser import (
-    build_prompt, MODEL_SHA256, RESCORE_MARGIN, WhisperRecogniser)
+    build_prompt, HYPOTHESES, MODEL_SHA256, NBEST_MARGIN, RESCORE_MARGIN, WhisperRecogniser)
 from avar_ros.core.speech.rescoring import activity_forms
 from avar_ros.core.speech.transcriber import StreamingTranscriber
 from avar_ros.ros import qos, topics
@@ -42,6 +42,11 @@ PARAMETERS = (
     Param('rescore_margin', RESCORE_MARGIN, 'a transcript naming no activity is replaced by a '
           'rewrite with a verb form in place of a word that sounds alike when the rewrite is at '
           'most this much less likely, nats; 0 = off', at_least(0.0)),
+    Param('hypotheses', HYPOTHESES, 'beam hypotheses looked at: when the best names no '
+          'activity, the first that does is taken within nbest_margin (1 = the best only)',
+          at_least(1)),
+    Param('nbest_margin', NBEST_MARGIN, 'total log-probability such a hypothesis may lie below '
+          'the best, nats', at_least(0.0)),
     Param('activities_file', '', "activities YAML for the prompt; '' = the installed one",
           read_only=True),
     Param('start_db', 9.0, 'onset level above the noise floor, dB', greater_than(0.0), True),
@@ -76,7 +81,8 @@ class SpeechNode(GuardedNode):
         recogniser = WhisperRecogniser(
             p['model_path'] or None, p['model_sha256'] or pinned,
             p['beam_size'], p['threads'], p['prompt'] or build_prompt(words),
-            p['context_pad'], p['denoise'], words, p['rescore_margin'])
+            p['context_pad'], p['denoise'], words, p['rescore_margin'], p['hypotheses'],
+            p['nbest_margin'])
         self.transcriber = StreamingTranscriber(
             recogniser, self.transcript_ready,
             EndpointConfig(**{k: p[k] for k in ENDPOINT}), p['max_chunk_seconds'])
@@ -95,7 +101,8 @@ class SpeechNode(GuardedNode):
     def parameters_changed(self, changed) -> None:
         """Apply run-time changes of the decoder settings."""
         recogniser = self.transcriber.recogniser
-        for name in ('beam_size', 'context_pad', 'denoise', 'rescore_margin'):
+        for name in ('beam_size', 'context_pad', 'denoise', 'rescore_margin', 'hypotheses',
+                     'nbest_margin'):
             setattr(recogniser, name, changed.get(name, getattr(recogniser, name)))
 
     def open_device(self):
@@ -163,6 +170,7 @@ class SpeechNode(GuardedNode):
         slow = median > SLOW_S
         values = {k: str(v) for k, v in sorted(self.transcriber.counters.items())}
         values['rescored'] = str(self.transcriber.recogniser.rescored)
+        values['nbest_picked'] = str(self.transcriber.recogniser.nbest_picked)
         values['decode_ms_median'] = f'{median * 1e3:.1f}'
         values['muted'] = str(self.muted)
         return (WARN if slow else OK), ('slow: median decode above 0.6 s' if slow else 'ok'), \

@@ -32,6 +32,7 @@ FRAMES_PER_SECOND = 100  # Whisper log-mel frames (hop 160 samples at 16 kHz)
 TOKENS_PER_SECOND, EXTRA_TOKENS = 6, 8  # cap on the tokens of an utterance of a given length
 RESCORE_SIMILARITY, RESCORE_LIMIT = 0.5, 4  # rewrites proposed by rescoring.candidates
 RESCORE_MARGIN = 6.0  # nats; chosen on the tuning lines (docs/speech.md)
+HYPOTHESES, NBEST_MARGIN = 5, 0.0  # beam hypotheses looked at; nats (docs/speech.md)
 
 
 def bundled_model_dir() -> Path:
@@ -97,7 +98,8 @@ class WhisperRecogniser:
                  beam_size: int = 5, threads: int = 2, prompt: str = '',
                  context_pad: float = 1.0, denoise: float = 1.0,
                  words: Iterable[Tuple[str, Sequence[str]]] = (),
-                 rescore_margin: float = RESCORE_MARGIN):
+                 rescore_margin: float = RESCORE_MARGIN, hypotheses: int = HYPOTHESES,
+                 nbest_margin: float = NBEST_MARGIN):
         """Check and load the model.
 
         Args:
@@ -114,6 +116,11 @@ class WhisperRecogniser:
             rescore_margin: a rewrite with a verb form is kept when its log-probability is at
                 most this much (nats) below the decoder's transcript; 0 = no rescoring. Only
                 with `context_pad` > 0.
+            hypotheses: beam hypotheses looked at (at most `beam_size`; 1 = only the best).
+                When the best names no activity, the first other one that does is taken if
+                its total log-probability is at most `nbest_margin` (nats) below the best's.
+                Only with `context_pad` > 0.
+            nbest_margin: see `hypotheses`.
 
         Raises:
             FileNotFoundError: no model.bin in `model_dir`.
@@ -136,6 +143,9 @@ class WhisperRecogniser:
         self.forms = activity_forms(words)
         self.rescore_margin = rescore_margin
         self.rescored = 0  # transcripts replaced by a rewrite
+        self.hypotheses = hypotheses
+        self.nbest_margin = nbest_margin
+        self.nbest_picked = 0  # transcripts taken from a hypothesis other than the best
         from faster_whisper.tokenizer import Tokenizer
         self._tokenizer = Tokenizer(self._model.hf_tokenizer, self._model.model.is_multilingual,
                                     task='transcribe', language='en')
@@ -188,17 +198,35 @@ class WhisperRecogniser:
         encoded = self._model.model.encode(ctranslate2.StorageView.from_array(features))
         result = self._model.model.generate(
             encoded, [prompt], beam_size=self.beam_size,
+            num_hypotheses=max(1, min(self.hypotheses, self.beam_size)),
             max_length=min(limit, self._model.max_length), return_scores=True,
             return_no_speech_prob=True, suppress_blank=True, suppress_tokens=[-1])[0]
         tokens = result.sequences_ids[0]
         logprob = result.scores[0] * len(tokens) / (len(tokens) + 1)
         silent = result.no_speech_prob > NO_SPEECH_PROB and logprob < NO_SPEECH_LOGPROB
         text = drop_repeats(self._tokenizer.decode(tokens).strip())
+        if not silent and self.forms and not names_a_form(text, self.forms):
+            text, logprob = self._naming_hypothesis(result, text, logprob)
         pending = None
         if not silent and text and self.rescore_margin > 0 and self.forms and \
                 not names_a_form(text, self.forms):
             pending = (encoded, frames, prompt)
         return Recognition('' if silent else text, float(np.exp(logprob)), silent, pending)
+
+    def _naming_hypothesis(self, result, text: str, logprob: float) -> Tuple[str, float]:
+        """Return the first other hypothesis naming an activity within `nbest_margin`, or `text`.
+
+        Hypotheses come in beam order (by mean token score); they are compared by their total
+        log-probability (mean score times tokens), which may rank a later one above the best.
+        """
+        best = result.scores[0] * len(result.sequences_ids[0])
+        for tokens, score in zip(result.sequences_ids[1:], result.scores[1:]):
+            other = drop_repeats(self._tokenizer.decode(tokens).strip())
+            if score * len(tokens) >= best - self.nbest_margin and \
+                    names_a_form(other, self.forms):
+                self.nbest_picked += 1
+                return other, score * len(tokens) / (len(tokens) + 1)
+        return text, logprob
 
     def second_look(self, result: Recognition) -> Recognition:
         """Rescore a `pending` result: its best rewrite with a verb form, if within the margin.

@@ -6,8 +6,8 @@ from avar_ros.core.activities import load_activities
 from avar_ros.core.speech.audio import resample
 from avar_ros.core.speech.recogniser import (
     build_prompt, bundled_model_dir, check_bundled_model, drop_repeats, file_sha256,
-    MODEL_SHA256, WhisperRecogniser)
-from avar_ros.core.speech.synthesis import speak
+    HYPOTHESES, MODEL_SHA256, NBEST_MARGIN, RESCORE_MARGIN, WhisperRecogniser)
+from avar_ros.core.speech.synthesis import speak, Voice
 
 
 def test_bundled_model_matches_the_pinned_hash():
@@ -72,3 +72,29 @@ def test_drop_repeats_keeps_one_of_each_repeated_sentence(text, kept):
 def test_noise_alone_gives_no_text(recogniser):
     noise = np.random.default_rng(0).normal(0, 3e-4, 16000).astype(np.float32)
     assert recogniser.transcribe(noise).text == ''
+
+
+@pytest.fixture(scope='module')
+def kitchen_recogniser():
+    words = [(a.verb, a.synonyms) for a in load_activities()]
+    return WhisperRecogniser(prompt=build_prompt(words), words=words)
+
+
+def test_a_later_hypothesis_naming_the_activity_is_taken_when_more_likely(kitchen_recogniser):
+    recogniser = kitchen_recogniser
+    samples, rate = speak('I will peel the potatoes', Voice('en-gb-scotland', 150))
+    audio = resample(samples.astype(np.float32) / 32768, rate)
+    recogniser.rescore_margin, recogniser.hypotheses = 0.0, 1
+    try:
+        best = recogniser.transcribe(audio)
+        recogniser.hypotheses = 5
+        before = recogniser.nbest_picked
+        taken = recogniser.transcribe(audio)
+        recogniser.nbest_margin = -1e9  # a margin no hypothesis meets: the best stays
+        kept = recogniser.transcribe(audio)
+    finally:
+        recogniser.rescore_margin, recogniser.hypotheses = RESCORE_MARGIN, HYPOTHESES
+        recogniser.nbest_margin = NBEST_MARGIN
+    assert 'peel' not in best.text.lower()
+    assert 'peel' in taken.text.lower() and recogniser.nbest_picked == before + 1
+    assert kept.text == best.text and recogniser.nbest_picked == before + 1
