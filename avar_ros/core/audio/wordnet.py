@@ -11,8 +11,9 @@ synonyms) this module builds one small table per class list:
   `VERB_BASE * SENSE_DECAY**rank * DEPTH_DECAY**depth`; or when the sense's gloss holds one
   ("mop: to wash or wipe with a mop"), scored as in a noun's gloss.
 - `nouns`: noun lemma (compounds joined by '_') -> score per class, from its first `NOUN_SENSES`
-  senses and their direct hypernyms: a verb sense derived from it (peeler -> peel, broom -> the
-  verb broom, a manner of sweeping), a class word in a compound ("rolling_pin"), or a class word
+  senses and their direct hypernyms: a verb sense derived from it that is its use (its gloss
+  names the noun, or the noun is its agent: peeler -> peel, broom -> the verb broom, a manner of
+  sweeping; not floor -> "knock down"), a class word in a compound ("rolling_pin"), or a class word
   in the gloss, stronger in a purpose clause ("for sweeping", "used to roll").
 - association (`association_tables`), for the nouns and verbs left without a score: how much more
   often than chance a form of the word shares a dictionary paragraph (GCIDE entries, WordNet
@@ -22,10 +23,13 @@ synonyms) this module builds one small table per class list:
   (lift, log-scaled: 1 at `ASSOC_LIFT`, 0 at chance) and damped when there are few: score
   `ASSOC_BASE * share * min(1, log(lift) / log(ASSOC_LIFT)) * (1 - exp(-co_total / ASSOC_COUNT))`.
   A word without any takes, times `ASSOC_GLOSS`, the best association of a noun in the gloss of
-  its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir).
+  its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir). Stop
+  words take no part: as nouns ("a": vitamin A, "be": beryllium) they joined every gloss.
 - `activity_verbs`: verbs whose first sense acts on a thing (lexicographer files verb.contact,
-  verb.change, verb.creation) without being a manner of moving it ("put" is not); only with such a
-  verb (or none) does a tool or object decide the activity ("pass me the knife" does not).
+  verb.change, verb.creation) without placing it ("put", "bring" are not), or turns it in place
+  (verb.motion below move.v.03: "twirl the spoon"; not "pass", a way of travelling); only with
+  such a verb (or none) does a tool or object decide the activity ("buy a knife", "love this
+  whisk" do not; "pass me the knife" neither: its recipient says so).
 
 nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
@@ -56,6 +60,7 @@ ASSOC_BASE, ASSOC_COUNT, ASSOC_LIFT, ASSOC_KEEP, ASSOC_GLOSS = 1.0, 2.0, 5.0, 0.
 DERIVED, COMPOUND, PURPOSE, GLOSS, HYPERNYM_DECAY = 0.85, 0.85, 0.8, 0.7, 0.85
 ACTIVITY_LEXNAMES = ('verb.contact', 'verb.change', 'verb.creation')
 PLACING = 'move.v.02'  # "cause to move or shift into a new position": put, place, set, ...
+HANDLING = 'move.v.03'  # "perform a nontranslational motion": turn, twirl, shake (verb.motion)
 _PURPOSE_WORDS = ('for', 'to', 'in')  # "for sweeping", "used to roll", "used in paring"
 _PARTICLES = ('up', 'down', 'out', 'off', 'away', 'over')  # wipe_up, roll_out, peel_off
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
@@ -176,7 +181,7 @@ def noun_scores(wn, noun: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
         decay = SENSE_DECAY ** rank
         for lemma in sense.lemmas():
             for related in lemma.derivationally_related_forms():
-                if related.synset().pos() == 'v':  # that verb sense and its hypernyms
+                if _names_its_noun(related.synset(), noun):  # that verb sense, its hypernyms
                     add(synset_scores(related.synset(), owner), decay * DERIVED)
             for part in lemma.name().split('_')[:-1]:
                 part = part if part in owner else wn.morphy(part, 'v')
@@ -186,6 +191,17 @@ def noun_scores(wn, noun: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
         for hypernym in sense.hypernyms():
             add(_gloss_scores(wn, hypernym, owner, prefixes), decay * HYPERNYM_DECAY)
     return scores
+
+
+def _names_its_noun(verb, noun: str) -> bool:
+    """Whether a verb sense derived from `noun` is its use: "broom: sweep with a broom", "peeler".
+
+    Not "floor" -> "knock down with force" (deck, floor), a sense of the verb form only.
+    """
+    if verb.pos() != 'v':
+        return False
+    return (noun in _WORD.findall(verb.definition().lower())
+            or any(noun in (name + 'er', name + 'r', name + 'or') for name in verb.lemma_names()))
 
 
 def build_tables(class_words: Dict[str, Sequence[str]], cache: Path) -> dict:
@@ -227,6 +243,7 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
     Every one-word WordNet lemma that is no class word, scored as the module docstring says.
     """
     import scipy.sparse as sparse
+    from spacy.lang.en.stop_words import STOP_WORDS
 
     from avar_ros.core.audio.fasttext_model import GCIDE_FILE, gcide_lines, wordnet_lines
     lines = list(wordnet_lines()) + (list(gcide_lines()) if GCIDE_FILE.is_file() else [])
@@ -254,7 +271,8 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
     per_class = np.asarray(classes.sum(0)).ravel()
     out = {}
     for pos in ('n', 'v'):
-        lemmas = sorted({w for w in wn.all_lemma_names(pos) if '_' not in w and w not in owner})
+        lemmas = sorted({w for w in wn.all_lemma_names(pos)
+                         if '_' not in w and w not in owner and w not in STOP_WORDS})
         found = occurs(lemmas, pos)
         counts = np.asarray(found.sum(0)).ravel()
         shared = np.asarray((found.T @ classes).todense())
@@ -268,7 +286,8 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
                             for k in np.flatnonzero(row >= ASSOC_KEEP)}
                     for lemma, row in zip(lemmas, scores) if row.max() >= ASSOC_KEEP}
     for pos in ('n', 'v'):  # second order: through the words of the gloss ("ladle: a spoon ...")
-        lemmas = {w for w in wn.all_lemma_names(pos) if '_' not in w and w not in owner}
+        lemmas = {w for w in wn.all_lemma_names(pos)
+                  if '_' not in w and w not in owner and w not in STOP_WORDS}
         for lemma in sorted(lemmas - set(out[pos])):
             found: Dict[str, float] = {}
             for sense in wn.synsets(lemma, pos)[:NOUN_SENSES]:
@@ -283,10 +302,12 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
 
 def _acts_on_things(wn, verb: str) -> bool:
     senses = wn.synsets(verb, 'v')
-    if not senses or senses[0].lexname() not in ACTIVITY_LEXNAMES:
+    if not senses:
         return False
     ancestors = {s.name() for path in senses[0].hypernym_paths() for s in path}
-    return PLACING not in ancestors
+    if senses[0].lexname() == 'verb.motion':
+        return HANDLING in ancestors  # twirl, not walk or pass (travel.v.01)
+    return senses[0].lexname() in ACTIVITY_LEXNAMES and PLACING not in ancestors
 
 
 class WordNetCues:
