@@ -29,6 +29,13 @@
     # (beam order is by mean token score, so a later hypothesis can be more likely in total).
     hypotheses: 5
     nbest_margin: 0.0
+    # Rescoring also tries each activity word in each verb slot ("I will _", "let me _", a
+    # clause's first word), inflected like the word heard there, for verbs heard as a word that
+    # does not sound alike ("turn" for "stir"): this many per slot, those the decoder finds
+    # likeliest there; 0 = none.
+    slot_candidates: 3
+    # A rewrite whose confidence (exp of its mean token log-probability) is lower is not taken.
+    rewrite_min_confidence: 0.15
     # Activities YAML for the prompt until /avar/activities arrives; '' = the installed one.
     activities_file: ''
     # Endpointing: onset and continuation levels above the adaptive noise floor (dB), the level

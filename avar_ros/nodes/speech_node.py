@@ -9,7 +9,8 @@ from avar_ros.core.activities import load_activities
 from avar_ros.core.speech.audio import SampleClock
 from avar_ros.core.speech.endpoint import EndpointConfig
 from avar_ros.core.speech.recogniser import (
-    build_prompt, HYPOTHESES, MODEL_SHA256, NBEST_MARGIN, RESCORE_MARGIN, WhisperRecogniser)
+    build_prompt, HYPOTHESES, MODEL_SHA256, NBEST_MARGIN, RESCORE_MARGIN,
+    REWRITE_MIN_CONFIDENCE, SLOT_CANDIDATES, WhisperRecogniser)
 from avar_ros.core.speech.rescoring import activity_forms
 from avar_ros.core.speech.transcriber import StreamingTranscriber
 from avar_ros.ros import qos, topics
@@ -47,6 +48,10 @@ PARAMETERS = (
           at_least(1)),
     Param('nbest_margin', NBEST_MARGIN, 'total log-probability such a hypothesis may lie below '
           'the best, nats', at_least(0.0)),
+    Param('slot_candidates', SLOT_CANDIDATES, 'rescoring also tries, per verb slot ("I will _"), '
+          'this many activity words the decoder finds likeliest there; 0 = none', at_least(0)),
+    Param('rewrite_min_confidence', REWRITE_MIN_CONFIDENCE, 'a rewrite whose confidence (exp of '
+          'its mean token log-probability) is lower is not taken', in_range(0.0, 1.0)),
     Param('activities_file', '', "activities YAML for the prompt; '' = the installed one",
           read_only=True),
     Param('start_db', 9.0, 'onset level above the noise floor, dB', greater_than(0.0), True),
@@ -82,7 +87,7 @@ class SpeechNode(GuardedNode):
             p['model_path'] or None, p['model_sha256'] or pinned,
             p['beam_size'], p['threads'], p['prompt'] or build_prompt(words),
             p['context_pad'], p['denoise'], words, p['rescore_margin'], p['hypotheses'],
-            p['nbest_margin'])
+            p['nbest_margin'], p['slot_candidates'], p['rewrite_min_confidence'])
         self.transcriber = StreamingTranscriber(
             recogniser, self.transcript_ready,
             EndpointConfig(**{k: p[k] for k in ENDPOINT}), p['max_chunk_seconds'])
@@ -102,7 +107,7 @@ class SpeechNode(GuardedNode):
         """Apply run-time changes of the decoder settings."""
         recogniser = self.transcriber.recogniser
         for name in ('beam_size', 'context_pad', 'denoise', 'rescore_margin', 'hypotheses',
-                     'nbest_margin'):
+                     'nbest_margin', 'slot_candidates', 'rewrite_min_confidence'):
             setattr(recogniser, name, changed.get(name, getattr(recogniser, name)))
 
     def open_device(self):

@@ -6,7 +6,10 @@ form of an activity verb, `candidates` proposes the transcripts in which one wor
 neighbouring words, are replaced by a verb form that sounds alike (`similarity` of rough
 phonetic keys); the recogniser then scores each against the audio with Whisper's own token
 probabilities and keeps the best one when it is at most a margin less likely than what the
-decoder found (see WhisperRecogniser.rescore_margin).
+decoder found (see WhisperRecogniser.rescore_margin). `slot_rewrites` proposes, besides, every
+activity word in each verb slot ("I will _", "let me _", the first word of a clause), inflected
+like the word heard there, for verbs heard as a word that does not sound alike ("turn" for
+"stir"); the recogniser keeps the few the decoder finds likeliest there.
 """
 import re
 from typing import Dict, Iterable, List, Sequence, Tuple
@@ -19,6 +22,9 @@ from avar_ros.core.data.spoken_lines import verb_forms
 # lines.
 _SOUNDS = (('ph', 'f'), ('ck', 'k'), ('qu', 'kw'), ('sh', 'S'), ('ch', 'C'), ('th', 'T'),
            ('ng', 'N'), ('wh', 'w'), ('x', 'ks'), ('c', 'k'), ('z', 's'), ('y', 'i'))
+# Words after which a verb is expected: "I will _", "let me _", "to _", "I'm _", "she _".
+VERB_CUES = frozenset("to will i'll i i'm im we we're you they he she am are let me please gonna "
+                      "should must can could just now then keep begin".split())
 
 
 def phonetic_key(text: str) -> str:
@@ -96,4 +102,41 @@ def candidates(text: str, forms: Dict[str, str], min_similarity: float = 0.5,
             out.append(rewrite)
             if len(out) == limit:
                 break
+    return out
+
+
+def inflected_like(heard: str, word: str) -> str:
+    """Return `word` inflected like the word `heard`: -ing, -ed (past), -s (third) or the base."""
+    if heard.endswith('ing'):
+        kind = 'ing'
+    elif heard.endswith('ed'):
+        kind = 'past'
+    elif heard.endswith('s') and not heard.endswith('ss'):
+        kind = 'third'
+    else:
+        kind = 'base'
+    return verb_forms(word)[kind]
+
+
+def slot_rewrites(text: str, forms: Dict[str, str]) -> List[str]:
+    """Return the rewrites of `text` with each activity word in each verb slot.
+
+    A verb slot is a word (not itself in VERB_CUES) after a word of VERB_CUES, or the first word
+    of the text or of a clause (after ',' or '.'); the word put in is inflected like the
+    word it replaces. Punctuation around it is kept; rewrites come slot by slot, each once.
+    """
+    tokens = text.split()
+    plain = [''.join(_plain(t)) for t in tokens]
+    out: List[str] = []
+    for i, word in enumerate(plain):
+        if not word or word in VERB_CUES or not (
+                i == 0 or plain[i - 1] in VERB_CUES or tokens[i - 1].endswith((',', '.'))):
+            continue
+        lead = re.match(r"^[^\w']*", tokens[i]).group(0)
+        trail = re.search(r"[^\w']*$", tokens[i]).group(0)
+        for base in sorted(set(forms.values())):
+            form = inflected_like(word, base)
+            rewrite = ' '.join(tokens[:i] + [lead + form + trail] + tokens[i + 1:])
+            if form != word and rewrite not in out:
+                out.append(rewrite)
     return out

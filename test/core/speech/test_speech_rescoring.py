@@ -5,7 +5,8 @@ import pytest
 from avar_ros.core.speech.audio import resample
 from avar_ros.core.speech.recogniser import build_prompt, WhisperRecogniser
 from avar_ros.core.speech.rescoring import (
-    activity_forms, candidates, names_a_form, phonetic_key, similarity)
+    activity_forms, candidates, inflected_like, names_a_form, phonetic_key, similarity,
+    slot_rewrites)
 from avar_ros.core.speech.synthesis import speak, Voice
 
 
@@ -51,6 +52,27 @@ def test_candidates_replace_a_word_or_two_by_a_form_that_sounds_alike():
     assert candidates('', forms) == []
 
 
+@pytest.mark.parametrize('heard, word, form', [
+    ('turning', 'stir', 'stirring'), ('turned', 'stir', 'stirred'), ('turns', 'stir', 'stirs'),
+    ('turn', 'stir', 'stir'), ('miss', 'mix', 'mix'), ('went', 'sweep', 'sweep'),
+    ('swept', 'peel', 'peel'), ('leaving', 'work the dough', 'working the dough')])
+def test_inflected_like_follows_the_ending_of_the_word_heard(heard, word, form):
+    assert inflected_like(heard, word) == form
+
+
+def test_slot_rewrites_put_every_activity_word_in_each_verb_slot():
+    forms = activity_forms([('stir', ()), ('peel', ('skin',))])
+    assert slot_rewrites('I want to just turn the pot.', forms) == [
+        'I peel to just turn the pot.', 'I skin to just turn the pot.',
+        'I stir to just turn the pot.', 'I want to just peel the pot.',
+        'I want to just skin the pot.', 'I want to just stir the pot.']
+    assert slot_rewrites('Okay, he turns it', forms) == [
+        'peel, he turns it', 'skin, he turns it', 'stir, he turns it',
+        'Okay, he peels it', 'Okay, he skins it', 'Okay, he stirs it']
+    assert slot_rewrites('I will stir it', forms) == ['I will peel it', 'I will skin it']
+    assert slot_rewrites('to you', forms) == [] and slot_rewrites('', forms) == []
+
+
 @pytest.fixture(scope='module')
 def knead_recogniser():
     words = [('sweep', ()), ('knead', ())]
@@ -88,3 +110,19 @@ def test_rescoring_leaves_a_line_without_a_near_verb_alone(knead_recogniser):
         knead_recogniser, 'where did I put the salt', Voice('en-us', 160))
     assert knead_recogniser.transcribe(audio) == plain and knead_recogniser.rescored == before
     assert plain.text.lower().startswith('where did i put')
+
+
+def test_slot_rewrites_are_cut_to_the_likeliest_few_per_slot(knead_recogniser):
+    audio, plain, _ = spoken_without_rescoring(knead_recogniser, 'I want to turn the pot',
+                                               Voice('en-us', 160))
+    pending = knead_recogniser.transcribe(audio, second_look=False).pending
+    forms = activity_forms([('stir', ()), ('peel', ('skin',)), ('sweep', ()), ('knead', ())])
+    rewrites = slot_rewrites(plain.text, forms)
+    knead_recogniser.slot_candidates = 2
+    try:
+        kept = knead_recogniser._likely_in_slots(pending[0], pending[2], plain.text, rewrites)
+    finally:
+        knead_recogniser.slot_candidates = 3
+    slots = len(rewrites) // 5
+    assert slots >= 2 and len(kept) == 2 * slots and set(kept) <= set(rewrites)
+    assert knead_recogniser._likely_in_slots(pending[0], pending[2], plain.text, []) == []
