@@ -53,6 +53,9 @@ def register(commands, bench) -> None:
                              'epochs of Adam move it, they do not converge it')
     parser.add_argument('--epochs', type=int, default=100)
     parser.add_argument('--lr', type=float, default=1e-3)
+    parser.add_argument('--shrinkage', type=float, default=None,
+                        help='pull of the per-class weights toward one weight per source '
+                             '(default: DEFAULT_SHRINKAGE of avar_ros.core.fusion.training)')
     parser.add_argument('--seed', type=int, default=0)
     parser.set_defaults(handler=train_fusion)
 
@@ -172,7 +175,7 @@ def train_fusion(args) -> int:
     from avar_ros.core.activities import load_activities
     from avar_ros.core.fusion.model import config_path, DEFAULT_AUDIO_TEMPERATURE, FusionModel
     from avar_ros.core.fusion.samples import build_samples, KINDS
-    from avar_ros.core.fusion.training import train_fusion as learn
+    from avar_ros.core.fusion.training import DEFAULT_SHRINKAGE, train_fusion as learn
     if args.json and Path(args.json).resolve() == config_path(args.output).resolve():
         raise ValueError(f'--json {args.json} would overwrite the model\'s own .json')
     classes, (y_val, p_val), (y_test, p_test), data = vision_probabilities(args)
@@ -191,7 +194,9 @@ def train_fusion(args) -> int:
     start = args.temperature_start or DEFAULT_AUDIO_TEMPERATURE
     model, history = learn(classes, fit.p_vision, fit.similarities, fit.has_speech, fit.y,
                            start, epochs=args.epochs, lr=args.lr, seed=args.seed,
-                           confidence=fit.confidence)
+                           confidence=fit.confidence,
+                           shrinkage=DEFAULT_SHRINKAGE if args.shrinkage is None
+                           else args.shrinkage)
     results, by_kind = evaluate_all(test, model, classes)
     kind = 'SYNTHETIC' if data['synthetic'] else 'recorded'
     print(f'{kind} skeletons + synthetic speech; {args.repeats} speech draws per window: '

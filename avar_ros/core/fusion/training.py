@@ -15,6 +15,11 @@ import torch
 from avar_ros.core.audio.classifier import weigh_by_confidence
 from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE, FusionModel, softmax
 
+# Chosen on the validation samples of the default models (docs/fusion.md): the smallest of
+# 0.01, 0.1, 1, 10 at which speech alone names every class against a uniform vision answer;
+# validation NLL 0.049 (0.048 without shrinkage).
+DEFAULT_SHRINKAGE = 0.01
+
 
 def audio_probabilities(similarities: np.ndarray, has_speech: np.ndarray, temperature: float,
                         confidence: Optional[np.ndarray] = None) -> np.ndarray:
@@ -30,8 +35,15 @@ def train_fusion(labels: Sequence[str], p_vision: np.ndarray, similarities: np.n
                  audio_temperature: float = DEFAULT_AUDIO_TEMPERATURE,
                  fit_temperature: bool = True, epochs: int = 100, lr: float = 1e-3,
                  batch_size: int = 32, seed: int = 0,
-                 confidence: Optional[np.ndarray] = None) -> Tuple[FusionModel, List[float]]:
+                 confidence: Optional[np.ndarray] = None,
+                 shrinkage: float = DEFAULT_SHRINKAGE) -> Tuple[FusionModel, List[float]]:
     """Train w_a, w_v (initialised to ones) and log T with cross-entropy and Adam.
+
+    Each weight is exp(shared + per-class deviation), so it stays positive (evidence for a
+    class never counts against it), and `shrinkage` x the mean squared deviations pulls the
+    per-class weights toward one weight per source. Without it, a class that vision never
+    misses on the training samples gets an audio weight of about 0, and speech alone could
+    then never name that class (when vision is unsure or answers `unknown`).
 
     Args:
         labels: the C class names.
@@ -43,6 +55,7 @@ def train_fusion(labels: Sequence[str], p_vision: np.ndarray, similarities: np.n
         fit_temperature: learn T together with the weights.
         epochs, lr, batch_size, seed: of the Adam mini-batch loop.
         confidence: (N,) recogniser confidence of each transcript (None: all 1).
+        shrinkage: strength of the pull toward one weight per source (0: none).
 
     Returns:
         The trained model and the mean training loss of every epoch.
@@ -54,10 +67,10 @@ def train_fusion(labels: Sequence[str], p_vision: np.ndarray, similarities: np.n
     heard = torch.ones(len(mask), 1) if confidence is None else torch.as_tensor(
         np.asarray(confidence), dtype=torch.float32)[:, None]
     target = torch.as_tensor(np.asarray(y), dtype=torch.long)
-    w_audio = torch.ones(len(labels), requires_grad=True)
-    w_vision = torch.ones(len(labels), requires_grad=True)
+    shared = torch.zeros(2, 1, requires_grad=True)
+    deviation = torch.zeros(2, len(labels), requires_grad=True)
     log_t = torch.tensor(float(np.log(audio_temperature)), requires_grad=fit_temperature)
-    optimiser = torch.optim.Adam([w_audio, w_vision] + ([log_t] if fit_temperature else []),
+    optimiser = torch.optim.Adam([shared, deviation] + ([log_t] if fit_temperature else []),
                                  lr=lr)
     history = []
     for _ in range(epochs):
@@ -66,17 +79,20 @@ def train_fusion(labels: Sequence[str], p_vision: np.ndarray, similarities: np.n
         for batch in order.split(batch_size):
             p_audio = weigh_by_confidence(torch.softmax(sims[batch] / log_t.exp(), dim=1),
                                           heard[batch]) * mask[batch]
+            w_audio, w_vision = (shared + deviation).exp()
             logits = w_audio * p_audio + w_vision * pv[batch]
-            loss = torch.nn.functional.cross_entropy(logits, target[batch])
+            loss = (torch.nn.functional.cross_entropy(logits, target[batch])
+                    + shrinkage * deviation.pow(2).mean())
             optimiser.zero_grad()
             loss.backward()
             optimiser.step()
             total += float(loss.detach()) * len(batch)
         history.append(total / len(target))
-    model = FusionModel(labels, w_audio.detach().double().numpy(),
-                        w_vision.detach().double().numpy(), float(log_t.detach().exp()),
+    w_audio, w_vision = (shared + deviation).detach().exp().double().numpy()
+    model = FusionModel(labels, w_audio, w_vision, float(log_t.detach().exp()),
                         info={'trained': True, 'epochs': epochs, 'lr': lr,
                               'batch_size': batch_size, 'samples': int(len(target)),
+                              'shrinkage': shrinkage,
                               'temperature': 'fitted with the weights (fused NLL)'
                               if fit_temperature else 'fixed'})
     return model, history

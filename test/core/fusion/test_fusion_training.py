@@ -61,6 +61,16 @@ def test_training_learns_to_trust_the_reliable_source(vision_accuracy, audio_acc
     assert accuracy(model, y, p_v, sims, speech) >= best_single - 0.02
 
 
+def test_weights_stay_positive_and_shrink_toward_one_weight_per_source():
+    samples = toy_samples(400, 0.95, 0.4, seed=7)
+    free, _ = train_fusion(LABELS, *samples[1:], samples[0], epochs=20, shrinkage=0.0)
+    pulled, _ = train_fusion(LABELS, *samples[1:], samples[0], epochs=20, shrinkage=1e3)
+    for model in (free, pulled):
+        assert np.all(model.w_audio > 0) and np.all(model.w_vision > 0)
+    assert np.ptp(pulled.w_audio) < 0.2 * np.ptp(free.w_audio)
+    assert np.ptp(pulled.w_vision) < 0.2 * np.ptp(free.w_vision)
+
+
 def test_fusion_beats_both_sources_when_they_err_independently():
     samples = toy_samples(800, 0.75, 0.75, seed=3)
     model, _ = train_fusion(LABELS, samples[1], samples[2], samples[3], samples[0], epochs=40)
