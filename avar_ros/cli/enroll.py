@@ -62,13 +62,12 @@ def _recordings(paths):
 
 def enroll(args) -> int:
     """Add class --label from the example clips; write --out."""
-    from avar_ros.core.vision.enrollment import example_windows, OpenWorldClassifier
+    from avar_ros.core.vision.enrollment import clip_examples, OpenWorldClassifier
     classifier = OpenWorldClassifier.load(args.model)
     start = time.perf_counter()
     windows, provenance = [], []
     for sequence, name in _recordings(args.clips):
-        cut = example_windows(sequence, classifier.model.window_duration,
-                              0.25 * classifier.model.window_duration)
+        cut = clip_examples(sequence, classifier.model.window_duration)
         windows += cut
         provenance.append(f'{name} ({len(cut)} windows)')
     out = classifier.enrolled(args.label, args.verb, windows, provenance,

@@ -19,8 +19,7 @@ import numpy as np
 
 from avar_ros.core.data.synthetic import generate_clips
 from avar_ros.core.vision.classifier import VisionClassifier
-from avar_ros.core.vision.enrollment import (calibrate, example_windows, EXAMPLE_HOP_FRACTION,
-                                             labelled_windows)
+from avar_ros.core.vision.enrollment import calibrate, clip_examples, labelled_windows
 
 
 @dataclass
@@ -90,8 +89,7 @@ def evaluate_class(held_out: str, classes: Sequence[str], clips: Dict[str, Dict[
     for n in shots:
         start = time.perf_counter()
         examples = [w for s in clips[held_out]['enrol'][:n]
-                    for w in example_windows(s, model.window_duration,
-                                             EXAMPLE_HOP_FRACTION * model.window_duration)]
+                    for w in clip_examples(s, model.window_duration)]
         enrolled = fitted.enrolled(held_out, held_out, examples, [f'{n} SYNTHETIC clips'])
         seconds = time.perf_counter() - start
         after = np.asarray(enrolled.labels)[enrolled.outputs(windows)[0].argmax(1)]

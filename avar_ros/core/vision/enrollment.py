@@ -12,12 +12,18 @@ from avar_ros.core.data.sequence import SkeletonSequence
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.stamps import NS_PER_S, seconds_to_ns
+from avar_ros.core.vision.augment import MIRROR
 from avar_ros.core.vision.classifier import softmax, VisionClassifier, window_features
 from avar_ros.core.vision.model_file import save_model
-from avar_ros.core.vision.openset import enrol, OpenSetHead, window_summary
+from avar_ros.core.vision.openset import DEFAULT_SUMMARY, enrol, OpenSetHead, window_summary
 
-# Examples are cut with a quarter of the window as hop: more (overlapping) windows per clip.
-EXAMPLE_HOP_FRACTION = 0.25
+# Examples are cut with a tenth of the window as hop, and also played back slower and faster
+# (windows of speed x the duration, restamped to the duration, as in training): one clip of a
+# few seconds then gives some thirty windows. Their mirrored copies give the class's second mean.
+EXAMPLE_HOP_FRACTION = 0.1
+EXAMPLE_SPEEDS = (1 / 1.2, 1.0, 1.2)
+# Calibration and test windows: a quarter window as hop.
+CALIBRATION_HOP_FRACTION = 0.25
 BATCH = 256  # windows per forward pass when embedding many
 STAMP_SLACK_NS = 50_000_000  # a span may reach this far past the buffered frames (a 20 fps frame)
 
@@ -63,7 +69,7 @@ class OpenWorldClassifier:
 
     def embeddings(self, windows: Sequence[tuple]):
         """Return (B, D) embeddings, (B, C) base logits and (B, S) summaries of windows."""
-        return embed(self.classifier, windows)
+        return embed(self.classifier, windows, self.head.summary if self.head else DEFAULT_SUMMARY)
 
     def outputs(self, windows: Sequence[tuple]):
         """Return (B, C + K) logits, (B,) open-set scores (None: no head), (B, D) embeddings."""
@@ -103,6 +109,8 @@ class OpenWorldClassifier:
                  min_windows: int = 1) -> 'OpenWorldClassifier':
         """Return a new classifier with class `label` added from example windows.
 
+        The windows' mirrored copies (`mirrored`) give the class's second mean.
+
         Raises:
             ValueError: no open-set head (fit one first: `avar train openset`), or see
             `openset.enrol`.
@@ -114,8 +122,9 @@ class OpenWorldClassifier:
             raise ValueError(f'{len(windows)} example windows, need at least '
                              f'{max(min_windows, 1)}')
         embeddings, _, summaries = self.embeddings(windows)
+        mirror_embeddings, _, mirror_summaries = self.embeddings(mirrored(windows))
         head = enrol(self.head, label, verb, embeddings, provenance, synonyms, min_windows,
-                     summaries)
+                     summaries, (mirror_embeddings, mirror_summaries))
         return OpenWorldClassifier.with_head(self.classifier, head)
 
     @classmethod
@@ -162,14 +171,15 @@ def load_with_enrolled(path, enrolled, backend: str = 'numpy'):
     return candidate, f'enrolled classes from {enrolled}: {candidate.verbs()}'
 
 
-def embed(classifier: VisionClassifier, windows: Sequence[tuple]):
+def embed(classifier: VisionClassifier, windows: Sequence[tuple],
+          summary: str = DEFAULT_SUMMARY):
     """Return (B, D) embeddings, (B, C) base logits and (B, S) `window_summary` of windows."""
     parts = []
     for i in range(0, len(windows), BATCH):
         batch = windows[i:i + BATCH]
         e = classifier.embeddings(batch)
         parts.append((e, classifier.logits_from_embeddings(e),
-                      window_summary(window_features(classifier.model, batch))))
+                      window_summary(window_features(classifier.model, batch), summary)))
     return tuple(np.concatenate([p[k] for p in parts]) for k in range(3))
 
 
@@ -196,17 +206,60 @@ def example_windows(sequence: SkeletonSequence, window_duration: float, hop: flo
         refined: whether `sequence` holds refined skeletons already.
     """
     from avar_ros.core.vision.window import SlidingWindows
-    if refined:
-        stamps = seconds_to_ns(sequence.stamps)
-        joints = np.stack([f[0] for f in sequence.frames]).astype(np.float32)
-    else:
-        stamps, joints = PoseRefiner().refine_sequence(sequence)
     windows = SlidingWindows(window_duration, hop, min_frames, max_missing_fraction)
-    return [(w.stamps, w.joints) for w in windows.windows(stamps, joints) if not w.skip_reason]
+    return [(w.stamps, w.joints) for w in windows.windows(*refined_frames(sequence, refined))
+            if not w.skip_reason]
+
+
+def refined_frames(sequence: SkeletonSequence, refined: bool = False):
+    """Return (F,) int ns stamps and (F, 25, 4) joints, refined as the pose_refiner does.
+
+    `refined`: the sequence holds refined skeletons already (one per frame).
+    """
+    if refined:
+        return (seconds_to_ns(sequence.stamps),
+                np.stack([f[0] for f in sequence.frames]).astype(np.float32))
+    return PoseRefiner().refine_sequence(sequence)
+
+
+def enrolment_windows(stamps: np.ndarray, joints: np.ndarray, window_duration: float,
+                      min_frames: int = 8, max_missing_fraction: float = 0.7) -> List[tuple]:
+    """Cut refined frames (int ns stamps) into example windows at every EXAMPLE_SPEEDS.
+
+    At speed s a window spans s x `window_duration` seconds, every EXAMPLE_HOP_FRACTION of
+    that, and its stamps are divided by s (the motion played back s times faster).
+    """
+    from avar_ros.core.vision.window import SlidingWindows
+    out = []
+    for speed in EXAMPLE_SPEEDS:
+        duration = speed * window_duration
+        cut = SlidingWindows(duration, EXAMPLE_HOP_FRACTION * duration, min_frames,
+                             max_missing_fraction).windows(stamps, joints)
+        out += [(w.stamps[0] + np.round((w.stamps - w.stamps[0]) / speed).astype(np.int64),
+                 w.joints) for w in cut if not w.skip_reason]
+    return out
+
+
+def clip_examples(sequence: SkeletonSequence, window_duration: float,
+                  refined: bool = False) -> List[tuple]:
+    """Return the example windows (`enrolment_windows`) of one recording."""
+    return enrolment_windows(*refined_frames(sequence, refined), window_duration)
+
+
+def mirrored(windows: Sequence[tuple]) -> List[tuple]:
+    """Return copies of the windows with x -> -x and left and right joints swapped (augment.py)."""
+    out = []
+    for stamps, joints in windows:
+        flipped = np.array(joints[:, MIRROR], np.float32)
+        flipped[..., 0] *= -1.0
+        out.append((stamps, flipped))
+    return out
 
 
 def labelled_windows(model, sequences: Sequence[SkeletonSequence], hop: Optional[float] = None):
     """Cut every clip into windows of the model's duration, every `hop` s (default: a quarter).
+
+    (CALIBRATION_HOP_FRACTION of the window.)
 
     Returns:
         windows: list of (stamps, joints); labels: (W,) str, the clip's label; clips: (W,) int.
@@ -215,7 +268,7 @@ def labelled_windows(model, sequences: Sequence[SkeletonSequence], hop: Optional
     windows, labels, clips = [], [], []
     for index, sequence in enumerate(sequences):
         cut = example_windows(sequence, model.window_duration,
-                              hop or EXAMPLE_HOP_FRACTION * model.window_duration)
+                              hop or CALIBRATION_HOP_FRACTION * model.window_duration)
         windows += cut
         labels += [sequence_label(sequence)] * len(cut)
         clips += [index] * len(cut)
@@ -248,7 +301,8 @@ def calibrate(classifier: VisionClassifier, known: Sequence[SkeletonSequence],
     u_embeddings, u_logits, u_summaries = (embed(classifier, unknown_windows)
                                            if unknown_windows else (None, None, None))
     head = fit_open_set(logits, embeddings, index, model.classes, rank % 2 == 0, u_logits,
-                        u_embeddings, tpr or DEFAULT_TPR, score, summaries, u_summaries)
+                        u_embeddings, tpr or DEFAULT_TPR, score, summaries, u_summaries,
+                        DEFAULT_SUMMARY)
     head.fit.update(info or {})
     return OpenWorldClassifier.with_head(classifier, head)
 
@@ -313,20 +367,19 @@ class SkeletonBuffer:
 
 def span_windows(stamps: np.ndarray, joints: np.ndarray, window_duration: float,
                  min_frames: int, max_missing_fraction: float) -> List[tuple]:
-    """Cut a span into example windows (hop: a quarter window); a short span is one window.
+    """Cut a span into example windows (`enrolment_windows`); a short span is one window.
 
     Raises:
         ValueError: too few frames, or no window passes the skip rules.
     """
-    from avar_ros.core.vision.window import skip_reason, SlidingWindows
+    from avar_ros.core.vision.window import skip_reason
     if len(stamps) < max(min_frames, 2):
         raise ValueError(f'{len(stamps)} frames in the span, need at least {max(min_frames, 2)}')
     if stamps[-1] - stamps[0] < seconds_to_ns(window_duration):
         windows = [(stamps, joints)]
     else:
-        cut = SlidingWindows(window_duration, EXAMPLE_HOP_FRACTION * window_duration,
-                             min_frames, max_missing_fraction).windows(stamps, joints)
-        windows = [(w.stamps, w.joints) for w in cut if not w.skip_reason]
+        windows = enrolment_windows(stamps, joints, window_duration, min_frames,
+                                    max_missing_fraction)
     windows = [w for w in windows
                if not skip_reason(w[0], w[1], min_frames, max_missing_fraction)]
     if not windows:

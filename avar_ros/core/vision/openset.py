@@ -11,19 +11,22 @@ Scores (higher = more like a known class), chosen on validation data by `fit_ope
 - 'prototype': minus the distance (in radii) to the nearest prototype;
 - 'combined': the sum of the 'msp' and 'prototype' scores, each standardised on known windows;
 - 'mahalanobis': minus the Mahalanobis distance (shared covariance, per feature) of the window's
-  embedding together with its posture summary (`window_summary`: per joint the mean and spread
-  of the body-frame position the network reads) to the nearest class mean. It sees where the
-  limbs are as well as what the network makes of it, so motions the network maps near a class
-  (arms alone moving, as in the kitchen activities) still stand out.
+  embedding together with its summary (`window_summary`: per joint the mean and spread of the
+  body-frame position the network reads, and the mean speed and acceleration) to the nearest
+  class mean. It sees where the limbs are and how fast they move as well as what the network
+  makes of it, so motions the network maps near a class (arms alone moving, as in the kitchen
+  activities) still stand out.
 
 Enrolled classes (no gradient training): class j gets a class mean (and a prototype) from its
-examples and the logit  logsumexp(z) + gain * (d_base - d_j - offset_j), with d the squared
-Mahalanobis distance per feature (a head without class means: the cosine distance to the
-prototypes in radii, gain `sharpness`), d_base the distance to the nearest base class and z the
-base logits. The offset is set at enrolment so that only ABSORBED of the known windows the head
-remembers (`memory`, a sample of the calibration windows) would switch to the new class. The base
-logits and their ratios are untouched, so old classes keep their decisions except where a window
-lies that much nearer the new class.
+examples, a second mean from their mirrored copies (the same activity done with the other hand;
+its distance is that to the nearer of the two), and the logit
+logsumexp(z) + gain * (d_base - d_j - offset_j), with d the squared Mahalanobis distance per
+feature (a head without class means: the cosine distance to the prototypes in radii, gain
+`sharpness`), d_base the distance to the nearest base class and z the base logits. The offset is
+set at enrolment so that only ABSORBED of the known windows the head remembers (`memory`, a
+sample of the calibration windows the base model names right) would switch to the new class.
+The base logits and their ratios are untouched, so old classes keep their decisions except where
+a window lies that much nearer the new class.
 """
 from dataclasses import dataclass, field, replace
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -51,6 +54,10 @@ MAHALANOBIS_GAIN = 1.0
 # Shrinkage of the shared covariance toward its mean variance (share of the trace per feature).
 SHRINKAGE = 1e-2
 POSITION_FEATURES = 3  # the first node features are the body-frame position (features.py)
+# What `window_summary` holds: the posture alone (heads written before the motion summary), or
+# the posture and the motion (per joint mean RMS speed and acceleration).
+SUMMARIES = ('posture', 'posture+motion')
+DEFAULT_SUMMARY = 'posture+motion'
 
 
 def _logsumexp(z: np.ndarray) -> np.ndarray:
@@ -63,16 +70,32 @@ def _softmax(z: np.ndarray) -> np.ndarray:
     return z / z.sum(-1, keepdims=True)
 
 
-def window_summary(features: np.ndarray, joints: int = 25) -> np.ndarray:
-    """Return (B, 2 * joints * 3): per joint the mean and std over frames of the position.
+def window_summary(features: np.ndarray, kind: str = DEFAULT_SUMMARY,
+                   joints: int = 25) -> np.ndarray:
+    """Return (B, S) summaries of windows: posture, then motion (`kind` 'posture+motion').
+
+    Posture: per joint the mean and std over frames of the position (2 * joints * 3 values).
+    Motion: per joint the mean over frames of the length of its RMS velocity and of its RMS
+    acceleration vector (2 * joints): how fast and how often a limb moves, what tells mixing
+    from stirring or peeling from cutting at the same place.
 
     Args:
-        features: (B, frames * joints, F) normalised node features, position first.
+        features: (B, frames * joints, 9) normalised node features: position, RMS velocity,
+            RMS acceleration (features.py).
+        kind: one of SUMMARIES.
         joints: joints per frame.
     """
+    if kind not in SUMMARIES:
+        raise ValueError(f'summary must be one of {list(SUMMARIES)}, got {kind!r}')
     f = np.asarray(features, np.float64)
-    f = f.reshape(len(f), -1, joints, f.shape[-1])[..., :POSITION_FEATURES]
-    return np.concatenate([f.mean(1).reshape(len(f), -1), f.std(1).reshape(len(f), -1)], 1)
+    f = f.reshape(len(f), -1, joints, f.shape[-1])
+    position = f[..., :POSITION_FEATURES]
+    parts = [position.mean(1).reshape(len(f), -1), position.std(1).reshape(len(f), -1)]
+    if kind == 'posture+motion':
+        step = POSITION_FEATURES
+        parts += [np.linalg.norm(f[..., k * step:(k + 1) * step], axis=-1).mean(1)
+                  for k in (1, 2)]
+    return np.concatenate(parts, 1)
 
 
 def shared_whitening(features: np.ndarray, labels: np.ndarray,
@@ -158,6 +181,7 @@ class Enrolled:
     windows: int
     provenance: List[str]
     mean: Optional[np.ndarray] = None  # (F,) mean of the examples' Mahalanobis features
+    mirror_mean: Optional[np.ndarray] = None  # (F,) that of their mirrored copies
 
 
 @dataclass
@@ -175,6 +199,8 @@ class OpenSetHead:
         enrolled: classes added by `enrol`, in order.
         memory: (M, D) embeddings of known calibration windows (sets enrolment offsets).
         memory_summaries: (M, S) their `window_summary` (with class means).
+        memory_correct: (M,) bool: the base model names the window's class (empty: all).
+        summary: the `window_summary` kind of the Mahalanobis features (one of SUMMARIES).
         means, whiten: (C, F) class means of the Mahalanobis features (embedding, then
             `window_summary`) and the (F, F) factor of their shared precision; empty: no
             'mahalanobis' score.
@@ -195,6 +221,8 @@ class OpenSetHead:
     means: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     whiten: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     memory_summaries: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    memory_correct: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    summary: str = DEFAULT_SUMMARY
 
     @property
     def labels(self) -> List[str]:
@@ -208,12 +236,21 @@ class OpenSetHead:
         return (1.0 - unit(embeddings) @ np.concatenate(protos).T) / radii
 
     def mahalanobis(self, embeddings: np.ndarray, summaries: np.ndarray) -> np.ndarray:
-        """Return (B, C + K) squared Mahalanobis distances per feature to every class mean."""
+        """Return (B, C + K) squared Mahalanobis distances per feature to every class mean.
+
+        An enrolled class with a mirrored mean counts the nearer of its two means.
+        """
         x = np.concatenate([np.asarray(embeddings, np.float64),
                             np.asarray(summaries, np.float64)], -1)
         means = np.concatenate([self.means] + [e.mean[None] for e in self.enrolled])
         white = (x[:, None] - means[None]) @ self.whiten
-        return (white * white).sum(-1) / len(self.whiten)
+        d = (white * white).sum(-1) / len(self.whiten)
+        c = len(self.base_classes)
+        for j, e in enumerate(self.enrolled):
+            if e.mirror_mean is not None:
+                white = (x - e.mirror_mean) @ self.whiten
+                d[:, c + j] = np.minimum(d[:, c + j], (white * white).sum(-1) / len(self.whiten))
+        return d
 
     def enrolment_distances(self, embeddings: np.ndarray,
                             summaries: Optional[np.ndarray] = None) -> Tuple[np.ndarray, float]:
@@ -280,7 +317,7 @@ class OpenSetHead:
     def to_json(self) -> dict:
         """Return the head as JSON-ready values (stored in the model file's `open_set`)."""
         return {
-            'base_classes': list(self.base_classes), 'score': self.score,
+            'base_classes': list(self.base_classes), 'score': self.score, 'summary': self.summary,
             'threshold': float(self.threshold), 'temperature': float(self.temperature),
             'sharpness': float(self.sharpness),
             'standardise': {k: [float(v) for v in mv] for k, mv in self.standardise.items()},
@@ -290,10 +327,13 @@ class OpenSetHead:
                           'prototype': np.round(e.prototype, 6).tolist(),
                           'radius': float(e.radius), 'offset': float(e.offset),
                           'windows': e.windows, 'provenance': list(e.provenance),
-                          **({} if e.mean is None else {'mean': np.round(e.mean, 6).tolist()})}
+                          **({} if e.mean is None else {'mean': np.round(e.mean, 6).tolist()}),
+                          **({} if e.mirror_mean is None
+                             else {'mirror_mean': np.round(e.mirror_mean, 6).tolist()})}
                          for e in self.enrolled],
             'memory': np.round(self.memory, 4).tolist(),
-            'memory_summaries': np.round(self.memory_summaries, 4).tolist(), 'fit': self.fit,
+            'memory_summaries': np.round(self.memory_summaries, 4).tolist(),
+            'memory_correct': [bool(v) for v in self.memory_correct], 'fit': self.fit,
             'means': np.round(self.means, 6).tolist(),
             'whiten': np.round(self.whiten, 6).tolist()}
 
@@ -316,6 +356,8 @@ class OpenSetHead:
             head.means = np.asarray(data.get('means', []), np.float64)
             head.whiten = np.asarray(data.get('whiten', []), np.float64)
             head.memory_summaries = np.asarray(data.get('memory_summaries', []), np.float64)
+            head.memory_correct = np.asarray(data.get('memory_correct', []), bool)
+            head.summary = str(data.get('summary', 'posture'))  # older heads: posture only
             head.enrolled = [Enrolled(str(e['label']), str(e['verb']),
                                       tuple(str(s) for s in e.get('synonyms', ())),
                                       np.asarray(e['prototype'], np.float64),
@@ -323,7 +365,9 @@ class OpenSetHead:
                                       int(e['windows']),
                                       [str(p) for p in e.get('provenance', ())],
                                       None if 'mean' not in e
-                                      else np.asarray(e['mean'], np.float64))
+                                      else np.asarray(e['mean'], np.float64),
+                                      None if 'mirror_mean' not in e
+                                      else np.asarray(e['mirror_mean'], np.float64))
                              for e in data.get('enrolled', ())]
         except (KeyError, TypeError, ValueError, IndexError) as err:
             raise ValueError(f'open_set: malformed ({err!r})') from None
@@ -338,7 +382,9 @@ class OpenSetHead:
         if len(head.means):
             width = head.means.shape[-1]
             if (head.means.shape != (len(classes), width) or head.whiten.shape != (width, width)
-                    or any(e.mean is None or e.mean.shape != (width,) for e in head.enrolled)):
+                    or any(e.mean is None or e.mean.shape != (width,) for e in head.enrolled)
+                    or any(e.mirror_mean is not None and e.mirror_mean.shape != (width,)
+                           for e in head.enrolled)):
                 raise ValueError(f'open_set: means {head.means.shape} / whiten '
                                  f'{head.whiten.shape} / enrolled means do not fit '
                                  f'{len(classes)} classes')
@@ -349,6 +395,9 @@ class OpenSetHead:
                              'standardisation')
         if len(set(head.labels)) != len(head.labels):
             raise ValueError(f'open_set: labels repeat: {head.labels}')
+        if head.summary not in SUMMARIES or len(head.memory_correct) not in (0, len(head.memory)):
+            raise ValueError(f'open_set: summary {head.summary!r} or memory_correct '
+                             f'({len(head.memory_correct)} of {len(head.memory)}) is wrong')
         return head
 
 
@@ -358,7 +407,8 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
                  unknown_embeddings: Optional[np.ndarray] = None,
                  tpr: float = DEFAULT_TPR, score: Optional[str] = None,
                  summaries: Optional[np.ndarray] = None,
-                 unknown_summaries: Optional[np.ndarray] = None) -> OpenSetHead:
+                 unknown_summaries: Optional[np.ndarray] = None,
+                 summary: str = DEFAULT_SUMMARY) -> OpenSetHead:
     """Fit prototypes, class means, temperature, the score and its threshold on validation windows.
 
     Args:
@@ -373,6 +423,7 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
         score: force one of SCORES.
         summaries, unknown_summaries: (N, S) and (M, S) `window_summary` of the windows; without
             them the head has no 'mahalanobis' score.
+        summary: the `window_summary` kind of `summaries`.
 
     Returns:
         The fitted head; `fit` records the AUROC of every score and the windows used.
@@ -384,7 +435,7 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
     protos, radii = class_prototypes(embeddings[prototype_mask], labels[prototype_mask],
                                      len(classes))
     head = OpenSetHead(list(classes), protos, radii,
-                       fit_temperature(logits[held], labels[held]))
+                       fit_temperature(logits[held], labels[held]), summary=summary)
     held_summaries = None if summaries is None else np.asarray(summaries)[held]
     if summaries is not None:
         head.means, head.whiten = shared_whitening(
@@ -414,6 +465,7 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
         :MEMORY_PER_CLASS] for k in range(len(classes))])
     keep = np.sort(keep)
     head.memory = np.asarray(embeddings, np.float64)[keep]
+    head.memory_correct = np.asarray(logits)[keep].argmax(1) == labels[keep]
     if summaries is not None:
         head.memory_summaries = np.asarray(summaries, np.float64)[keep]
     return head
@@ -421,11 +473,13 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
 
 def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
           provenance: Sequence[str], synonyms: Sequence[str] = (),
-          min_windows: int = 1, summaries: Optional[np.ndarray] = None) -> OpenSetHead:
+          min_windows: int = 1, summaries: Optional[np.ndarray] = None,
+          mirrored: Optional[Tuple[np.ndarray, np.ndarray]] = None) -> OpenSetHead:
     """Return a copy of `head` with class `label` added from (N, D) example embeddings.
 
     With class means in the head, the examples' (N, S) `summaries` are needed: their mean of the
-    Mahalanobis features becomes the class's (the shared covariance stays).
+    Mahalanobis features becomes the class's (the shared covariance stays), and that of the
+    (embeddings, summaries) of their `mirrored` copies, when given, its second mean.
 
     Its radius shrinks the examples' own estimate toward the typical class: (N * r_own +
     RADIUS_PRIOR_WINDOWS * r_base) / (N + RADIUS_PRIOR_WINDOWS), with r_own their median distance
@@ -433,7 +487,8 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
     base radius. A single clip gives two or three windows, too few to trust their spread alone.
     Its offset is the (1 - ABSORBED) quantile, over the remembered known windows, of how much
     nearer (in the distance of `enrolment_distances`) they lie to the new class than to every
-    base one; at least 0 (the new class must always be the nearest).
+    base one, over those the base model names right (`memory_correct`: only they can lower the
+    old-class accuracy); at least 0 (the new class must always be the nearest).
 
     Raises:
         ValueError: empty or existing label, empty verb, fewer than `min_windows` examples,
@@ -448,24 +503,28 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
         raise ValueError('verb is empty')
     if len(embeddings) < max(min_windows, 1):
         raise ValueError(f'{len(embeddings)} example windows, need at least {max(min_windows, 1)}')
-    mean = None
+    mean = mirror_mean = None
     if len(head.means):
         if summaries is None or len(summaries) != len(embeddings):
             raise ValueError('the head has class means: the examples need their summaries')
         mean = np.concatenate([embeddings, summaries], -1).mean(0)
+        if mirrored is not None and len(mirrored[0]):
+            mirror_mean = np.concatenate(mirrored, -1).mean(0)
     centre = prototype(embeddings)
     n = len(embeddings)
     own = np.median(1.0 - unit(embeddings) @ centre) * n / (n - 1) if n > 1 else 0.0
     typical = float(np.median(head.radii))
     radius = (n * own + RADIUS_PRIOR_WINDOWS * typical) / (n + RADIUS_PRIOR_WINDOWS)
     added = Enrolled(label, verb, tuple(s.strip() for s in synonyms if s.strip()), centre,
-                     float(radius), 0.0, int(n), list(provenance), mean)
+                     float(radius), 0.0, int(n), list(provenance), mean, mirror_mean)
     out = replace(head, enrolled=list(head.enrolled) + [added])
     with_means = bool(len(head.means))
     if len(head.memory) and (not with_means or len(head.memory_summaries) == len(head.memory)):
         d = out.enrolment_distances(head.memory,
                                     head.memory_summaries if with_means else None)[0]
         margin = d[:, :len(head.base_classes)].min(1) - d[:, -1]
+        if len(head.memory_correct) == len(margin) and head.memory_correct.any():
+            margin = margin[head.memory_correct]
         added.offset = max(float(np.quantile(margin, 1.0 - ABSORBED)), 0.0)
     return out
 

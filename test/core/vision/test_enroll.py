@@ -11,7 +11,9 @@ from avar_ros.core.data.synthetic import generate_clip, generate_clips, UNKNOWN_
 from avar_ros.core.pose.refiner import PoseRefiner
 from avar_ros.core.stamps import NS_PER_S
 from avar_ros.core.vision.classifier import VisionClassifier
-from avar_ros.core.vision.enrollment import (calibrate, enrol_span, load_with_enrolled,
+from avar_ros.core.skeleton.body25 import JOINT_INDEX
+from avar_ros.core.vision.enrollment import (calibrate, enrol_span, EXAMPLE_HOP_FRACTION,
+                                             EXAMPLE_SPEEDS, load_with_enrolled, mirrored,
                                              OpenWorldClassifier, same_network, SkeletonBuffer,
                                              span_windows)
 from avar_ros.core.vision.enroll_evaluation import cached_trainer, EnrolBudget
@@ -60,13 +62,30 @@ def test_buffer_keeps_the_last_seconds_and_cuts_spans(waving):
         buffer.span(first, stamps[-1])
 
 
-def test_span_windows_cut_with_a_quarter_hop_and_refuse_too_few_frames(waving):
+def test_span_windows_cut_at_three_speeds_and_refuse_too_few_frames(waving):
     stamps, joints = waving
     windows = span_windows(stamps, joints, 2.0, 8, 0.7)
-    assert len(windows) == pytest.approx((stamps[-1] - stamps[0]) / NS_PER_S / 0.5 - 3, abs=1)
+    seconds = (stamps[-1] - stamps[0]) / NS_PER_S
+    per_speed = [(seconds - 2.0 * s) / (EXAMPLE_HOP_FRACTION * 2.0 * s) + 1
+                 for s in EXAMPLE_SPEEDS]
+    assert len(windows) == pytest.approx(sum(per_speed), abs=3)
+    durations = np.array([(w[0][-1] - w[0][0]) / NS_PER_S for w in windows])
+    assert np.all(np.abs(durations - 2.0) < 0.1)   # restamped to the window's duration
+    assert len({len(w[0]) for w in windows}) >= 3  # but holding more or fewer frames
     assert len(span_windows(stamps[:20], joints[:20], 2.0, 8, 0.7)) == 1  # short: one window
     with pytest.raises(ValueError, match='5 frames in the span, need at least 8'):
         span_windows(stamps[:5], joints[:5], 2.0, 8, 0.7)
+
+
+def test_mirrored_windows_swap_left_and_right_and_flip_x(waving):
+    stamps, joints = waving
+    (same, flipped), = mirrored([(stamps, joints)])
+    assert same is stamps
+    np.testing.assert_array_equal(flipped[:, JOINT_INDEX['LWrist'], 0],
+                                  -joints[:, JOINT_INDEX['RWrist'], 0])
+    np.testing.assert_array_equal(flipped[:, JOINT_INDEX['LWrist'], 1:],
+                                  joints[:, JOINT_INDEX['RWrist'], 1:])
+    np.testing.assert_array_equal(mirrored(mirrored([(stamps, joints)]))[0][1], joints)
 
 
 def test_calibration_rejects_part_of_unknown_and_accepts_the_target_of_known(fitted):
@@ -74,7 +93,7 @@ def test_calibration_rejects_part_of_unknown_and_accepts_the_target_of_known(fit
     assert head.fit['tpr'] == 0.985 and head.fit['test'] is True
     assert set(head.fit['auroc']) == set(SCORES)
     assert head.score == max(CHOSEN_FROM, key=head.fit['auroc'].get)
-    width = head.prototypes.shape[1] + 150  # the embedding, then the posture summary
+    width = head.prototypes.shape[1] + 200  # the embedding, then posture and motion summary
     assert head.means.shape == (len(fitted.model.classes), width)
     assert head.prototypes.shape[0] == len(fitted.model.classes)
 

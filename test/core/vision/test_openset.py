@@ -1,4 +1,6 @@
 """Open-set head: scores, threshold fitting, enrolment of prototypes, JSON round trip."""
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -24,15 +26,24 @@ def postures(rng, labels, spread=0.1):
     return np.eye(6)[labels] + spread * rng.normal(size=(len(labels), 6))
 
 
-def test_window_summary_is_the_mean_and_spread_of_each_joints_position():
+def test_window_summary_is_the_posture_then_the_mean_speed_and_acceleration():
     features = np.zeros((1, 2 * 25, 9))
     features[0, :25, :3] = 1.0     # frame 0: every joint at (1, 1, 1)
     features[0, 25:, :3] = 3.0     # frame 1: at (3, 3, 3)
-    features[0, :, 3:] = 7.0       # velocities are not part of it
+    features[0, :25, 3:6] = [3.0, 4.0, 0.0]   # RMS velocity of length 5, then 1
+    features[0, 25:, 3:6] = [0.0, 0.0, 1.0]
+    features[0, :, 6:] = [2.0, 2.0, 1.0]       # RMS acceleration of length 3
+    posture = window_summary(features, 'posture')
+    assert posture.shape == (1, 150)
+    np.testing.assert_allclose(posture[0, :75], 2.0)
+    np.testing.assert_allclose(posture[0, 75:], 1.0)
     summary = window_summary(features)
-    assert summary.shape == (1, 150)
-    np.testing.assert_allclose(summary[0, :75], 2.0)
-    np.testing.assert_allclose(summary[0, 75:], 1.0)
+    assert summary.shape == (1, 200)
+    np.testing.assert_allclose(summary[0, :150], posture[0])
+    np.testing.assert_allclose(summary[0, 150:175], 3.0)
+    np.testing.assert_allclose(summary[0, 175:], 3.0)
+    with pytest.raises(ValueError, match='summary must be one of'):
+        window_summary(features, 'motion')
 
 
 def test_shared_whitening_gives_the_mahalanobis_distance_of_the_shrunk_covariance():
@@ -154,6 +165,59 @@ def test_an_enrolled_class_gets_its_mean_and_is_accepted_by_mahalanobis():
     broken['means'] = broken['means'][:2]
     with pytest.raises(ValueError, match='means'):
         OpenSetHead.from_json(broken, CLASSES, 16)
+
+
+def test_a_mirrored_mean_is_a_second_mode_of_the_enrolled_class():
+    rng = np.random.default_rng(8)
+    e, z, y = clusters(rng)
+    summaries = postures(rng, y)
+    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='mahalanobis',
+                        summaries=summaries)
+    right = np.eye(16)[7] * 3.0 + 0.15 * rng.normal(size=(20, 16))
+    left = np.eye(16)[8] * 3.0 + 0.15 * rng.normal(size=(20, 16))
+    posture = np.eye(6)[4] + 0.1 * rng.normal(size=(40, 6))
+    single = enrol(head, 'd', 'dance', right[:5], ['test'], summaries=posture[:5])
+    added = enrol(head, 'd', 'dance', right[:5], ['test'], summaries=posture[:5],
+                  mirrored=(left[:5], posture[20:25]))
+    np.testing.assert_allclose(added.enrolled[0].mirror_mean,
+                               np.concatenate([left[:5], posture[20:25]], 1).mean(0))
+    both = np.concatenate([right[5:], left[5:]])
+    both_summaries = np.concatenate([posture[5:20], posture[25:]])
+    logits = rng.normal(size=(30, 3))
+    d = added.mahalanobis(both, both_summaries)[:, 3]
+    to_right = single.mahalanobis(both, both_summaries)[:, 3]
+    np.testing.assert_allclose(d[:15], to_right[:15])   # the nearer mean counts
+    assert (d[15:] < to_right[15:]).all()
+    assert (added.logits(logits, both, both_summaries).argmax(1) == 3).all()
+    assert (single.logits(logits, both, both_summaries).argmax(1)[15:] != 3).any()
+    back = OpenSetHead.from_json(added.to_json(), CLASSES, 16)
+    np.testing.assert_allclose(back.enrolled[0].mirror_mean, added.enrolled[0].mirror_mean,
+                               atol=1e-6)
+
+
+def test_the_offset_counts_only_remembered_windows_the_base_model_names_right():
+    rng = np.random.default_rng(9)
+    e, z, y = clusters(rng)
+    summaries = postures(rng, y)
+    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='mahalanobis',
+                        summaries=summaries)
+    held = np.arange(len(y)) % 2 == 1
+    assert len(head.memory_correct) == len(head.memory) == 90
+    assert head.memory_correct.mean() == pytest.approx(
+        np.mean(z[held].argmax(1) == y[held]), abs=0.1)
+    new, new_summaries = e[:5] + 0.05, summaries[:5]   # right beside class a
+    everyone = replace(head, memory_correct=np.ones(90, bool))
+    a_wrong = replace(head, memory_correct=np.arange(90) >= 30)  # memory: 30 per class, in order
+    offsets = [enrol(h, 'd', 'dance', new, ['test'], summaries=new_summaries).enrolled[0].offset
+               for h in (everyone, a_wrong)]
+    assert offsets[0] > 0.0 and offsets[1] == 0.0  # the windows of a no longer count
+    back = OpenSetHead.from_json(head.to_json(), CLASSES, 16)
+    np.testing.assert_array_equal(back.memory_correct, head.memory_correct)
+    assert back.summary == 'posture+motion'
+    old = head.to_json()
+    del old['summary'], old['memory_correct']
+    older = OpenSetHead.from_json(old, CLASSES, 16)   # a head from before: posture only
+    assert older.summary == 'posture' and len(older.memory_correct) == 0
 
 
 def test_enrolled_class_wins_near_its_prototype_and_leaves_base_ratios_alone():
