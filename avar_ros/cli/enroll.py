@@ -173,7 +173,8 @@ def evaluate_enroll(args) -> int:
     budget = EnrolBudget(train_clips=args.train_clips, epochs=args.epochs, seed=args.seed)
     print(f'leave-one-class-out enrolment on SYNTHETIC data; each model trained on '
           f'{budget.train_clips} clips per class for at most {budget.epochs} epochs (a smaller '
-          f'budget than `avar train vision`); {budget.test_clips} test clips per class of fresh '
+          f'budget than `avar train vision`); open-set head on {budget.calibration_clips} '
+          f'calibration clips per old class; {budget.test_clips} test clips per class of fresh '
           'performers; accuracy closed-set (rejection off); models '
           + (f'reused from / kept in {args.cache}' if args.cache else 'trained anew'))
 

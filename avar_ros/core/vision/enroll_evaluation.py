@@ -19,7 +19,8 @@ import numpy as np
 
 from avar_ros.core.data.synthetic import generate_clips
 from avar_ros.core.vision.classifier import VisionClassifier
-from avar_ros.core.vision.enrollment import calibrate, clip_examples, labelled_windows
+from avar_ros.core.vision.enrollment import (calibrate, enrolment_windows, labelled_windows,
+                                             refined_frames)
 
 
 @dataclass
@@ -27,7 +28,7 @@ class EnrolBudget:
     """Data and training budget of one leave-one-class-out run (smaller than `avar train`)."""
 
     train_clips: int = 20       # per class, to train the model without k
-    calibration_clips: int = 10  # per old class, for the prototypes and class means
+    calibration_clips: int = 40  # per old class, as `avar train openset`
     test_clips: int = 12        # per class, fresh performers
     enrol_clips: int = 5        # clips of k available as shots
     epochs: int = 6
@@ -71,16 +72,20 @@ def cached_trainer(directory, trainer: Callable = train_without) -> Callable:
 
 def evaluate_class(held_out: str, classes: Sequence[str], clips: Dict[str, Dict[str, list]],
                    shots: Sequence[int], budget: EnrolBudget,
-                   trainer: Callable = train_without) -> dict:
-    """Run the leave-one-class-out protocol for class `held_out`; return its figures."""
+                   trainer: Callable = train_without, refine: Callable = refined_frames) -> dict:
+    """Run the leave-one-class-out protocol for class `held_out`; return its figures.
+
+    `refine`: see `labelled_windows` (the evaluation refines each clip once).
+    """
     old = [c for c in classes if c != held_out]
     start = time.perf_counter()
     classifier = trainer([s for c in old for s in clips[c]['train']], old, budget)
     train_seconds = time.perf_counter() - start
-    fitted = calibrate(classifier, [s for c in old for s in clips[c]['calibration']])
+    fitted = calibrate(classifier, [s for c in old for s in clips[c]['calibration']],
+                       refine=refine)
     model = fitted.model
     test = [s for c in classes for s in clips[c]['test']]
-    windows, labels, _ = labelled_windows(model, test, model.hop)
+    windows, labels, _ = labelled_windows(model, test, model.hop, refine)
     is_new = labels == held_out
     before = np.asarray(fitted.labels)[fitted.outputs(windows)[0].argmax(1)]
     out = {'class': held_out, 'train_seconds': round(train_seconds, 1),
@@ -89,7 +94,7 @@ def evaluate_class(held_out: str, classes: Sequence[str], clips: Dict[str, Dict[
     for n in shots:
         start = time.perf_counter()
         examples = [w for s in clips[held_out]['enrol'][:n]
-                    for w in clip_examples(s, model.window_duration)]
+                    for w in enrolment_windows(*refine(s), model.window_duration)]
         enrolled = fitted.enrolled(held_out, held_out, examples, [f'{n} SYNTHETIC clips'])
         seconds = time.perf_counter() - start
         after = np.asarray(enrolled.labels)[enrolled.outputs(windows)[0].argmax(1)]
@@ -116,9 +121,15 @@ def evaluate_enrolment(classes: Sequence[str], shots: Sequence[int],
     """Run every held-out class (or those in `only`); return per-class results and means."""
     budget = budget or EnrolBudget()
     clips = synthetic_clips(classes, budget)
+    refined = {}
+
+    def refine(sequence):
+        if id(sequence) not in refined:
+            refined[id(sequence)] = refined_frames(sequence)
+        return refined[id(sequence)]
     results: List[dict] = []
     for held_out in (only or classes):
-        results.append(evaluate_class(held_out, classes, clips, shots, budget, trainer))
+        results.append(evaluate_class(held_out, classes, clips, shots, budget, trainer, refine))
         report(results[-1])
     mean = {}
     for n in shots:

@@ -3,7 +3,7 @@ import threading
 from collections import deque
 from dataclasses import replace
 from pathlib import Path
-from typing import List, Optional, Sequence, Tuple
+from typing import Callable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -205,10 +205,16 @@ def example_windows(sequence: SkeletonSequence, window_duration: float, hop: flo
         max_missing_fraction: the vision node's skip rule (undetected joints).
         refined: whether `sequence` holds refined skeletons already.
     """
+    return frame_windows(*refined_frames(sequence, refined), window_duration, hop, min_frames,
+                         max_missing_fraction)
+
+
+def frame_windows(stamps: np.ndarray, joints: np.ndarray, window_duration: float, hop: float,
+                  min_frames: int = 8, max_missing_fraction: float = 0.7) -> List[tuple]:
+    """Return the (stamps, joints) windows of refined frames that pass the skip rules."""
     from avar_ros.core.vision.window import SlidingWindows
     windows = SlidingWindows(window_duration, hop, min_frames, max_missing_fraction)
-    return [(w.stamps, w.joints) for w in windows.windows(*refined_frames(sequence, refined))
-            if not w.skip_reason]
+    return [(w.stamps, w.joints) for w in windows.windows(stamps, joints) if not w.skip_reason]
 
 
 def refined_frames(sequence: SkeletonSequence, refined: bool = False):
@@ -256,10 +262,12 @@ def mirrored(windows: Sequence[tuple]) -> List[tuple]:
     return out
 
 
-def labelled_windows(model, sequences: Sequence[SkeletonSequence], hop: Optional[float] = None):
-    """Cut every clip into windows of the model's duration, every `hop` s (default: a quarter).
+def labelled_windows(model, sequences: Sequence[SkeletonSequence], hop: Optional[float] = None,
+                     refine: Callable = refined_frames):
+    """Cut every clip into windows of the model's duration, every `hop` s.
 
-    (CALIBRATION_HOP_FRACTION of the window.)
+    Default hop: CALIBRATION_HOP_FRACTION of the window. `refine` returns a clip's refined
+    frames (`refined_frames`; a memo of it spares refining the same clips again).
 
     Returns:
         windows: list of (stamps, joints); labels: (W,) str, the clip's label; clips: (W,) int.
@@ -267,8 +275,8 @@ def labelled_windows(model, sequences: Sequence[SkeletonSequence], hop: Optional
     from avar_ros.core.data.dataset import sequence_label
     windows, labels, clips = [], [], []
     for index, sequence in enumerate(sequences):
-        cut = example_windows(sequence, model.window_duration,
-                              hop or CALIBRATION_HOP_FRACTION * model.window_duration)
+        cut = frame_windows(*refine(sequence), model.window_duration,
+                            hop or CALIBRATION_HOP_FRACTION * model.window_duration)
         windows += cut
         labels += [sequence_label(sequence)] * len(cut)
         clips += [index] * len(cut)
@@ -277,18 +285,20 @@ def labelled_windows(model, sequences: Sequence[SkeletonSequence], hop: Optional
 
 def calibrate(classifier: VisionClassifier, known: Sequence[SkeletonSequence],
               unknown: Sequence[SkeletonSequence] = (), tpr: Optional[float] = None,
-              score: Optional[str] = None, info: Optional[dict] = None) -> OpenWorldClassifier:
+              score: Optional[str] = None, info: Optional[dict] = None,
+              refine: Callable = refined_frames) -> OpenWorldClassifier:
     """Fit the open-set head of `classifier` on clips of its classes and of other motions.
 
     Every other clip of a class (by order) builds the prototypes, the rest fit temperature and
-    threshold, so no window is judged by a prototype it helped build.
+    threshold, so no window is judged by a prototype it helped build. `refine`: see
+    `labelled_windows`.
 
     Raises:
         ValueError: a class of the model has fewer than 2 clips, or a clip's label is no class.
     """
     from avar_ros.core.vision.openset import DEFAULT_TPR, fit_open_set
     model = classifier.model
-    windows, labels, clips = labelled_windows(model, known)
+    windows, labels, clips = labelled_windows(model, known, refine=refine)
     strange = sorted(set(labels) - set(model.classes))
     if strange:
         raise ValueError(f'known clips labelled {strange}, which are no class of the model')
@@ -297,7 +307,7 @@ def calibrate(classifier: VisionClassifier, known: Sequence[SkeletonSequence],
     rank = np.array([order.setdefault(labels[i], {}).setdefault(c, len(order[labels[i]]))
                      for i, c in enumerate(clips)])
     embeddings, logits, summaries = embed(classifier, windows)
-    unknown_windows = labelled_windows(model, unknown)[0] if unknown else []
+    unknown_windows = labelled_windows(model, unknown, refine=refine)[0] if unknown else []
     u_embeddings, u_logits, u_summaries = (embed(classifier, unknown_windows)
                                            if unknown_windows else (None, None, None))
     head = fit_open_set(logits, embeddings, index, model.classes, rank % 2 == 0, u_logits,

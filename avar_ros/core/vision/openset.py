@@ -24,7 +24,8 @@ logsumexp(z) + gain * (d_base - d_j - offset_j), with d the squared Mahalanobis 
 feature (a head without class means: the cosine distance to the prototypes in radii, gain
 `sharpness`), d_base the distance to the nearest base class and z the base logits. The offset is
 set at enrolment so that only ABSORBED of the known windows the head remembers (`memory`, a
-sample of the calibration windows the base model names right) would switch to the new class.
+sample of the calibration windows the base model names right) would switch to the new class
+under this very rule (their base logits are remembered too).
 The base logits and their ratios are untouched, so old classes keep their decisions except where
 a window lies that much nearer the new class.
 """
@@ -45,17 +46,20 @@ DEFAULT_TPR = 0.985
 DEFAULT_SHARPNESS = 4.0
 # Weight, in example windows, of the median base radius in an enrolled class's radius.
 RADIUS_PRIOR_WINDOWS = 5
-# Share of the remembered known windows an enrolled class may take over (sets its offset): the
-# 3-point budget of the old-class accuracy drop goal.
-ABSORBED = 0.03
+# Share of the remembered, rightly named known windows an enrolled class may take over (sets
+# its offset): within the 3-point budget of the old-class accuracy drop goal, with a margin for
+# windows of people the calibration did not see.
+ABSORBED = 0.02
 MEMORY_PER_CLASS = 30  # calibration windows per class the head keeps (for enrolment offsets)
-# Logit gain per unit of squared Mahalanobis distance per feature (enrolled classes).
-MAHALANOBIS_GAIN = 1.0
+# Logit gain per unit of squared Mahalanobis distance per feature (enrolled classes): the
+# distance decides, the base logits' uncertainty (logsumexp - max, at most log C) tips the balance
+# only near the boundary. Heads written before it was stored used 1.
+MAHALANOBIS_GAIN = 10.0
 # Shrinkage of the shared covariance toward its mean variance (share of the trace per feature).
 SHRINKAGE = 1e-2
 POSITION_FEATURES = 3  # the first node features are the body-frame position (features.py)
 # What `window_summary` holds: the posture alone (heads written before the motion summary), or
-# the posture and the motion (per joint mean RMS speed and acceleration).
+# the posture and the motion (per joint mean RMS velocity and acceleration).
 SUMMARIES = ('posture', 'posture+motion')
 DEFAULT_SUMMARY = 'posture+motion'
 
@@ -75,9 +79,9 @@ def window_summary(features: np.ndarray, kind: str = DEFAULT_SUMMARY,
     """Return (B, S) summaries of windows: posture, then motion (`kind` 'posture+motion').
 
     Posture: per joint the mean and std over frames of the position (2 * joints * 3 values).
-    Motion: per joint the mean over frames of the length of its RMS velocity and of its RMS
-    acceleration vector (2 * joints): how fast and how often a limb moves, what tells mixing
-    from stirring or peeling from cutting at the same place.
+    Motion: per joint the mean over frames of its RMS velocity and RMS acceleration per axis
+    (joints * 6): how fast, how often and which way a limb moves, what tells mixing from
+    stirring or peeling from cutting at the same place.
 
     Args:
         features: (B, frames * joints, 9) normalised node features: position, RMS velocity,
@@ -92,9 +96,7 @@ def window_summary(features: np.ndarray, kind: str = DEFAULT_SUMMARY,
     position = f[..., :POSITION_FEATURES]
     parts = [position.mean(1).reshape(len(f), -1), position.std(1).reshape(len(f), -1)]
     if kind == 'posture+motion':
-        step = POSITION_FEATURES
-        parts += [np.linalg.norm(f[..., k * step:(k + 1) * step], axis=-1).mean(1)
-                  for k in (1, 2)]
+        parts.append(f[..., POSITION_FEATURES:].mean(1).reshape(len(f), -1))
     return np.concatenate(parts, 1)
 
 
@@ -200,6 +202,8 @@ class OpenSetHead:
         memory: (M, D) embeddings of known calibration windows (sets enrolment offsets).
         memory_summaries: (M, S) their `window_summary` (with class means).
         memory_correct: (M,) bool: the base model names the window's class (empty: all).
+        memory_logits: (M, C) their base logits (empty: an older head, offsets from distances).
+        mahalanobis_gain: logit gain per unit of Mahalanobis distance of enrolled classes.
         summary: the `window_summary` kind of the Mahalanobis features (one of SUMMARIES).
         means, whiten: (C, F) class means of the Mahalanobis features (embedding, then
             `window_summary`) and the (F, F) factor of their shared precision; empty: no
@@ -222,7 +226,9 @@ class OpenSetHead:
     whiten: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     memory_summaries: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     memory_correct: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    memory_logits: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     summary: str = DEFAULT_SUMMARY
+    mahalanobis_gain: float = MAHALANOBIS_GAIN
 
     @property
     def labels(self) -> List[str]:
@@ -263,7 +269,7 @@ class OpenSetHead:
             return self.distances(embeddings), self.sharpness
         if summaries is None:
             raise ValueError('a head with class means needs the window summaries')
-        return self.mahalanobis(embeddings, summaries), MAHALANOBIS_GAIN
+        return self.mahalanobis(embeddings, summaries), self.mahalanobis_gain
 
     def logits(self, base_logits: np.ndarray, embeddings: np.ndarray,
                summaries: Optional[np.ndarray] = None) -> np.ndarray:
@@ -318,6 +324,7 @@ class OpenSetHead:
         """Return the head as JSON-ready values (stored in the model file's `open_set`)."""
         return {
             'base_classes': list(self.base_classes), 'score': self.score, 'summary': self.summary,
+            'mahalanobis_gain': float(self.mahalanobis_gain),
             'threshold': float(self.threshold), 'temperature': float(self.temperature),
             'sharpness': float(self.sharpness),
             'standardise': {k: [float(v) for v in mv] for k, mv in self.standardise.items()},
@@ -333,7 +340,8 @@ class OpenSetHead:
                          for e in self.enrolled],
             'memory': np.round(self.memory, 4).tolist(),
             'memory_summaries': np.round(self.memory_summaries, 4).tolist(),
-            'memory_correct': [bool(v) for v in self.memory_correct], 'fit': self.fit,
+            'memory_correct': [bool(v) for v in self.memory_correct],
+            'memory_logits': np.round(self.memory_logits, 4).tolist(), 'fit': self.fit,
             'means': np.round(self.means, 6).tolist(),
             'whiten': np.round(self.whiten, 6).tolist()}
 
@@ -357,7 +365,9 @@ class OpenSetHead:
             head.whiten = np.asarray(data.get('whiten', []), np.float64)
             head.memory_summaries = np.asarray(data.get('memory_summaries', []), np.float64)
             head.memory_correct = np.asarray(data.get('memory_correct', []), bool)
+            head.memory_logits = np.asarray(data.get('memory_logits', []), np.float64)
             head.summary = str(data.get('summary', 'posture'))  # older heads: posture only
+            head.mahalanobis_gain = float(data.get('mahalanobis_gain', 1.0))
             head.enrolled = [Enrolled(str(e['label']), str(e['verb']),
                                       tuple(str(s) for s in e.get('synonyms', ())),
                                       np.asarray(e['prototype'], np.float64),
@@ -395,9 +405,12 @@ class OpenSetHead:
                              'standardisation')
         if len(set(head.labels)) != len(head.labels):
             raise ValueError(f'open_set: labels repeat: {head.labels}')
-        if head.summary not in SUMMARIES or len(head.memory_correct) not in (0, len(head.memory)):
-            raise ValueError(f'open_set: summary {head.summary!r} or memory_correct '
-                             f'({len(head.memory_correct)} of {len(head.memory)}) is wrong')
+        if (head.summary not in SUMMARIES
+                or len(head.memory_correct) not in (0, len(head.memory))
+                or len(head.memory_logits) not in (0, len(head.memory))):
+            raise ValueError(f'open_set: summary {head.summary!r}, memory_correct or '
+                             f'memory_logits ({len(head.memory_correct)}, '
+                             f'{len(head.memory_logits)} of {len(head.memory)}) is wrong')
         return head
 
 
@@ -465,7 +478,8 @@ def fit_open_set(logits: np.ndarray, embeddings: np.ndarray, labels: np.ndarray,
         :MEMORY_PER_CLASS] for k in range(len(classes))])
     keep = np.sort(keep)
     head.memory = np.asarray(embeddings, np.float64)[keep]
-    head.memory_correct = np.asarray(logits)[keep].argmax(1) == labels[keep]
+    head.memory_logits = np.asarray(logits, np.float64)[keep]
+    head.memory_correct = head.memory_logits.argmax(1) == labels[keep]
     if summaries is not None:
         head.memory_summaries = np.asarray(summaries, np.float64)[keep]
     return head
@@ -485,10 +499,13 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
     RADIUS_PRIOR_WINDOWS * r_base) / (N + RADIUS_PRIOR_WINDOWS), with r_own their median distance
     to their prototype times N / (N - 1) (the prototype was built from them) and r_base the median
     base radius. A single clip gives two or three windows, too few to trust their spread alone.
-    Its offset is the (1 - ABSORBED) quantile, over the remembered known windows, of how much
-    nearer (in the distance of `enrolment_distances`) they lie to the new class than to every
-    base one, over those the base model names right (`memory_correct`: only they can lower the
-    old-class accuracy); at least 0 (the new class must always be the nearest).
+    Its offset is the (1 - ABSORBED) quantile, over the remembered known windows the base model
+    names right (`memory_correct`: only they can lower the old-class accuracy), of the offset
+    that would just let the new class win: how much nearer (in the distance of
+    `enrolment_distances`) they lie to it than to every base class, plus (logsumexp(z) - max(z))
+    / gain of their remembered base logits z (`memory_logits`). So at most ABSORBED of them
+    switch under the rule of `OpenSetHead.logits`. A head without memory logits (older) uses the
+    distances alone and an offset of at least 0.
 
     Raises:
         ValueError: empty or existing label, empty verb, fewer than `min_windows` examples,
@@ -520,12 +537,17 @@ def enrol(head: OpenSetHead, label: str, verb: str, embeddings: np.ndarray,
     out = replace(head, enrolled=list(head.enrolled) + [added])
     with_means = bool(len(head.means))
     if len(head.memory) and (not with_means or len(head.memory_summaries) == len(head.memory)):
-        d = out.enrolment_distances(head.memory,
-                                    head.memory_summaries if with_means else None)[0]
+        d, gain = out.enrolment_distances(head.memory,
+                                          head.memory_summaries if with_means else None)
         margin = d[:, :len(head.base_classes)].min(1) - d[:, -1]
+        exact = len(head.memory_logits) == len(margin)
+        if exact:
+            z = head.memory_logits
+            margin = margin + (_logsumexp(z) - z.max(1)) / gain
         if len(head.memory_correct) == len(margin) and head.memory_correct.any():
             margin = margin[head.memory_correct]
-        added.offset = max(float(np.quantile(margin, 1.0 - ABSORBED)), 0.0)
+        offset = float(np.quantile(margin, 1.0 - ABSORBED))
+        added.offset = offset if exact else max(offset, 0.0)
     return out
 
 

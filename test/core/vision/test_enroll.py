@@ -93,7 +93,7 @@ def test_calibration_rejects_part_of_unknown_and_accepts_the_target_of_known(fit
     assert head.fit['tpr'] == 0.985 and head.fit['test'] is True
     assert set(head.fit['auroc']) == set(SCORES)
     assert head.score == max(CHOSEN_FROM, key=head.fit['auroc'].get)
-    width = head.prototypes.shape[1] + 200  # the embedding, then posture and motion summary
+    width = head.prototypes.shape[1] + 300  # the embedding, then posture and motion summary
     assert head.means.shape == (len(fitted.model.classes), width)
     assert head.prototypes.shape[0] == len(fitted.model.classes)
 

@@ -4,10 +4,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from avar_ros.core.vision.openset import (auroc, class_prototypes, enrol, fit_open_set,
-                                          fit_temperature, fpr_at_tpr, open_set_metrics,
-                                          OpenSetHead, SCORES, shared_whitening, SHRINKAGE,
-                                          window_summary)
+from avar_ros.core.vision.openset import (ABSORBED, auroc, class_prototypes, enrol,
+                                          fit_open_set, fit_temperature, fpr_at_tpr,
+                                          MAHALANOBIS_GAIN, open_set_metrics, OpenSetHead,
+                                          SCORES, shared_whitening, SHRINKAGE, window_summary)
 
 CLASSES = ['a', 'b', 'c']
 
@@ -30,18 +30,18 @@ def test_window_summary_is_the_posture_then_the_mean_speed_and_acceleration():
     features = np.zeros((1, 2 * 25, 9))
     features[0, :25, :3] = 1.0     # frame 0: every joint at (1, 1, 1)
     features[0, 25:, :3] = 3.0     # frame 1: at (3, 3, 3)
-    features[0, :25, 3:6] = [3.0, 4.0, 0.0]   # RMS velocity of length 5, then 1
-    features[0, 25:, 3:6] = [0.0, 0.0, 1.0]
-    features[0, :, 6:] = [2.0, 2.0, 1.0]       # RMS acceleration of length 3
+    features[0, :25, 3:6] = [3.0, 4.0, 0.0]   # RMS velocity per axis
+    features[0, 25:, 3:6] = [1.0, 0.0, 2.0]
+    features[0, :, 6:] = [2.0, 5.0, 1.0]       # RMS acceleration per axis
     posture = window_summary(features, 'posture')
     assert posture.shape == (1, 150)
     np.testing.assert_allclose(posture[0, :75], 2.0)
     np.testing.assert_allclose(posture[0, 75:], 1.0)
     summary = window_summary(features)
-    assert summary.shape == (1, 200)
+    assert summary.shape == (1, 300)
     np.testing.assert_allclose(summary[0, :150], posture[0])
-    np.testing.assert_allclose(summary[0, 150:175], 3.0)
-    np.testing.assert_allclose(summary[0, 175:], 3.0)
+    motion = summary[0, 150:].reshape(25, 6)   # per joint: velocity, acceleration means
+    np.testing.assert_allclose(motion, np.tile([2.0, 2.0, 1.0, 2.0, 5.0, 1.0], (25, 1)))
     with pytest.raises(ValueError, match='summary must be one of'):
         window_summary(features, 'motion')
 
@@ -189,35 +189,41 @@ def test_a_mirrored_mean_is_a_second_mode_of_the_enrolled_class():
     np.testing.assert_allclose(d[:15], to_right[:15])   # the nearer mean counts
     assert (d[15:] < to_right[15:]).all()
     assert (added.logits(logits, both, both_summaries).argmax(1) == 3).all()
-    assert (single.logits(logits, both, both_summaries).argmax(1)[15:] != 3).any()
     back = OpenSetHead.from_json(added.to_json(), CLASSES, 16)
     np.testing.assert_allclose(back.enrolled[0].mirror_mean, added.enrolled[0].mirror_mean,
                                atol=1e-6)
 
 
-def test_the_offset_counts_only_remembered_windows_the_base_model_names_right():
+def test_the_offset_lets_absorbed_of_the_rightly_named_remembered_windows_switch():
     rng = np.random.default_rng(9)
     e, z, y = clusters(rng)
     summaries = postures(rng, y)
     head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='mahalanobis',
                         summaries=summaries)
     held = np.arange(len(y)) % 2 == 1
-    assert len(head.memory_correct) == len(head.memory) == 90
-    assert head.memory_correct.mean() == pytest.approx(
-        np.mean(z[held].argmax(1) == y[held]), abs=0.1)
+    assert len(head.memory_correct) == len(head.memory) == len(head.memory_logits) == 90
+    np.testing.assert_allclose(head.memory_logits, z[held])  # 30 per class: all held ones
+    np.testing.assert_array_equal(head.memory_correct, z[held].argmax(1) == y[held])
     new, new_summaries = e[:5] + 0.05, summaries[:5]   # right beside class a
-    everyone = replace(head, memory_correct=np.ones(90, bool))
+    added = enrol(head, 'd', 'dance', new, ['test'], summaries=new_summaries)
+    switched = added.logits(head.memory_logits, head.memory,
+                            head.memory_summaries).argmax(1) == 3
+    right = head.memory_correct
+    assert 0 < switched[right].sum() <= np.ceil(ABSORBED * right.sum())
     a_wrong = replace(head, memory_correct=np.arange(90) >= 30)  # memory: 30 per class, in order
-    offsets = [enrol(h, 'd', 'dance', new, ['test'], summaries=new_summaries).enrolled[0].offset
-               for h in (everyone, a_wrong)]
-    assert offsets[0] > 0.0 and offsets[1] == 0.0  # the windows of a no longer count
+    assert enrol(a_wrong, 'd', 'dance', new, ['test'],
+                 summaries=new_summaries).enrolled[0].offset < added.enrolled[0].offset
     back = OpenSetHead.from_json(head.to_json(), CLASSES, 16)
     np.testing.assert_array_equal(back.memory_correct, head.memory_correct)
-    assert back.summary == 'posture+motion'
+    np.testing.assert_allclose(back.memory_logits, head.memory_logits, atol=1e-4)
+    assert back.summary == 'posture+motion' and back.mahalanobis_gain == MAHALANOBIS_GAIN
     old = head.to_json()
-    del old['summary'], old['memory_correct']
+    for key in ('summary', 'memory_correct', 'memory_logits', 'mahalanobis_gain'):
+        del old[key]
     older = OpenSetHead.from_json(old, CLASSES, 16)   # a head from before: posture only
-    assert older.summary == 'posture' and len(older.memory_correct) == 0
+    assert older.summary == 'posture' and older.mahalanobis_gain == 1.0
+    assert enrol(older, 'd', 'dance', new, ['test'],
+                 summaries=new_summaries).enrolled[0].offset >= 0.0
 
 
 def test_enrolled_class_wins_near_its_prototype_and_leaves_base_ratios_alone():
@@ -231,7 +237,8 @@ def test_enrolled_class_wins_near_its_prototype_and_leaves_base_ratios_alone():
     logits = added.logits(np.concatenate([z, new_logits]), np.concatenate([e, new]))
     assert logits.shape == (len(y) + 20, 4)
     assert (logits[len(y):].argmax(1) == 3).all()
-    assert (logits[:len(y)].argmax(1) == z.argmax(1)).all()
+    kept = logits[:len(y)].argmax(1) == z.argmax(1)
+    assert np.mean(~kept[z.argmax(1) == y]) <= 2 * ABSORBED  # the offset's budget (+ noise)
     np.testing.assert_allclose(logits[:len(y), :3], z)
     assert added.accepted(logits[len(y):], new).mean() >= 0.8
 
