@@ -192,23 +192,6 @@ def _probe_window(model) -> List[tuple]:
     return [(stamps, joints)]
 
 
-def example_windows(sequence: SkeletonSequence, window_duration: float, hop: float,
-                    min_frames: int = 8, max_missing_fraction: float = 0.7,
-                    refined: bool = False) -> List[tuple]:
-    """Return the (stamps, joints) windows of a recording, refined as the pose_refiner does.
-
-    Args:
-        sequence: raw pose-estimator output, or refined skeletons (one per frame).
-        window_duration: seconds per window.
-        hop: seconds between windows.
-        min_frames: the vision node's skip rule (fewest frames).
-        max_missing_fraction: the vision node's skip rule (undetected joints).
-        refined: whether `sequence` holds refined skeletons already.
-    """
-    return frame_windows(*refined_frames(sequence, refined), window_duration, hop, min_frames,
-                         max_missing_fraction)
-
-
 def frame_windows(stamps: np.ndarray, joints: np.ndarray, window_duration: float, hop: float,
                   min_frames: int = 8, max_missing_fraction: float = 0.7) -> List[tuple]:
     """Return the (stamps, joints) windows of refined frames that pass the skip rules."""
@@ -217,14 +200,8 @@ def frame_windows(stamps: np.ndarray, joints: np.ndarray, window_duration: float
     return [(w.stamps, w.joints) for w in windows.windows(stamps, joints) if not w.skip_reason]
 
 
-def refined_frames(sequence: SkeletonSequence, refined: bool = False):
-    """Return (F,) int ns stamps and (F, 25, 4) joints, refined as the pose_refiner does.
-
-    `refined`: the sequence holds refined skeletons already (one per frame).
-    """
-    if refined:
-        return (seconds_to_ns(sequence.stamps),
-                np.stack([f[0] for f in sequence.frames]).astype(np.float32))
+def refined_frames(sequence: SkeletonSequence):
+    """Return (F,) int ns stamps and (F, 25, 4) joints, refined as the pose_refiner does."""
     return PoseRefiner().refine_sequence(sequence)
 
 
@@ -246,10 +223,9 @@ def enrolment_windows(stamps: np.ndarray, joints: np.ndarray, window_duration: f
     return out
 
 
-def clip_examples(sequence: SkeletonSequence, window_duration: float,
-                  refined: bool = False) -> List[tuple]:
+def clip_examples(sequence: SkeletonSequence, window_duration: float) -> List[tuple]:
     """Return the example windows (`enrolment_windows`) of one recording."""
-    return enrolment_windows(*refined_frames(sequence, refined), window_duration)
+    return enrolment_windows(*refined_frames(sequence), window_duration)
 
 
 def mirrored(windows: Sequence[tuple]) -> List[tuple]:
