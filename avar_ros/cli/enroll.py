@@ -62,13 +62,12 @@ def _recordings(paths):
 
 def enroll(args) -> int:
     """Add class --label from the example clips; write --out."""
-    from avar_ros.core.vision.enrollment import example_windows, OpenWorldClassifier
+    from avar_ros.core.vision.enrollment import clip_examples, OpenWorldClassifier
     classifier = OpenWorldClassifier.load(args.model)
     start = time.perf_counter()
     windows, provenance = [], []
     for sequence, name in _recordings(args.clips):
-        cut = example_windows(sequence, classifier.model.window_duration,
-                              0.25 * classifier.model.window_duration)
+        cut = clip_examples(sequence, classifier.model.window_duration)
         windows += cut
         provenance.append(f'{name} ({len(cut)} windows)')
     out = classifier.enrolled(args.label, args.verb, windows, provenance,
@@ -174,7 +173,8 @@ def evaluate_enroll(args) -> int:
     budget = EnrolBudget(train_clips=args.train_clips, epochs=args.epochs, seed=args.seed)
     print(f'leave-one-class-out enrolment on SYNTHETIC data; each model trained on '
           f'{budget.train_clips} clips per class for at most {budget.epochs} epochs (a smaller '
-          f'budget than `avar train vision`); {budget.test_clips} test clips per class of fresh '
+          f'budget than `avar train vision`); open-set head on {budget.calibration_clips} '
+          f'calibration clips per old class; {budget.test_clips} test clips per class of fresh '
           'performers; accuracy closed-set (rejection off); models '
           + (f'reused from / kept in {args.cache}' if args.cache else 'trained anew'))
 
