@@ -2,10 +2,13 @@
 
 Both map (M, size_in) -> (M, size_out). Weight names match `config.block_parameter_shapes`.
 """
+import math
 from typing import Callable, Mapping
 
 import torch
 from torch import nn
+
+from avar_ros.core.vision.numpy_model import conv_unroll_index
 
 
 class _Layer(nn.Module):
@@ -43,47 +46,82 @@ class NMLP(nn.Module):
         return self.out(x)
 
 
-class _ConvLayer(nn.Module):
-    """Conv 3x3 -> GroupNorm(1 group) -> ReLU -> dropout -> optional 2x2 max-pool, NCHW."""
+class _Conv3x3(nn.Module):
+    """3x3 'same' convolution of flattened channels-last (y, x, c) images: one matrix product.
 
-    def __init__(self, c_in: int, c_out: int, dropout: float, pool: bool):
+    The kernel is unrolled into its dense (side^2 c_in, side^2 c_out) matrix
+    (`numpy_model.conv_unroll_index`, the numpy path's matrix), so the tiny images of a TabCNN run
+    as one product per layer; torch's Conv2d backward on 8 x 8 images was most of a training step.
+    """
+
+    def __init__(self, c_in: int, c_out: int, side: int):
         super().__init__()
-        self.conv = nn.Conv2d(c_in, c_out, 3, padding=1)
-        self.norm = nn.GroupNorm(1, c_out)  # per-sample statistics over (c, y, x)
-        self.dropout = nn.Dropout(dropout)
-        self.pool = pool
+        self.weight = nn.Parameter(torch.empty(c_out, c_in, 3, 3))
+        self.bias = nn.Parameter(torch.empty(c_out))
+        nn.init.kaiming_normal_(self.weight, nonlinearity='relu')  # He: a ReLU follows
+        nn.init.uniform_(self.bias, -1 / math.sqrt(9 * c_in), 1 / math.sqrt(9 * c_in))
+        rows, cols, taps = conv_unroll_index(side, c_in, c_out)
+        for name, index in (('rows', rows), ('cols', cols), ('taps', taps)):
+            self.register_buffer(name, torch.from_numpy(index), persistent=False)
+        self.shape = (side * side * c_in, side * side * c_out)
+        self.cells = side * side
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        x = self.dropout(torch.relu(self.norm(self.conv(x))))
-        return nn.functional.max_pool2d(x, 2) if self.pool else x
+        matrix = x.new_zeros(self.shape).index_put((self.rows, self.cols),
+                                                   self.weight.flatten()[self.taps])
+        return torch.addmm(self.bias.repeat(self.cells), x, matrix)
+
+
+class _ConvLayer(nn.Module):
+    """Conv 3x3 -> GroupNorm(1 group) -> ReLU -> optional 2x2 max-pool -> dropout (y, x, c)."""
+
+    def __init__(self, c_in: int, c_out: int, side: int, dropout: float, pool: bool):
+        super().__init__()
+        self.conv = _Conv3x3(c_in, c_out, side)
+        self.norm = nn.GroupNorm(1, c_out)  # its affine parameters; statistics per sample
+        self.dropout = nn.Dropout(dropout)
+        self.side, self.channels, self.pool = side, c_out, pool
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        x = self.conv(x)
+        cells = self.side * self.side
+        x = torch.relu(nn.functional.layer_norm(  # one group: the statistics of the whole row
+            x, x.shape[-1:], self.norm.weight.repeat(cells), self.norm.bias.repeat(cells),
+            self.norm.eps))
+        if self.pool:  # a channels-last view, so max_pool2d runs its channels-last kernel
+            image = x.reshape(-1, self.side, self.side, self.channels).permute(0, 3, 1, 2)
+            x = nn.functional.max_pool2d(image, 2).permute(0, 2, 3, 1).reshape(len(x), -1)
+        return self.dropout(x)
 
 
 class TabCNN(nn.Module):
-    """Dense up to a side x side matrix, 3 convolutions (the last two pooled), dense down.
+    """Dense up to a side x side matrix, 3 convolutions (the first two pooled), dense down.
 
-    Expand (Linear, ReLU) -> image (1, side, side) -> conv, conv + pool, conv + pool ->
-    flatten channels-last (y, x, c) -> Linear `hidden`, ReLU, dropout -> Linear to size_out.
+    Expand (Linear, ReLU) -> image (side, side, 1) -> conv + pool, conv + pool, conv (at side/4)
+    -> flattened channels-last (y, x, c) -> Linear `hidden`, ReLU, dropout -> Linear to size_out.
+    Pooling early keeps the expansion (side^2) and the final map (channels * (side/4)^2) and
+    costs a quarter of the multiply-adds of pooling after the second and third convolutions.
     """
 
     def __init__(self, size_in: int, size_out: int, side: int = 8, channels: int = 8,
                  hidden: int = 64, dropout: float = 0.0):
         """Build the block; `side` must be a multiple of 4."""
         super().__init__()
-        self.side = side
         self.expand = nn.Linear(size_in, side * side)
-        self.convs = nn.ModuleList([_ConvLayer(1, channels, dropout, False),
-                                    _ConvLayer(channels, channels, dropout, True),
-                                    _ConvLayer(channels, channels, dropout, True)])
+        self.convs = nn.ModuleList([_ConvLayer(1, channels, side, dropout, True),
+                                    _ConvLayer(channels, channels, side // 2, dropout, True),
+                                    _ConvLayer(channels, channels, side // 4, dropout, False)])
         self.hidden = nn.Linear(channels * (side // 4) ** 2, hidden)
         self.dropout = nn.Dropout(dropout)
         self.out = nn.Linear(hidden, size_out)
+        for layer in (self.expand, self.hidden):
+            nn.init.kaiming_normal_(layer.weight, nonlinearity='relu')
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """Map (M, size_in) to (M, size_out)."""
-        x = torch.relu(self.expand(x)).reshape(-1, 1, self.side, self.side)
+        x = torch.relu(self.expand(x))
         for conv in self.convs:
             x = conv(x)
-        x = x.permute(0, 2, 3, 1).flatten(1)
         return self.out(self.dropout(torch.relu(self.hidden(x))))
 
 

@@ -26,9 +26,9 @@ CONFIGS: Dict[str, dict] = {
         'aggregation': 'avg',
         'encoder': 'nmlp', 'core': 'nmlp', 'decoder': 'nmlp',
         'nmlp': {'hidden': 64, 'layers': 1, 'dropout': 0.0},
-        # TabCNN: dense to a side x side matrix, 3 convolutions 3x3 with `channels`, two 2x2
-        # max-pools, dense `hidden`, dense to the output size. Neither the side^2 expansion nor
-        # the channels * (side / 4)^2 pooled map may be narrower than `latent`.
+        # TabCNN: dense to a side x side matrix, 3 convolutions 3x3 with `channels` (the first
+        # two 2x2 max-pooled), dense `hidden`, dense to the output size. Neither the side^2
+        # expansion nor the channels * (side / 4)^2 pooled map may be narrower than `latent`.
         'tabcnn': {'side': 8, 'channels': 8, 'hidden': 64, 'dropout': 0.05},
     },
     'conf1': {'_base_': 'base'},

@@ -97,7 +97,7 @@ class NumpyTabCNN:
         """Collect the weights of block `prefix` and unroll its convolutions."""
         self.first = _linear(weights, f'{prefix}.expand')
         self.convs = []
-        for k, size in enumerate((side, side, side // 2)):
+        for k, size in enumerate((side, side // 2, side // 4)):
             conv, norm = f'{prefix}.convs.{k}.conv', f'{prefix}.convs.{k}.norm'
             w = weights[f'{conv}.weight']
             self.convs.append((conv_matrix(w, size),
@@ -125,7 +125,7 @@ class NumpyTabCNN:
         x = np.maximum(x.reshape(-1, x.shape[-1]), 0.0)
         for k, (matrix, bias, gain, shift, side, channels) in enumerate(self.convs):
             x = np.maximum(_normalise(x @ matrix + bias) * gain + shift, 0.0)
-            if k > 0:
+            if k < 2:  # the first two convolutions are pooled
                 x = self._pool(x, side, channels)
         x = np.maximum(x @ self.hidden_w + self.hidden_b, 0.0)
         return (x @ self.out[0] + self.out[1]).reshape(lead + (-1,))

@@ -8,7 +8,7 @@ import torch
 from vision_helpers import CLASSES, random_network
 
 from avar_ros.core.vision.config import CONFIG_NAMES, parameter_shapes, resolve_config
-from avar_ros.core.vision.numpy_model import NumpyGraphNetwork
+from avar_ros.core.vision.numpy_model import conv_matrix, NumpyGraphNetwork, NumpyTabCNN
 from avar_ros.core.vision.torch_backend import network_arrays
 
 
@@ -88,3 +88,26 @@ def test_numpy_path_and_classifier_never_import_torch():
             'assert "torch" not in sys.modules\n')
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
+
+
+def test_unrolled_convolution_and_pool_are_conv2d_and_max_pool2d():
+    torch.manual_seed(0)
+    side, c_in, c_out = 4, 3, 5
+    images, kernel = torch.randn(6, c_in, side, side), torch.randn(c_out, c_in, 3, 3)
+    expected = torch.nn.functional.max_pool2d(
+        torch.nn.functional.conv2d(images, kernel, padding=1), 2)
+    rows = images.permute(0, 2, 3, 1).reshape(6, -1).numpy()  # channels-last (y, x, c)
+    got = NumpyTabCNN._pool(rows @ conv_matrix(kernel.numpy(), side), side, c_out)
+    np.testing.assert_allclose(got, expected.permute(0, 2, 3, 1).reshape(6, -1).numpy(),
+                               rtol=1e-5, atol=1e-5)
+
+
+def test_tabcnn_expands_and_pools_the_first_two_convolutions():
+    _, network = random_network('conf3')
+    block = network.core_node
+    image = torch.relu(block.expand(torch.randn(2, block.expand.in_features)))
+    widths = [image.shape[1]]
+    for layer in block.convs:
+        image = layer(image)
+        widths.append(image.shape[1])
+    assert widths == [64, 8 * 4 * 4, 8 * 2 * 2, 8 * 2 * 2]
