@@ -111,3 +111,23 @@ def test_tabcnn_expands_and_pools_the_first_two_convolutions():
         image = layer(image)
         widths.append(image.shape[1])
     assert widths == [64, 8 * 4 * 4, 8 * 2 * 2, 8 * 2 * 2]
+
+
+def test_tabcnn_passes_back_a_gradient_comparable_to_an_nmlp():
+    # With torch's default initialisation a TabCNN passed back 0.17-0.33 of an NMLP's input
+    # gradient; conf3 stacks three of them and stayed at chance. He initialisation: 0.5-0.9.
+    from avar_ros.core.vision.blocks import NMLP, TabCNN
+    torch.manual_seed(0)
+    ratios = []
+    for size_in in (66, 160, 864):
+        x = torch.randn(256, size_in)
+        passed = []
+        for block in (NMLP(size_in, 32), TabCNN(size_in, 32)):
+            block.eval()
+            x_in = x.clone().requires_grad_()
+            out = block(x_in)
+            grad_out = torch.randn_like(out)
+            out.backward(grad_out)
+            passed.append(float(x_in.grad.norm() / grad_out.norm()))
+        ratios.append(passed[1] / passed[0])
+    assert np.mean(ratios) > 0.45, ratios
