@@ -26,6 +26,16 @@ def postures(rng, labels, spread=0.1):
     return np.eye(6)[labels] + spread * rng.normal(size=(len(labels), 6))
 
 
+def mahalanobis_head(seed):
+    """Return (rng, embeddings, logits, labels, summaries, head) of a `mahalanobis` head."""
+    rng = np.random.default_rng(seed)
+    e, z, y = clusters(rng)
+    summaries = postures(rng, y)
+    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='mahalanobis',
+                        summaries=summaries)
+    return rng, e, z, y, summaries, head
+
+
 def test_window_summary_is_the_posture_then_the_mean_speed_and_acceleration():
     features = np.zeros((1, 2 * 25, 9))
     features[0, :25, :3] = 1.0     # frame 0: every joint at (1, 1, 1)
@@ -136,11 +146,7 @@ def test_mahalanobis_sees_a_posture_the_embedding_misses():
 
 
 def test_an_enrolled_class_gets_its_mean_and_is_accepted_by_mahalanobis():
-    rng = np.random.default_rng(7)
-    e, z, y = clusters(rng)
-    summaries = postures(rng, y)
-    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='mahalanobis',
-                        summaries=summaries)
+    rng, e, z, y, summaries, head = mahalanobis_head(7)
     new = np.eye(16)[7] * 3.0 + 0.15 * rng.normal(size=(20, 16))
     new_summaries = np.eye(6)[4] + 0.1 * rng.normal(size=(20, 6))
     new_logits = rng.normal(size=(20, 3))
@@ -168,11 +174,7 @@ def test_an_enrolled_class_gets_its_mean_and_is_accepted_by_mahalanobis():
 
 
 def test_a_mirrored_mean_is_a_second_mode_of_the_enrolled_class():
-    rng = np.random.default_rng(8)
-    e, z, y = clusters(rng)
-    summaries = postures(rng, y)
-    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='mahalanobis',
-                        summaries=summaries)
+    rng, e, z, y, summaries, head = mahalanobis_head(8)
     right = np.eye(16)[7] * 3.0 + 0.15 * rng.normal(size=(20, 16))
     left = np.eye(16)[8] * 3.0 + 0.15 * rng.normal(size=(20, 16))
     posture = np.eye(6)[4] + 0.1 * rng.normal(size=(40, 6))
@@ -195,11 +197,7 @@ def test_a_mirrored_mean_is_a_second_mode_of_the_enrolled_class():
 
 
 def test_the_offset_lets_absorbed_of_the_rightly_named_remembered_windows_switch():
-    rng = np.random.default_rng(9)
-    e, z, y = clusters(rng)
-    summaries = postures(rng, y)
-    head = fit_open_set(z, e, y, CLASSES, np.arange(len(y)) % 2 == 0, score='mahalanobis',
-                        summaries=summaries)
+    rng, e, z, y, summaries, head = mahalanobis_head(9)
     held = np.arange(len(y)) % 2 == 1
     assert len(head.memory_correct) == len(head.memory) == len(head.memory_logits) == 90
     np.testing.assert_allclose(head.memory_logits, z[held])  # 30 per class: all held ones
