@@ -66,6 +66,19 @@ def vision_args(model_path, enrolled):
             'hop:=1.0']
 
 
+def connect(probe, vision):
+    """Collect the latched class sets, make the skeleton publisher and the enrol client.
+
+    Returns (class_sets, publisher, client) once the service is ready and a class set arrived.
+    """
+    class_sets = probe.collect(ActivitySet, topics.ACTIVITIES, qos.LATCHED)
+    publisher = probe.node.create_publisher(SkeletonStamped, topics.REFINED_SKELETON, qos.SENSOR)
+    client = probe.node.create_client(Enroll, topics.ENROLL)
+    assert probe.spin_until(lambda: client.service_is_ready() and class_sets, 30.0), \
+        vision.output()
+    return class_sets, publisher, client
+
+
 def test_enrolled_class_reaches_vision_and_fusion_and_survives_a_restart(
         domain_id, model_path, stream, tmp_path):
     stamps, joints = stream
@@ -74,14 +87,9 @@ def test_enrolled_class_reaches_vision_and_fusion_and_survives_a_restart(
     with NodeProcess('vision_node', domain_id, vision_args(model_path, enrolled)) as vision, \
             NodeProcess('fusion_node', domain_id, fusion_args) as fusion, \
             RosProbe(domain_id) as probe:
-        class_sets = probe.collect(ActivitySet, topics.ACTIVITIES, qos.LATCHED)
         results = probe.collect(ActivityProbabilities, topics.VISION_PROBABILITIES, qos.RESULTS)
         answers = probe.collect(Activity, topics.ACTIVITY, qos.RESULTS)
-        publisher = probe.node.create_publisher(SkeletonStamped, topics.REFINED_SKELETON,
-                                                qos.SENSOR)
-        client = probe.node.create_client(Enroll, topics.ENROLL)
-        assert probe.spin_until(lambda: client.service_is_ready() and class_sets, 30.0), \
-            vision.output()
+        class_sets, publisher, client = connect(probe, vision)
         base = list(class_sets[-1].labels)
         assert NEW not in base and list(class_sets[-1].verbs)[:len(base)] == base
         assert probe.wait_for_subscribers(publisher) and probe.spin_until(
@@ -122,12 +130,7 @@ def test_bad_requests_are_refused_with_their_reason_and_change_nothing(
     enrolled = tmp_path / 'enrolled.npz'
     with NodeProcess('vision_node', domain_id, vision_args(model_path, enrolled)) as vision, \
             RosProbe(domain_id) as probe:
-        class_sets = probe.collect(ActivitySet, topics.ACTIVITIES, qos.LATCHED)
-        publisher = probe.node.create_publisher(SkeletonStamped, topics.REFINED_SKELETON,
-                                                qos.SENSOR)
-        client = probe.node.create_client(Enroll, topics.ENROLL)
-        assert probe.spin_until(lambda: client.service_is_ready() and class_sets, 30.0), \
-            vision.output()
+        class_sets, publisher, client = connect(probe, vision)
         assert 'no skeletons buffered' in call(probe, client, NEW, START, START + 2).message
         assert probe.wait_for_subscribers(publisher)
         probe.publish_paced(publisher, messages(stamps, joints), PACE)
@@ -161,13 +164,8 @@ def test_skeletons_keep_flowing_while_an_enrolment_is_saved(
     os.mkfifo(enrolled.with_suffix('.json'))
     with NodeProcess('vision_node', domain_id, vision_args(model_path, enrolled)) as vision, \
             RosProbe(domain_id) as probe:
-        class_sets = probe.collect(ActivitySet, topics.ACTIVITIES, qos.LATCHED)
         results = probe.collect(ActivityProbabilities, topics.VISION_PROBABILITIES, qos.RESULTS)
-        publisher = probe.node.create_publisher(SkeletonStamped, topics.REFINED_SKELETON,
-                                                qos.SENSOR)
-        client = probe.node.create_client(Enroll, topics.ENROLL)
-        assert probe.spin_until(lambda: client.service_is_ready() and class_sets, 30.0), \
-            vision.output()
+        class_sets, publisher, client = connect(probe, vision)
         assert probe.wait_for_subscribers(publisher)
         probe.publish_paced(publisher, messages(stamps, joints), PACE)
         assert probe.spin_until(lambda: len(results) >= 2, 10.0), vision.output()
