@@ -131,7 +131,9 @@ def test_invalid_parameter_is_refused_with_a_reason(domain_id):
             RosProbe(domain_id) as probe:
         client = probe.node.create_client(SetParameters, '/pose_refiner/set_parameters')
         assert probe.spin_until(client.service_is_ready, 15.0), node.output()
-        assert 'invalid parameter smoothing_duration=-1.0: must be >= 0.0' in node.output()
+        refused = 'invalid parameter smoothing_duration=-1.0: must be >= 0.0'
+        # the log line can reach the pipe a moment after the service is ready
+        assert probe.spin_until(lambda: refused in node.output(), 10.0), node.output()
 
         request = SetParameters.Request(parameters=[Parameter(
             name='selection', value=ParameterValue(type=ParameterType.PARAMETER_STRING,
