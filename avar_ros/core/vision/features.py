@@ -83,11 +83,41 @@ def resample(stamps: np.ndarray, joints: np.ndarray,
     fine_times = np.linspace(0.0, seconds[-1], fine_length(n_frames))
     detected = joints[..., 3] > 0.0
     fine = _interp(fine_times, seconds, joints)  # every joint over all frames
-    for j in np.flatnonzero(~detected.all(0)):    # joints missing in some frames: over the rest
-        seen = detected[:, j]
-        fine[:, j, :3] = _interp(fine_times, seconds[seen], joints[seen, j, :3]) \
-            if seen.any() else 0.0
+    missing = np.flatnonzero(~detected.all(0))   # joints missing in some frames: over the rest
+    if len(missing):
+        fine[:, missing, :3] = _interp_detected(fine_times, seconds, joints[:, missing, :3],
+                                                detected[:, missing])
     return fine_times, fine
+
+
+def _interp_detected(times: np.ndarray, stamps: np.ndarray, values: np.ndarray,
+                     detected: np.ndarray) -> np.ndarray:
+    """Interpolate each joint of (F, K, 3) values over its detected frames only, at `times`.
+
+    For every joint at once, the same as `_interp` on that joint's detected frames: linear between
+    the detected frames around a time, held beyond the first and last; 0 where never detected.
+    """
+    count = len(stamps)
+    frames = np.arange(count)[:, None]
+    last = np.maximum.accumulate(np.where(detected, frames, -1), 0)           # last seen <= f
+    first = np.minimum.accumulate(np.where(detected, frames, count)[::-1], 0)[::-1]
+    upcoming = np.concatenate([first[1:], first[-1:]])                         # first seen > f
+    upcoming[-1] = count
+    upcoming = np.where(upcoming < count, upcoming, last)    # after the last detection: hold it
+    last = np.where(last >= 0, last, first)                  # before the first: hold that one
+    never = last >= count
+    frame = np.searchsorted(stamps, times, side='right') - 1
+    left, right = last[frame], upcoming[frame]               # (T, K)
+    left[never[frame]] = right[never[frame]] = 0
+    span = stamps[right] - stamps[left]
+    held = span <= 0
+    w = np.clip((times[:, None] - stamps[left]) / np.where(held, 1.0, span), 0.0, 1.0)
+    w[held] = 0.0
+    w = w.astype(np.float32)[..., None]
+    joint = np.arange(values.shape[1])
+    out = values[left, joint] * (1 - w) + values[right, joint] * w
+    out[:, never[0]] = 0.0
+    return out
 
 
 def fine_length(n_frames: int) -> int:

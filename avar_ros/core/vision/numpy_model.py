@@ -29,6 +29,20 @@ def _normalise(x: np.ndarray) -> np.ndarray:
     return centred * (1.0 / np.sqrt(variance + NORM_EPS))
 
 
+def _normalise_relu_(x: np.ndarray, gain: np.ndarray, shift: np.ndarray) -> np.ndarray:
+    """ReLU(`_normalise`(x) * gain + shift), computed in x's own memory (x is overwritten).
+
+    The same float operations in the same order as `_normalise`, without its temporaries.
+    """
+    width = x.shape[-1]
+    x -= x.sum(-1, keepdims=True) * (1.0 / width)
+    variance = np.einsum('...i,...i->...', x, x)[..., None] * (1.0 / width)
+    x *= 1.0 / np.sqrt(variance + NORM_EPS)
+    x *= gain
+    x += shift
+    return np.maximum(x, 0.0, out=x)
+
+
 class NumpyNMLP:
     """NMLP block: (M, size_in) -> (M, size_out)."""
 
@@ -47,13 +61,18 @@ class NumpyNMLP:
         """Apply the block to the output of its first linear map (`first`)."""
         for k, (w, b, gain, shift) in enumerate(self.layers):
             if k:
-                x = x @ w + b
-            x = np.maximum(_normalise(x) * gain + shift, 0.0)
-        return x @ self.out[0] + self.out[1]
+                x = x @ w
+                x += b
+            x = _normalise_relu_(x, gain, shift)
+        x = x @ self.out[0]
+        x += self.out[1]
+        return x
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """Apply the block."""
-        return self.after(x @ self.first[0] + self.first[1])
+        first = x @ self.first[0]
+        first += self.first[1]
+        return self.after(first)
 
 
 def conv_unroll_index(side: int, c_in: int, c_out: int):
@@ -168,7 +187,8 @@ class NumpyGraphNetwork:
     def _core(self, encoded, latent_nodes, encoded_globals, latent_globals, topo):
         """One message-passing step; `encoded` holds the encoder states' (constant) shares."""
         batch, num_nodes, width = latent_nodes.shape
-        sender = encoded['edge'] + latent_nodes @ self._edge_w['latent']
+        sender = latent_nodes @ self._edge_w['latent']
+        sender += encoded['edge']
         table = self.blocks['core_edge'].after(sender[:, :, None] + self._edge_w['type'])
         table = table.reshape(batch, num_nodes * NUM_EDGE_TYPES, -1)
         table = np.concatenate([table, np.zeros_like(table[:, :1])], 1)  # the padding row
@@ -176,8 +196,10 @@ class NumpyGraphNetwork:
         if self.aggregation == 'avg':
             aggregate *= 1.0 / topo.in_degree[None, :, None]
         node_global = (encoded['node_global'] + latent_globals @ self._node_w['global_latent'])
-        pre = (encoded['node'] + latent_nodes @ self._node_w['latent']
-               + aggregate @ self._node_w['aggregate'] + node_global[:, None])
+        pre = latent_nodes @ self._node_w['latent']
+        pre += encoded['node']
+        pre += aggregate @ self._node_w['aggregate']
+        pre += node_global[:, None]
         nodes = self.blocks['core_node'].after(pre)
         per_joint = nodes.reshape(batch, -1, NUM_JOINTS, nodes.shape[-1])  # pooled over time
         pooled = (per_joint.mean(1) if self.aggregation == 'avg' else per_joint.sum(1)).reshape(

@@ -91,6 +91,24 @@ def test_joint_never_detected_stays_at_zero_with_zero_confidence():
     assert np.all(out[:, 21] == 0.0)
 
 
+def test_each_joint_is_interpolated_over_its_own_detected_frames():
+    rng = np.random.default_rng(3)
+    stamps = np.cumsum(rng.uniform(0.02, 0.2, 40))
+    joints = rng.normal(size=(40, 25, 4)).astype(np.float32)
+    detected = rng.uniform(size=(40, 25)) > np.linspace(0.0, 0.95, 25)  # dense to sparse
+    detected[:, 24] = False
+    detected[:, 23] = np.arange(40) == 17        # seen in one frame only
+    joints[..., 3] = np.where(detected, 0.9, 0.0)
+    times, out = resample(stamps, joints, 12)
+    for j in range(23):
+        seen = detected[:, j]
+        for axis in range(3):  # np.interp holds the end values beyond the detected frames
+            expected = np.interp(times, stamps[seen] - stamps[0], joints[seen, j, axis])
+            np.testing.assert_allclose(out[:, j, axis], expected, atol=1e-5)
+    np.testing.assert_array_equal(out[:, 23, :3], np.broadcast_to(joints[17, 23, :3], (45, 3)))
+    assert np.all(out[:, 24, :3] == 0.0)
+
+
 def rotate_about_vertical(joints, angle):
     """Turn 3D camera-frame joints about the camera's y axis (down) through the body centre."""
     out = joints.copy()
