@@ -334,6 +334,9 @@ def metrics(probabilities: np.ndarray, labels: np.ndarray, num_classes: int) -> 
             'windows': int(len(labels)), 'confusion': confusion.tolist()}
 
 
+EVAL_BATCH = 64  # windows per eval-mode pass: one pass over thousands took twice as long
+
+
 class Trainer:
     """One training run: seeded, deterministic on CPU for a fixed thread count."""
 
@@ -372,10 +375,7 @@ class Trainer:
     def evaluate_features(self, features: torch.Tensor, labels: torch.Tensor,
                           network: Optional[torch.nn.Module] = None):
         """Return (loss averaged over steps, accuracy of the last step) in eval mode."""
-        network = self.network if network is None else network
-        network.eval()
-        with torch.no_grad():
-            outputs = network(features, torch.zeros(len(features), len(self.classes)))
+        outputs = self._outputs(self.network if network is None else network, features)
         return float(self._loss(outputs, labels)), float(
             (outputs[-1].argmax(1) == labels).float().mean())
 
@@ -443,11 +443,15 @@ class Trainer:
 
     def step_outputs(self, features: np.ndarray) -> List[np.ndarray]:
         """Return the decoder output (logits) after every step: list of (W, C)."""
-        self.network.eval()
+        return [o.numpy() for o in self._outputs(self.network, torch.from_numpy(features))]
+
+    def _outputs(self, network: torch.nn.Module, features: torch.Tensor) -> List[torch.Tensor]:
+        """Return every step's eval-mode logits of (W, N, 9) features, EVAL_BATCH at a time."""
+        network.eval()
         with torch.no_grad():
-            outputs = self.network(torch.from_numpy(features),
-                                   torch.zeros(len(features), len(self.classes)))
-        return [o.numpy() for o in outputs]
+            chunks = [network(x, torch.zeros(len(x), len(self.classes)))
+                      for x in torch.split(features, EVAL_BATCH)]
+        return [torch.cat(step) for step in zip(*chunks)]
 
 
 @dataclass
