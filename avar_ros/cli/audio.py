@@ -219,6 +219,8 @@ def _evaluate_unlisted(args, activities, splits, model):
         'report': unlisted_set(activities, args.seed + 3, args.unlisted_per_class, 'report'),
         'fresh': bank(line_banks.FRESH, line_banks.FRESH_NEUTRAL),
         'kitchen': bank(line_banks.KITCHEN, line_banks.KITCHEN_NEUTRAL),
+        'hold1': bank(line_banks.HOLD1, line_banks.HOLD1_NEUTRAL),
+        'hold2': bank(line_banks.HOLD2, line_banks.HOLD2_NEUTRAL),
     }
     tuned = ('tune', 'dev', 'dev2', 'dev3')
     print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on; synthetic '
@@ -232,7 +234,8 @@ def _evaluate_unlisted(args, activities, splits, model):
     hand_written = [name for name in banks if name not in ('tune', 'report')]
     activity = [name for name in banks if name != 'dev3']
     print('| WordNet cues | min_similarity | tune (tuned on) | DEV (tuned on) | DEV2 (tuned on) '
-          '| report | FRESH | KITCHEN | listed verbs and forms | neutral rejection | '
+          '| report | FRESH | KITCHEN | HOLD1 | HOLD2 | listed verbs and forms '
+          '| neutral rejection | '
           + ' | '.join(f'{name.upper()} neutral rejection' for name in hand_written)
           + ' |\n' + '|---' * (len(activity) + 4 + len(hand_written)) + '|')
     extractor, out = VerbExtractor(True), []

@@ -15,6 +15,8 @@ Two banks beside the generated ones of `avar_ros.core.data.spoken_lines.unlisted
 - `DEV2`: written with `KITCHEN`, right after it, to tune on in the second round; its manner
   verbs are others than those of `KITCHEN` (common tools and objects, broom, knife, spoon, pin,
   dough, recur).
+- `HOLD1`, `HOLD2`: written in one go in the third round, before any change of that round, and
+  committed before their first measurement; from then on `FRESH` and `KITCHEN` are tuning banks.
 
 Each activity line names its activity by a manner or near-synonym verb, a tool, or only the thing
 worked on; `*_NEUTRAL` lines name tools and objects in talk that names no activity. Labels are
@@ -363,4 +365,190 @@ DEV3_NEUTRAL = (
     'let me weigh the flour', "I'm grilling the fish", "I'm toasting the bread",
     'throw the scraps in the bin', "I'm counting the eggs", 'fill the sink with hot water',
     "I'm heating up the soup", "I'm melting the butter in the pan", 'boil the potatoes',
+)
+
+# Third round (issue 11): two banks written in one go before any change of this round and
+# committed before their first measurement; FRESH and KITCHEN became tuning banks. HOLD1 leans on
+# short commands and descriptions of what one is doing, HOLD2 on questions, chat, phrasal verbs
+# and British / American kitchen words; both name the activity by a manner, a near-synonym,
+# only the tool or only the food. Reported, never tuned on, read only as totals.
+HOLD1 = (
+    # sweep
+    ("grab the broom, the floor's full of crumbs", 'sweep'),
+    ("I'm getting the crumbs up off the tiles", 'sweep'),
+    ('can you do the floor with the broom', 'sweep'),
+    ("dustpan please, there's sugar all over the floor", 'sweep'),
+    ("I'm clearing the dirt off the floor with the broom", 'sweep'),
+    ('the broom needs to go over the floor before dinner', 'sweep'),
+    ('gonna push the broom round the kitchen', 'sweep'),
+    ('the floor under the table is full of crumbs, let me take care of it', 'sweep'),
+    ('running the broom over the floorboards', 'sweep'),
+    ('gathering the fluff into a heap by the door', 'sweep'),
+    # wipe
+    ('give the counter a once-over with a cloth', 'wipe'),
+    ("I'm mopping up the spilled milk", 'wipe'),
+    ('wash down the worktop please', 'wipe'),
+    ('the dishcloth over the table', 'wipe'),
+    ('can you sponge down the hob', 'wipe'),
+    ("I'm swabbing the spill on the counter", 'wipe'),
+    ('rub the smears off the glass door', 'wipe'),
+    ('time to get the jam off the table with a wet cloth', 'wipe'),
+    ('dab the spill with kitchen roll', 'wipe'),
+    ("I'm going over the table with a damp rag", 'wipe'),
+    # cut
+    ('halve the lemons', 'cut'),
+    ('cube the butternut squash', 'cut'),
+    ("I'm mincing the garlic", 'cut'),
+    ('carve the roast', 'cut'),
+    ('could you hack the cabbage into wedges', 'cut'),
+    ('the cleaver on the pork ribs', 'cut'),
+    ('grab the knife and do the peppers into strips', 'cut'),
+    ("I'm shredding the lettuce with a knife", 'cut'),
+    ('trim the fat off the steak', 'cut'),
+    ("the chef's knife, on the onions", 'cut'),
+    # stir
+    ("keep the sauce moving so it doesn't catch", 'stir'),
+    ('swirl the spoon round the pan', 'stir'),
+    ('give the soup a good go with the wooden spoon', 'stir'),
+    ("I'm moving the rice round the pot", 'stir'),
+    ('keep the gravy going with a spoon', 'stir'),
+    ('the ladle round the stew', 'stir'),
+    ('churn the risotto slowly', 'stir'),
+    ("I'm turning the beans in the pot with a spoon", 'stir'),
+    ('swish the tea around with the spoon', 'stir'),
+    ('slowly work the spoon through the custard', 'stir'),
+    # roll
+    ('pin out the pastry', 'roll'),
+    ('get the rolling pin on the dough', 'roll'),
+    ('spread the dough out thin on the board', 'roll'),
+    ("I'm pressing the dough out into a big circle", 'roll'),
+    ('thin out the pizza base with the pin', 'roll'),
+    ('shape the dough into a long sausage', 'roll'),
+    ('press the pastry out to half a centimetre', 'roll'),
+    ('work the pin across the shortcrust', 'roll'),
+    ('stretch the pasta sheet out', 'roll'),
+    ('can you do the pastry with the pin', 'roll'),
+    # mix
+    ('fold the egg whites into the batter', 'mix'),
+    ('combine the flour and the sugar', 'mix'),
+    ('toss the salad', 'mix'),
+    ("I'm creaming the butter and sugar", 'mix'),
+    ('whip the cream', 'mix'),
+    ('put it all in the bowl and bring it together with a fork', 'mix'),
+    ('the stand mixer for the dough', 'mix'),
+    ('incorporate the eggs one at a time', 'mix'),
+    ('emulsify the dressing', 'mix'),
+    ('work the butter into the flour with your fingertips', 'mix'),
+    # peel
+    ('shell the eggs', 'peel'),
+    ('pare the apples', 'peel'),
+    ("I'm husking the corn", 'peel'),
+    ('zest the orange', 'peel'),
+    ('take the skins off the potatoes', 'peel'),
+    ("where's the veg peeler, the spuds need doing", 'peel'),
+    ('hull the strawberries', 'peel'),
+    ("I'm getting the shells off the prawns", 'peel'),
+    ('remove the rind from the melon', 'peel'),
+    ("I'm taking the outer layer off the onions", 'peel'),
+)
+
+HOLD1_NEUTRAL = (
+    'the broom is behind the door', 'did you buy more sponges', 'hand me the cleaver',
+    'the knife drawer is stuck', 'the pastry is in the freezer', "I'm draining the pasta",
+    'preheat the oven to two hundred', 'put the lid on the pan',
+    'the dough needs to rest for an hour', "I'm reading the recipe again",
+    'the floor is wet, be careful', "let's order a pizza tonight", 'the potatoes are boiling',
+    'wash your hands first', "I'll load the dishwasher", 'that spoon is mine',
+    'the mixer is broken', 'can you turn the radio down', "I'm roasting the chicken",
+    "I'm steaming the broccoli",
+)
+
+HOLD2 = (
+    # sweep
+    ("shall I do the floor? it's covered in flour", 'sweep'),
+    ("I'm giving the floor a going-over with the broom", 'sweep'),
+    ("there's broken glass on the floor, get the dustpan", 'sweep'),
+    ('can you get the leaves off the back step with the yard broom', 'sweep'),
+    ("I'm scooping the crumbs into the dustpan", 'sweep'),
+    ('the crumbs under the high chair, can you sort them out', 'sweep'),
+    ("I'll just run round the floor with the broom", 'sweep'),
+    ("the floor's a mess, pass me the broom and I'll deal with it", 'sweep'),
+    ('push all the dirt into a pile by the door', 'sweep'),
+    ("I'm getting the cat litter up off the lino", 'sweep'),
+    # wipe
+    ('run a cloth over the table, would you', 'wipe'),
+    ("I'm buffing up the taps", 'wipe'),
+    ('the hob is filthy, get the spray and a cloth', 'wipe'),
+    ('mop the spill up before someone slips', 'wipe'),
+    ("I'm dusting the shelves", 'wipe'),
+    ('sponge the high chair tray', 'wipe'),
+    ('dry the worktop with the tea towel', 'wipe'),
+    ('the smudges on the oven door, can you get them off', 'wipe'),
+    ("I'm rubbing the marks off the fridge", 'wipe'),
+    ('disinfect the chopping board with the antibacterial spray', 'wipe'),
+    # cut
+    ('can you do the onions into rings', 'cut'),
+    ('segment the oranges', 'cut'),
+    ('mince the shallots finely', 'cut'),
+    ("I'm carving the turkey", 'cut'),
+    ('take the knife to the watermelon', 'cut'),
+    ('shred the cabbage for the slaw', 'cut'),
+    ('lop the ends off the courgettes', 'cut'),
+    ('snip the bacon into pieces with the scissors', 'cut'),
+    ('hack the pumpkin in half', 'cut'),
+    ('the bread knife, the sourdough needs doing', 'cut'),
+    # stir
+    ("keep it moving so the bottom doesn't burn", 'stir'),
+    ("I'm swirling the sauce around", 'stir'),
+    ('give the pot a whirl with the spoon', 'stir'),
+    ('the wooden spoon, round and round the porridge', 'stir'),
+    ('keep the spoon going in the caramel', 'stir'),
+    ("swish the pasta round the pan so it doesn't stick", 'stir'),
+    ('work the spoon round the chilli every few minutes', 'stir'),
+    ('can you move the onions around the pan', 'stir'),
+    ("I'm gently turning the sauce with a spatula", 'stir'),
+    ('spoon going round the hot chocolate', 'stir'),
+    # roll
+    ('pin the dough out nice and thin', 'roll'),
+    ('can you get the pastry thin with the rolling pin', 'roll'),
+    ('thin the fondant out to cover the cake', 'roll'),
+    ('spread the biscuit dough out to an even sheet', 'roll'),
+    ("I'm working the marzipan out with the pin", 'roll'),
+    ('press the dough out into a rectangle', 'roll'),
+    ('shape the dough into balls between your hands', 'roll'),
+    ('stretch the pizza dough over the tray', 'roll'),
+    ('the pin over the pie crust', 'roll'),
+    ('run the pin over the pasta dough', 'roll'),
+    # mix
+    ('fold in the flour gently', 'mix'),
+    ('combine the wet and dry ingredients', 'mix'),
+    ('whip up the egg whites', 'mix'),
+    ('cream the butter with the sugar', 'mix'),
+    ('toss the pasta with the pesto', 'mix'),
+    ('get a fork and work the eggs together', 'mix'),
+    ('the food processor for the hummus', 'mix'),
+    ("I'm incorporating the butter into the flour", 'mix'),
+    ('emulsify the mayonnaise', 'mix'),
+    ('can you put the cake batter through the mixer', 'mix'),
+    # peel
+    ('shell the peas', 'peel'),
+    ('pare the pears', 'peel'),
+    ('get the rind off the mango', 'peel'),
+    ('zest the lime', 'peel'),
+    ('shuck the corn', 'peel'),
+    ('de-shell the eggs', 'peel'),
+    ('the peeler, for the carrots', 'peel'),
+    ('shell the pistachios', 'peel'),
+    ("I'm getting the papery bits off the garlic", 'peel'),
+    ('remove the shell from the boiled eggs', 'peel'),
+)
+
+HOLD2_NEUTRAL = (
+    'is the broom in the cupboard', "don't forget to buy a new mop", 'the knife needs sharpening',
+    "that rolling pin was my gran's", 'the eggs are in the fridge door', "we're out of flour",
+    "I'm draining the rice", 'the oven is nearly hot', "I'm laying the table for six",
+    'can you grab me a plate', "the kettle's boiled", "I'm microwaving the leftovers",
+    'the potatoes are soft now', 'put the butter back in the fridge',
+    'the cloth is soaking in the sink', "I've burnt the toast", "I'm frying some bacon",
+    'the spoon is in the dishwasher', "I'm tasting the curry", 'the dough is rising nicely',
 )
