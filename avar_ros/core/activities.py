@@ -13,15 +13,19 @@ UNKNOWN = 'unknown'  # label of a rejected answer (none of the known activities)
 
 @dataclass(frozen=True)
 class ActivityClass:
-    """One activity: its label, the verb that names it, and optional synonyms."""
+    """One activity: its label, the verb that names it, optional synonyms, tools and objects."""
 
     label: str
     verb: str
     synonyms: Tuple[str, ...] = ()
+    tools: Tuple[str, ...] = ()  # nouns of its common tools ("rolling pin"): speech cues
+    objects: Tuple[str, ...] = ()  # nouns of the things it works on ("dough")
 
 
 def load_activities(path=None) -> Tuple[ActivityClass, ...]:
-    """Read the class list from an activities YAML file (`activities: [{label, verb, synonyms}]`).
+    """Read the class list from an activities YAML file.
+
+    Format: `activities: [{label, verb, synonyms, tools, objects}]`; all but label optional.
 
     Raises:
         ValueError: the file is missing, malformed, or repeats a label.
@@ -30,7 +34,8 @@ def load_activities(path=None) -> Tuple[ActivityClass, ...]:
     try:
         entries = yaml.safe_load(path.read_text())['activities']
         classes = tuple(ActivityClass(label=str(e['label']), verb=str(e.get('verb', e['label'])),
-                                      synonyms=tuple(str(s) for s in e.get('synonyms', ())))
+                                      **{key: tuple(str(s) for s in e.get(key, ()))
+                                         for key in ('synonyms', 'tools', 'objects')})
                         for e in entries)
     except (OSError, yaml.YAMLError, KeyError, TypeError) as err:
         raise ValueError(f'{path}: not a valid activities file ({err})') from None

@@ -121,7 +121,11 @@ class AudioNode(GuardedNode):
             'light_verb_resolution', c.extractor.resolve_light_verbs)
 
     def activities_callback(self, msg: ActivitySet) -> None:
-        """Follow the pipeline's class set (a class enrolled on vision_node): name its verb too."""
+        """Follow the pipeline's class set (a class enrolled on vision_node): name its verb too.
+
+        The message carries no tools or objects: those of the classes the activities file names
+        are kept; an enrolled class has its verb and synonyms (and WordNet's cues of them).
+        """
         if tuple(msg.labels) == self.classifier.labels:
             return
         if not (len(msg.labels) == len(msg.verbs) == len(msg.synonyms)):
@@ -129,8 +133,11 @@ class AudioNode(GuardedNode):
                                     f'{len(msg.verbs)} verbs, {len(msg.synonyms)} synonyms')
             return
         old = self.classifier
+        listed = {a.label: a for a in load_activities(self.params['activities_file'] or None)}
         activities = [ActivityClass(label, verb or label,
-                                    tuple(w.strip() for w in synonyms.split(',') if w.strip()))
+                                    tuple(w.strip() for w in synonyms.split(',') if w.strip()),
+                                    *((listed[label].tools, listed[label].objects)
+                                      if label in listed else ()))
                       for label, verb, synonyms in zip(msg.labels, msg.verbs, msg.synonyms)]
         self.classifier = AudioClassifier(old.vectors, activities, old.temperature,
                                           old.min_similarity, old.max_chars,

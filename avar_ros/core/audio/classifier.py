@@ -15,7 +15,11 @@ noun of a tool ("the peeling knife", "a wiping cloth") names its class as a tool
 a WordNet compound (`COMPOUND`), also where WordNet lacks the compound.
 
 Verbs no class lists (with `cues`, WordNet's tables of wordnet.py): an unlisted verb's similarity
-with a class is the larger of its cosine and its WordNet score (julienne is a manner of cutting).
+with a class is its WordNet score (julienne is a manner of cutting), or for a verb WordNet does
+not know, the larger of that and its cosine.
+Tool and object nouns score by the `tools` and `objects` lists of config/activities.yaml (their
+kinds too, by WordNet: a cleaver is a knife), else by WordNet's cues; a noun whose compound or
+head is a class word names that class ("the peeling knife", "the balloon whisk").
 The tool and object nouns of the parse count beside an unlisted verb, per class the larger of
 the two ("twirl the spoon in the soup": twirl is no manner of stirring, the spoon is a stirring
 tool; a noisy-or that added them up let "open the fridge", "fill the pot" through); after a
@@ -44,7 +48,7 @@ import numpy as np
 
 from avar_ros.core.activities import UNKNOWN, ActivityClass, Prediction
 from avar_ros.core.audio.verbs import VerbExtractor
-from avar_ros.core.audio.wordnet import COMPOUND, WordNetCues
+from avar_ros.core.audio.wordnet import COMPOUND, LISTED_OBJECT, LISTED_TOOL, WordNetCues
 from avar_ros.core.data.spoken_lines import verb_forms
 from avar_ros.core.fusion.model import DEFAULT_AUDIO_TEMPERATURE
 
@@ -52,7 +56,7 @@ REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid by
 # Verbs that say one works on something without saying how: their tool or object may decide.
 GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'finish', 'continue',
                            'start', 'get', 'go', 'prepare', 'take care', 'be', 'time', 'make',
-                           'keep'})
+                           'keep', 'take'})
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
 
 
@@ -66,6 +70,23 @@ class AudioResult:
     reason: Optional[str] = None  # why there is no prediction
     cue: Optional[str] = None  # the tool / object noun that decided, when the verb did not
     notes: Tuple[str, ...] = ()  # 'invalid_utf8', 'truncated', 'invalid_confidence'
+
+
+def listed_nouns(activities: Sequence[ActivityClass]) -> Dict[str, np.ndarray]:
+    """Return noun term ('rolling_pin', singular and plural) -> class scores of the listed ones.
+
+    A tool scores `LISTED_TOOL` with its activity, an object `LISTED_OBJECT`; the table serves the
+    words WordNet lacks ("worktop"); WordNetCues holds them and their kinds too.
+    """
+    out: Dict[str, np.ndarray] = {}
+    for i, a in enumerate(activities):
+        for words, score in ((a.tools, LISTED_TOOL), (a.objects, LISTED_OBJECT)):
+            for word in words:
+                term = word.lower().replace(' ', '_')
+                for form in {term, term + 's', term[:-1] if term.endswith('s') else term}:
+                    row = out.setdefault(form, np.zeros(len(activities), np.float32))
+                    row[i] = max(row[i], score)
+    return out
 
 
 def softmax(x: np.ndarray, temperature: float) -> np.ndarray:
@@ -133,6 +154,7 @@ class AudioClassifier:
         self._word_class = {w: i for i, words in enumerate(self._class_words) for w in words}
         self._forms = {form: word for word in sorted(self._listed) if ' ' not in word
                        for form in verb_forms(word).values()}
+        self._listed_nouns = listed_nouns(activities)
         if cues is not None and cues.labels != self.labels:
             raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
         self.cues = cues
@@ -140,12 +162,17 @@ class AudioClassifier:
     def similarities(self, verb: str) -> np.ndarray:
         """Return the similarity of `verb` with each class.
 
-        That is the cosine (max over the class's words), or the WordNet score of an unlisted verb
-        where that is higher.
+        That is the cosine (max over the class's words); with cues, an unlisted verb WordNet knows
+        takes its WordNet score alone (0 where WordNet relates it to no class: "fry", "toast"
+        are near "cut" in the vectors), one it does not know the larger of the two.
         """
         v = self.vectors.vector(verb)
         sims = np.array([float(np.max(m @ v)) for m in self._class_vectors])
-        related = self.cues.verb(verb) if self.cues and verb not in self._listed else None
+        if not self.cues or verb in self._listed:
+            return sims
+        related = self.cues.verb(verb)
+        if self.cues.knows_verb(verb):
+            return np.zeros(len(sims)) if related is None else related
         return sims if related is None else np.maximum(sims, related)
 
     def class_word(self, mentions) -> Optional[str]:
@@ -157,8 +184,11 @@ class AudioClassifier:
         return None
 
     def _compound_class(self, term: str) -> Optional[np.ndarray]:
-        """Return COMPOUND for the class whose word is part of a compound ("peeling_knife")."""
-        for part in term.split('_')[:-1]:
+        """Return COMPOUND for the class whose word is part of a compound ("peeling_knife").
+
+        The head itself counts too ("the balloon whisk": not WordNet's whisk, a small broom).
+        """
+        for part in term.split('_'):
             word = self._forms.get(part)
             if word is not None:
                 scores = np.zeros(len(self.labels), np.float32)
@@ -179,10 +209,10 @@ class AudioClassifier:
             return None, None
         best, term, place = None, None, 0
         for terms in objects:
-            scores = self.cues.noun(terms)
-            named = self._compound_class(terms[0])
-            if named is not None:
-                scores = named if scores is None else np.maximum(scores, named)
+            scores = self._listed_nouns.get(terms[0], self._compound_class(terms[0]))
+            if scores is None:
+                scores = next((found for found in (self._listed_nouns.get(t, self.cues.noun((t,)))
+                                                   for t in terms) if found is not None), None)
             if scores is None:
                 continue
             scores = scores * NOUN_DECAY ** place

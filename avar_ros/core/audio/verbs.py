@@ -27,7 +27,8 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
 Beside the verb, the nouns that may name a tool or the thing worked on are returned (`objects`):
 in the sentence of the content verb its objects, prepositional objects and conjuncts ("mop the
 floor with the sponge"); without any verb only a noun that is the sentence root ("now the rolling
-pin") or follows "with" / "using"; none in a sentence that names a recipient ("pass me the
+pin") or follows "with" / "using", unless the root takes an "'s" ("the broom's behind the door":
+spaCy's possessive is the speaker's "is"); none in a sentence that names a recipient ("pass me the
 knife"), asks with a wh-word ("who used my knife", "where did you put the whisk") or is passive
 ("the pasta machine is broken"). Tools ("with" / "using") come first; each is given as its
 terms, compound first ("rolling_pin", "pin"), for the classifier's WordNet cues.
@@ -134,7 +135,8 @@ class VerbExtractor:
                 first = first or sentence
         mentions = tuple((t.lower_, t.lemma_.lower()) for t in words if self._may_be_verb(t))
         if not candidates:
-            objects = tuple(o for sentence in doc.sents for o in _objects(sentence, False))
+            objects = tuple(o for sentence in doc.sents if not _says_where(sentence)
+                            for o in _objects(sentence, False))
             return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions)
         objects = () if _hands_over_or_asks(first) else _objects(first, True)
         return VerbExtraction(candidates[0], tuple(candidates), objects=objects, mentions=mentions)
@@ -244,6 +246,11 @@ def _after_root_noun(token) -> bool:
 def _names_a_kind_of_thing(token) -> bool:
     """Whether `token` modifies a noun ("the mixing bowl", "a cutting board"): no verb there."""
     return token.dep_ in _MODIFIERS and token.head.pos_ in ('NOUN', 'PROPN')
+
+
+def _says_where(sentence) -> bool:
+    """Whether a verbless sentence is "the broom's behind the door" (spaCy: a possessive 's)."""
+    return any(c.dep_ == 'case' and c.lower_ in ("'s", "’s") for c in sentence.root.children)
 
 
 def _hands_over_or_asks(sentence) -> bool:

@@ -25,11 +25,20 @@ synonyms) this module builds one small table per class list:
   A word without any takes, times `ASSOC_GLOSS`, the best association of a noun in the gloss of
   its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir). Stop
   words take no part: as nouns ("a": vitamin A, "be": beryllium) they joined every gloss.
-- `activity_verbs`: verbs whose first sense acts on a thing (lexicographer files verb.contact,
-  verb.change, verb.creation) without placing it ("put", "bring" are not), or turns it in place
-  (verb.motion below move.v.03: "twirl the spoon"; not "pass", a way of travelling); only with
-  such a verb (or none) does a tool or object decide the activity ("buy a knife", "love this
-  whisk" do not; "pass me the knife" neither: its recipient says so).
+- listed nouns: the `tools` and `objects` of an activity (config/activities.yaml) score
+  `LISTED_TOOL` / `LISTED_OBJECT` with it, and so do the nouns whose first `NOUN_SENSES` senses
+  are kinds of a listed noun's first sense, up to `LISTED_DEPTH` hypernym steps (decayed by
+  `LISTED_DECAY` per step: a cleaver is a knife, minestrone a soup). Such a noun's row is this
+  score alone: the user's list outranks the dictionary's guesses.
+- `wordnet_verbs`: every WordNet verb lemma; for them the classifier trusts WordNet over the
+  word vectors (no relation in WordNet: no relation).
+- `activity_verbs`: verbs one of whose first `ACTING_SENSES` senses acts on or moves a thing
+  (lexicographer files verb.contact, verb.change, verb.creation, verb.motion: "push the broom",
+  "shell": remove the husks), unless the first sense places, carries or travels (below `PLACING`:
+  put, set, lay, bring, carry, pass, walk, move) or is no action (verb.emotion, cognition,
+  perception, possession, communication, stative, social: "love", "forget", "buy", "want");
+  only with such a verb (or none) does a tool or object decide the activity ("buy a knife",
+  "love this whisk" do not; "pass me the knife" neither: its recipient says so).
 
 nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
@@ -58,9 +67,14 @@ NOUN_SENSES = 2
 # chance that counts fully (log-scaled, lift 1 = 0), scores below KEEP dropped.
 ASSOC_BASE, ASSOC_COUNT, ASSOC_LIFT, ASSOC_KEEP, ASSOC_GLOSS = 1.0, 2.0, 5.0, 0.05, 0.8
 DERIVED, COMPOUND, PURPOSE, GLOSS, HYPERNYM_DECAY = 0.85, 0.85, 0.8, 0.7, 0.85
-ACTIVITY_LEXNAMES = ('verb.contact', 'verb.change', 'verb.creation')
-PLACING = 'move.v.02'  # "cause to move or shift into a new position": put, place, set, ...
-HANDLING = 'move.v.03'  # "perform a nontranslational motion": turn, twirl, shake (verb.motion)
+LISTED_TOOL, LISTED_OBJECT, LISTED_DEPTH, LISTED_DECAY = 0.9, 0.8, 2, 0.85
+ACTIVITY_LEXNAMES = ('verb.contact', 'verb.change', 'verb.creation', 'verb.motion')
+NOT_ACTING_LEXNAMES = ('verb.emotion', 'verb.cognition', 'verb.perception', 'verb.possession',
+                       'verb.communication', 'verb.stative', 'verb.social')
+ACTING_SENSES = 3
+# First senses below these place, carry or travel, and do not work on the thing: put, set, lay;
+# bring, carry, fetch; pass, walk, move (travel.v.01); leave.
+PLACING = ('put.v.01', 'transport.v.02', 'bring.v.04', 'travel.v.01', 'leave.v.01')
 _PURPOSE_WORDS = ('for', 'to', 'in')  # "for sweeping", "used to roll", "used in paring"
 _PARTICLES = ('up', 'down', 'out', 'off', 'away', 'over')  # wipe_up, roll_out, peel_off
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
@@ -204,8 +218,38 @@ def _names_its_noun(verb, noun: str) -> bool:
             or any(noun in (name + 'er', name + 'r', name + 'or') for name in verb.lemma_names()))
 
 
-def build_tables(class_words: Dict[str, Sequence[str]], cache: Path) -> dict:
-    """Return the cue tables for `class_words` (label -> verb and synonyms)."""
+def listed_noun_scores(wn, listed: Dict[str, Dict[str, Sequence[str]]]) -> Dict[str, dict]:
+    """Return noun -> class scores of the listed tools / objects and their kinds (docstring)."""
+    scores: Dict[str, Dict[str, float]] = {}
+
+    def add(noun: str, label: str, score: float) -> None:
+        found = scores.setdefault(noun, {})
+        found[label] = max(found.get(label, 0.0), round(score, 3))
+    for label, kinds in listed.items():
+        for kind, base in (('tools', LISTED_TOOL), ('objects', LISTED_OBJECT)):
+            for entry in kinds.get(kind, ()):
+                name = entry.replace(' ', '_')
+                add(name, label, base)
+                frontier = [(s, 0) for s in wn.synsets(name, 'n')[:1]]
+                while frontier:
+                    synset, depth = frontier.pop(0)
+                    for lemma in synset.lemma_names():
+                        rank = wn.synsets(lemma, 'n').index(synset)
+                        if rank < NOUN_SENSES:
+                            add(lemma.lower(), label,
+                                base * LISTED_DECAY ** depth * SENSE_DECAY ** rank)
+                    if depth < LISTED_DEPTH:
+                        frontier += [(h, depth + 1) for h in
+                                     synset.hyponyms() + synset.instance_hyponyms()]
+    return scores
+
+
+def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
+                 listed: Optional[Dict[str, Dict[str, Sequence[str]]]] = None) -> dict:
+    """Return the cue tables for `class_words` (label -> verb and synonyms) and `listed` nouns.
+
+    `listed`: label -> {'tools': [...], 'objects': [...]} (config/activities.yaml).
+    """
     wn = open_wordnet(cache)
     owner = {w.replace(' ', '_'): label for label, words in class_words.items() for w in words}
     prefixes = {w[:3] for w in owner}
@@ -223,9 +267,11 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path) -> dict:
     for table, extra in ((verbs, associated['v']), (nouns, associated['n'])):
         for word, found in extra.items():
             table.setdefault(word, found)
+    nouns.update(listed_noun_scores(wn, listed or {}))
     activity = sorted(v for v in wn.all_lemma_names('v') if _acts_on_things(wn, v))
     return {'classes': {k: list(v) for k, v in class_words.items()},
-            'verbs': verbs, 'nouns': nouns, 'activity_verbs': activity}
+            'verbs': verbs, 'nouns': nouns, 'activity_verbs': activity,
+            'wordnet_verbs': sorted(wn.all_lemma_names('v'))}
 
 
 def _forms(word: str, pos: str) -> set:
@@ -302,12 +348,11 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
 
 def _acts_on_things(wn, verb: str) -> bool:
     senses = wn.synsets(verb, 'v')
-    if not senses:
+    if not senses or senses[0].lexname() in NOT_ACTING_LEXNAMES:
         return False
-    ancestors = {s.name() for path in senses[0].hypernym_paths() for s in path}
-    if senses[0].lexname() == 'verb.motion':
-        return HANDLING in ancestors  # twirl, not walk or pass (travel.v.01)
-    return senses[0].lexname() in ACTIVITY_LEXNAMES and PLACING not in ancestors
+    if set(PLACING) & {s.name() for path in senses[0].hypernym_paths() for s in path}:
+        return False
+    return any(s.lexname() in ACTIVITY_LEXNAMES for s in senses[:ACTING_SENSES])
 
 
 class WordNetCues:
@@ -324,13 +369,16 @@ class WordNetCues:
         self._verbs = vectors('verb')
         self._nouns = vectors('noun')
         self._activity_verbs = frozenset(str(v) for v in tables['activity_verbs'])
+        self._wordnet_verbs = frozenset(str(v) for v in tables['wordnet_verbs'])
 
     @staticmethod
     def _path(activities, cache: Optional[Path]):
-        class_words = {a.label: [a.verb, *a.synonyms] for a in activities}
+        spec = {'words': {a.label: [a.verb, *a.synonyms] for a in activities},
+                'listed': {a.label: {'tools': list(a.tools), 'objects': list(a.objects)}
+                           for a in activities if a.tools or a.objects}}
         source = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:12]  # the rules
-        classes = hashlib.sha256(json.dumps(class_words).encode()).hexdigest()[:12]
-        return Path(cache or default_cache()), f'{source}-{classes}', class_words
+        classes = hashlib.sha256(json.dumps(spec).encode()).hexdigest()[:12]
+        return Path(cache or default_cache()), f'{source}-{classes}', spec
 
     @classmethod
     def cached(cls, activities, cache: Optional[Path] = None) -> Optional['WordNetCues']:
@@ -353,10 +401,10 @@ class WordNetCues:
         found = cls.cached(activities, cache)
         if found is not None:
             return found
-        cache, key, class_words = cls._path(activities, cache)
+        cache, key, classes = cls._path(activities, cache)
         path, spec = cache / f'cues-{key}.npz', cache / f'classes-{key}.json'
         cache.mkdir(parents=True, exist_ok=True)
-        spec.write_text(json.dumps(class_words))
+        spec.write_text(json.dumps(classes))
         done = subprocess.run([sys.executable, '-m', 'avar_ros.core.audio.wordnet',
                                str(spec), str(path)], capture_output=True, text=True)
         if done.returncode != 0 or not path.is_file():
@@ -379,6 +427,10 @@ class WordNetCues:
                 return self._nouns[1][self._nouns[0][term]]
         return None
 
+    def knows_verb(self, lemma: str) -> bool:
+        """Whether WordNet has `lemma` as a verb."""
+        return lemma in self._wordnet_verbs
+
     def acts_on_things(self, lemma: str) -> bool:
         """Whether `lemma` is a verb whose object or tool may name the activity."""
         return lemma in self._activity_verbs
@@ -387,7 +439,8 @@ class WordNetCues:
 def compact(tables: dict) -> dict:
     """Return `build_tables` output as arrays: words and one score matrix per kind, then labels."""
     labels = sorted(tables['classes'])
-    out = {'labels': np.array(labels), 'activity_verbs': np.array(tables['activity_verbs'])}
+    out = {'labels': np.array(labels), 'activity_verbs': np.array(tables['activity_verbs']),
+           'wordnet_verbs': np.array(tables['wordnet_verbs'])}
     for kind, table in (('verb', tables['verbs']), ('noun', tables['nouns'])):
         scores = np.zeros((len(table), len(labels)), np.float32)
         for i, found in enumerate(table.values()):
@@ -398,9 +451,13 @@ def compact(tables: dict) -> dict:
 
 
 def main(argv=None) -> int:
-    """Build a cue table: `python -m avar_ros.core.audio.wordnet CLASSES.json OUT.npz`."""
+    """Build a cue table: `python -m avar_ros.core.audio.wordnet CLASSES.json OUT.npz`.
+
+    CLASSES.json: {"words": {label: [verb, synonyms...]}, "listed": {label: {tools, objects}}}.
+    """
     spec, out = (argv or sys.argv[1:])[:2]
-    tables = compact(build_tables(json.loads(Path(spec).read_text()), Path(out).parent))
+    classes = json.loads(Path(spec).read_text())
+    tables = compact(build_tables(classes['words'], Path(out).parent, classes['listed']))
     partial = Path(f'{out}.partial-{os.getpid()}')
     with open(partial, 'wb') as f:
         np.savez(f, **tables)

@@ -3,8 +3,10 @@ import numpy as np
 import pytest
 
 from avar_ros.core.activities import ActivityClass, load_activities, UNKNOWN
-from avar_ros.core.audio.classifier import AudioClassifier
-from avar_ros.core.audio.wordnet import default_cache, noun_scores, open_wordnet, WordNetCues
+from avar_ros.core.audio.classifier import AudioClassifier, listed_nouns
+from avar_ros.core.audio.wordnet import (default_cache, LISTED_DECAY, LISTED_OBJECT, LISTED_TOOL,
+                                         listed_noun_scores, noun_scores, open_wordnet,
+                                         WordNetCues)
 
 ACTIVITIES = load_activities()
 LABELS = [a.label for a in ACTIVITIES]
@@ -46,13 +48,13 @@ def test_tools_and_objects_score_with_their_activity(cues, noun, label):
 
 
 def test_the_compound_is_looked_up_before_its_head(cues):
-    assert np.array_equal(cues.noun(['rolling_pin', 'pin']), cues.noun(['rolling_pin']))
-    assert not np.array_equal(cues.noun(['rolling_pin']), cues.noun(['pin']))
+    assert np.array_equal(cues.noun(['bread_knife', 'knife']), cues.noun(['bread_knife']))
+    assert not np.array_equal(cues.noun(['bread_knife']), cues.noun(['knife']))
     assert np.array_equal(cues.noun(['no_such_thing', 'peeler']), cues.noun(['peeler']))
     assert cues.noun(['zqxv']) is None and cues.verb('zqxv') is None
 
 
-@pytest.mark.parametrize('noun, label', [('crumb', 'sweep'), ('broth', 'stir')])
+@pytest.mark.parametrize('noun, label', [('filth', 'wipe'), ('smoothie', 'mix')])
 def test_words_wordnet_does_not_link_score_by_dictionary_association(cues, noun, label):
     wn = open_wordnet(default_cache())
     owner = {w: a.label for a in ACTIVITIES for w in (a.verb, *a.synonyms)}
@@ -67,8 +69,37 @@ def test_association_with_a_class_stays_low_for_everyday_verbs(cues):
 
 
 def test_placing_and_handing_over_are_not_acting_on_a_thing(cues):
-    assert not any(cues.acts_on_things(v) for v in ('put', 'hand', 'pass', 'bring', 'forget'))
-    assert cues.acts_on_things('knead') and cues.acts_on_things('mop')
+    assert not any(cues.acts_on_things(v) for v in ('put', 'hand', 'pass', 'bring', 'forget',
+                                                    'carry', 'walk', 'want', 'love', 'buy'))
+    assert all(cues.acts_on_things(v) for v in ('knead', 'mop', 'push', 'pull', 'shell', 'twirl'))
+
+
+def test_listed_tools_and_objects_and_their_kinds_score_with_their_activity(cues):
+    wn = open_wordnet(default_cache())
+    found = listed_noun_scores(wn, {'cut': {'tools': ['knife'], 'objects': ['wedge']}})
+    assert found['knife'] == {'cut': LISTED_TOOL} and found['wedge'] == {'cut': LISTED_OBJECT}
+    assert found['cleaver'] == {'cut': round(LISTED_TOOL * LISTED_DECAY, 3)}  # a kind of knife
+    for noun, label in (('cleaver', 'cut'), ('minestrone', 'stir'), ('dust', 'sweep'),
+                        ('spatula', 'stir'), ('fondant', 'roll'), ('rind', 'peel')):
+        assert best(cues.noun([noun])) == label, noun
+    assert np.count_nonzero(cues.noun(['dust'])) == 1  # the list outranks the dictionary
+
+
+def test_listed_nouns_serve_words_wordnet_lacks_in_both_numbers():
+    table = listed_nouns([ActivityClass('wipe', 'wipe', tools=('kitchen roll',),
+                                        objects=('worktop',)),
+                          ActivityClass('grate', 'grate')])  # enrolled: only a verb
+    assert table['worktops'].tolist() == [np.float32(LISTED_OBJECT), 0.0]
+    assert table['kitchen_roll'].tolist() == [np.float32(LISTED_TOOL), 0.0]
+    assert set(table) == {'worktop', 'worktops', 'kitchen_roll', 'kitchen_rolls'}
+
+
+def test_a_verb_wordnet_knows_scores_by_wordnet_alone(vectors, cues, classifier):
+    cosine = AudioClassifier(vectors, ACTIVITIES).similarities
+    assert np.array_equal(classifier.similarities('sing'), cues.verb('sing'))
+    assert (cosine('sing') > cues.verb('sing') + 0.1).any()  # the cosine would say more
+    assert not cues.knows_verb('zqxv')
+    assert np.array_equal(classifier.similarities('zqxv'), cosine('zqxv'))
 
 
 UNLISTED = [
@@ -81,6 +112,10 @@ UNLISTED = [
     ("I'm working on the crumbs", 'sweep', 'crumb'),
     ('let me twirl the spoon in the soup', 'stir', 'spoon'),  # twirl turns it: the tool decides
     ('time for the peeling knife', 'peel', 'peeling_knife'),  # no WordNet compound, a class word
+    ("I'm busy with the balloon whisk", 'mix', 'balloon_whisk'),  # not WordNet's whisk, a broom
+    ('pushing the broom around the kitchen', 'sweep', 'broom'),
+    ('wash down the worktop', 'wipe', None),  # not in WordNet: the activities list has it
+    ("now the chef's knife", 'cut', 'knife'),
 ]
 
 
@@ -105,7 +140,8 @@ NEUTRAL = ['pass me the knife', 'where is the spatula', 'I forgot the peeler',
            'the broom is in the corner', 'put the rolling pin away', 'who used my good knife',
            'the pasta machine was broken by the kids', 'I opened the fridge',
            'the mixing bowl is in the cupboard', 'this cutting board is too small',
-           'the sweeping brush is in the cupboard']
+           'the sweeping brush is in the cupboard', "the broom's behind the door",
+           'carry the rolling pin to the table']
 
 
 @pytest.mark.parametrize('text', NEUTRAL)
