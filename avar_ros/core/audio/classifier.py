@@ -196,17 +196,22 @@ class AudioClassifier:
                 return scores
         return None
 
-    def object_similarities(self, verb: Optional[str],
-                            objects) -> Tuple[Optional[np.ndarray], Optional[str]]:
+    def object_similarities(self, verb: Optional[str], objects,
+                            instruments: int = 0) -> Tuple[Optional[np.ndarray], Optional[str]]:
         """Return the scores of the tool / object nouns, and the term of the strongest one.
 
         Each noun with a score counts, the later ones weakened by `NOUN_DECAY` per place (tools
         first, then objects, then the places they lie on); only after a verb that acts on things,
-        a generic verb or no verb (module docstring).
+        a generic verb or no verb (module docstring). After a verb that moves or places things
+        ("going round the pot with the ladle", "run the pin over the dough") only the first
+        `instruments` nouns, the tools it is done with, count.
         """
-        if self.cues is None or not (verb is None or verb in GENERIC_VERBS
-                                     or self.cues.acts_on_things(verb)):
+        if self.cues is None:
             return None, None
+        if not (verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)):
+            if not self.cues.handles_things(verb):
+                return None, None
+            objects = objects[:instruments]
         best, term, place = None, None, 0
         for terms in objects:
             scores = self._listed_nouns.get(terms[0], self._compound_class(terms[0]))
@@ -261,7 +266,8 @@ class AudioClassifier:
             sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing
         cue = None
         if verb not in self._listed:
-            found, cue = self.object_similarities(verb, extraction.objects)
+            found, cue = self.object_similarities(verb, extraction.objects,
+                                                  extraction.instruments)
             if found is not None:  # a generic verb says nothing: its nouns alone decide
                 alone = None if verb is None or verb in GENERIC_VERBS else sims
                 sims = found if alone is None else np.maximum(alone, found)

@@ -10,8 +10,10 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    acomp: "needs sweeping"), move to that complement. Else an event noun names the activity: an
    -ing noun ("now comes the peeling", "I did the cutting") or, under give / need / take / have /
    do / get, an object noun that is a verb lemma with "a" or a recipient ("give the sauce a
-   stir"). A light verb left without any of these but with a verbal conjunct ("going to go and
-   sweep") moves to the conjunct.
+   stir"). "give X a Y" with Y no verb ("a once-over", "a go round with the spoon") is "do X": the
+   content verb is the generic "do", its nouns X and the tools "with" Z, not Y ("give me a
+   knife" hands a knife over: X must be a noun, "it" or "them"). A light verb left without any
+   of these but with a verbal conjunct ("going to go and sweep") moves to the conjunct.
 3. A verb (not an auxiliary, not a light verb) or event noun found this way is the sentence's
    content verb. Otherwise the first other verb of the sentence that is not a light verb ("this
    needs a bit of mixing"), else the first "-ing" word ("time for some sweeping", lemmatised as a
@@ -85,6 +87,7 @@ class VerbExtraction:
     candidates: Tuple[str, ...] = ()
     reason: Optional[str] = None  # 'no_words' | 'not_english' | 'no_verb' when verb is None
     objects: Tuple[Tuple[str, ...], ...] = ()  # tool / object nouns, each as its terms
+    instruments: int = 0  # how many of the first `objects` follow "with" / "using"
     mentions: Tuple[Tuple[str, str], ...] = ()  # (form, lemma) of every word that may be a verb
 
 
@@ -136,10 +139,17 @@ class VerbExtractor:
         mentions = tuple((t.lower_, t.lemma_.lower()) for t in words if self._may_be_verb(t))
         if not candidates:
             objects = tuple(o for sentence in doc.sents if not _says_where(sentence)
-                            for o in _objects(sentence, False))
+                            for o in _objects(sentence, False)[0])
             return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions)
-        objects = () if _hands_over_or_asks(first) else _objects(first, True)
-        return VerbExtraction(candidates[0], tuple(candidates), objects=objects, mentions=mentions)
+        given = next((t for t in first if _worked_on(t) is not None), None)
+        if given is not None and candidates[0] == 'do':
+            objects, instruments = _given_objects(given), 0
+        elif _hands_over_or_asks(first):
+            objects, instruments = (), 0
+        else:
+            objects, instruments = _objects(first, True)
+        return VerbExtraction(candidates[0], tuple(candidates), objects=objects,
+                              instruments=instruments, mentions=mentions)
 
     def _may_be_verb(self, token) -> bool:
         """Whether `token` may be a verb wherever it stands (module docstring)."""
@@ -156,6 +166,8 @@ class VerbExtractor:
         token = sentence.root
         if self.resolve_light_verbs:
             token = self._resolve(token)
+            if _worked_on(token) is not None:
+                return 'do'  # "give the counter a once-over": do the counter
         if token.pos_ in ('NOUN', 'ADJ') and token.i != sentence.root.i:  # an event noun
             return (self.verb_lemma(token.lower_) if token.lower_.endswith('ing')
                     else token.lemma_.lower())
@@ -248,6 +260,24 @@ def _names_a_kind_of_thing(token) -> bool:
     return token.dep_ in _MODIFIERS and token.head.pos_ in ('NOUN', 'PROPN')
 
 
+def _worked_on(token):
+    """Return X of "give X a Y" where Y is no event verb ("a once-over", "a go round"), or None.
+
+    X is a noun or "it" / "them": the thing worked on; "give me a knife" hands a knife over.
+    """
+    if token.lemma_.lower() != 'give' or not any(c.dep_ == 'dobj' for c in token.children):
+        return None
+    return next((c for c in token.children if c.dep_ == 'dative'
+                 and (c.pos_ in ('NOUN', 'PROPN') or c.lower_ in ('it', 'them'))), None)
+
+
+def _given_objects(give) -> Tuple[Tuple[str, ...], ...]:
+    """Return the terms of X and of the tools of "give X a Y (with Z)": not Y (no thing)."""
+    nouns = [_worked_on(give)] + [t for t in give.subtree if t.dep_ == 'pobj'
+                                  and t.head.lower_ in _INSTRUMENT]
+    return tuple(_terms(t) for t in nouns if t.pos_ in ('NOUN', 'PROPN'))
+
+
 def _says_where(sentence) -> bool:
     """Whether a verbless sentence is "the broom's behind the door" (spaCy: a possessive 's)."""
     return any(c.dep_ == 'case' and c.lower_ in ("'s", "’s") for c in sentence.root.children)
@@ -259,8 +289,21 @@ def _hands_over_or_asks(sentence) -> bool:
                or t.tag_ in ('WP', 'WP$', 'WRB', 'WDT') for t in sentence)
 
 
-def _objects(sentence, has_verb: bool) -> Tuple[Tuple[str, ...], ...]:
-    """Return the terms of the tool / object nouns of `sentence` (module docstring)."""
+def _terms(token) -> Tuple[str, ...]:
+    """Return a noun's terms, compound first: ("rolling_pin", "pin"), ("floor",)."""
+    parts = [c.lower_ for c in token.children if c.i < token.i
+             and (c.dep_ == 'compound'
+                  or (c.dep_ == 'amod' and (c.tag_ == 'VBG' or c.lower_.endswith('ing'))))]
+    head = token.lemma_.lower()
+    return ('_'.join(parts + [head]), head) if parts else (head,)
+
+
+def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int]:
+    """Return the terms of the tool / object nouns of `sentence` (module docstring), tools first.
+
+    Returns:
+        the terms of each noun, and how many of them are tools ("with" / "using").
+    """
     tools, out = [], []
     for token in sentence:
         if token.pos_ not in ('NOUN', 'PROPN') or token.dep_ == 'compound':
@@ -271,10 +314,5 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[str, ...], ...]:
                 continue
         elif not (token.dep_ == 'ROOT' or tool or _after_root_noun(token)):
             continue
-        parts = [c.lower_ for c in token.children if c.i < token.i
-                 and (c.dep_ == 'compound'
-                      or (c.dep_ == 'amod' and (c.tag_ == 'VBG' or c.lower_.endswith('ing'))))]
-        head = token.lemma_.lower()
-        terms = ('_'.join(parts + [head]), head) if parts else (head,)
-        (tools if tool else out).append(terms)
-    return tuple(tools + out)
+        (tools if tool else out).append(_terms(token))
+    return tuple(tools + out), len(tools)

@@ -39,6 +39,8 @@ synonyms) this module builds one small table per class list:
   perception, possession, communication, stative, social: "love", "forget", "buy", "want");
   only with such a verb (or none) does a tool or object decide the activity ("buy a knife",
   "love this whisk" do not; "pass me the knife" neither: its recipient says so).
+  `handling_verbs`: those left out only by `PLACING`; after them only a tool ("with the ladle")
+  decides.
 
 nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
@@ -269,8 +271,10 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
             table.setdefault(word, found)
     nouns.update(listed_noun_scores(wn, listed or {}))
     activity = sorted(v for v in wn.all_lemma_names('v') if _acts_on_things(wn, v))
+    handling = sorted(v for v in wn.all_lemma_names('v') if _handles_things(wn, v))
     return {'classes': {k: list(v) for k, v in class_words.items()},
             'verbs': verbs, 'nouns': nouns, 'activity_verbs': activity,
+            'handling_verbs': sorted(set(handling) - set(activity)),
             'wordnet_verbs': sorted(wn.all_lemma_names('v'))}
 
 
@@ -346,13 +350,18 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
     return out
 
 
-def _acts_on_things(wn, verb: str) -> bool:
+def _handles_things(wn, verb: str) -> bool:
     senses = wn.synsets(verb, 'v')
     if not senses or senses[0].lexname() in NOT_ACTING_LEXNAMES:
         return False
-    if set(PLACING) & {s.name() for path in senses[0].hypernym_paths() for s in path}:
-        return False
     return any(s.lexname() in ACTIVITY_LEXNAMES for s in senses[:ACTING_SENSES])
+
+
+def _acts_on_things(wn, verb: str) -> bool:
+    if not _handles_things(wn, verb):
+        return False
+    first = wn.synsets(verb, 'v')[0]
+    return not set(PLACING) & {s.name() for path in first.hypernym_paths() for s in path}
 
 
 class WordNetCues:
@@ -370,6 +379,7 @@ class WordNetCues:
         self._nouns = vectors('noun')
         self._activity_verbs = frozenset(str(v) for v in tables['activity_verbs'])
         self._wordnet_verbs = frozenset(str(v) for v in tables['wordnet_verbs'])
+        self._handling_verbs = frozenset(str(v) for v in tables['handling_verbs'])
 
     @staticmethod
     def _path(activities, cache: Optional[Path]):
@@ -431,6 +441,10 @@ class WordNetCues:
         """Whether WordNet has `lemma` as a verb."""
         return lemma in self._wordnet_verbs
 
+    def handles_things(self, lemma: str) -> bool:
+        """Whether `lemma` moves or places a thing (`PLACING`): its tool may name the activity."""
+        return lemma in self._handling_verbs
+
     def acts_on_things(self, lemma: str) -> bool:
         """Whether `lemma` is a verb whose object or tool may name the activity."""
         return lemma in self._activity_verbs
@@ -440,7 +454,8 @@ def compact(tables: dict) -> dict:
     """Return `build_tables` output as arrays: words and one score matrix per kind, then labels."""
     labels = sorted(tables['classes'])
     out = {'labels': np.array(labels), 'activity_verbs': np.array(tables['activity_verbs']),
-           'wordnet_verbs': np.array(tables['wordnet_verbs'])}
+           'wordnet_verbs': np.array(tables['wordnet_verbs']),
+           'handling_verbs': np.array(tables['handling_verbs'])}
     for kind, table in (('verb', tables['verbs']), ('noun', tables['nouns'])):
         scores = np.zeros((len(table), len(labels)), np.float32)
         for i, found in enumerate(table.values()):

@@ -125,6 +125,23 @@ def test_lines_naming_no_listed_verb_get_their_activity(classifier, text, label,
     assert result.prediction.label == label and result.cue == cue
 
 
+def test_give_x_a_once_over_works_on_x_with_its_tools(classifier):
+    extraction = classifier.extractor.extract('give the hob a once-over with the sponge')
+    assert extraction.verb == 'do' and extraction.objects == (('hob',), ('sponge',))
+    assert classifier.classify('give the hob a once-over with the sponge').prediction.label == 'wipe'
+    assert classifier.extractor.extract('give the sauce a stir').verb == 'stir'
+    assert classifier.extractor.extract('give me a knife').objects == ()
+
+
+def test_after_a_verb_that_moves_things_only_its_tool_counts(classifier):
+    assert classifier.cues.handles_things('carry') and not classifier.cues.acts_on_things('carry')
+    extraction = classifier.extractor.extract('carry the dough across with the rolling pin')
+    assert extraction.instruments == 1 and extraction.objects[0] == ('rolling_pin', 'pin')
+    found, cue = classifier.object_similarities('carry', extraction.objects, 1)
+    assert cue == 'rolling_pin' and found.max() == pytest.approx(0.9)
+    assert classifier.object_similarities('carry', (('dough',),), 0) == (None, None)
+
+
 LISTED_WINS = [('I sweep the floor with the sponge', 'sweep'),
                ('chop the dough', 'cut'), ('stir the batter with the whisk', 'stir')]
 
