@@ -128,7 +128,8 @@ def test_lines_naming_no_listed_verb_get_their_activity(classifier, text, label,
 def test_give_x_a_once_over_works_on_x_with_its_tools(classifier):
     extraction = classifier.extractor.extract('give the hob a once-over with the sponge')
     assert extraction.verb == 'do' and extraction.objects == (('hob',), ('sponge',))
-    assert classifier.classify('give the hob a once-over with the sponge').prediction.label == 'wipe'
+    result = classifier.classify('give the hob a once-over with the sponge')
+    assert result.prediction.label == 'wipe'
     assert classifier.extractor.extract('give the sauce a stir').verb == 'stir'
     assert classifier.extractor.extract('give me a knife').objects == ()
 
