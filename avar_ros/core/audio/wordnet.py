@@ -30,6 +30,9 @@ synonyms) this module builds one small table per class list:
   are kinds of a listed noun's first sense, up to `LISTED_DEPTH` hypernym steps (decayed by
   `LISTED_DECAY` per step: a cleaver is a knife, minestrone a soup). Such a noun's row is this
   score alone: the user's list outranks the dictionary's guesses.
+- verbs whose gloss removes or uses a listed noun ("shell: remove from the shell", "degrease:
+  remove grease from", "knife: use a knife on") score `GLOSS` with its activity
+  (`listed_gloss_scores`).
 - `wordnet_verbs`: every WordNet verb lemma; for them the classifier trusts WordNet over the
   word vectors (no relation in WordNet: no relation).
 - `activity_verbs`: verbs one of whose first `ACTING_SENSES` senses acts on or moves a thing
@@ -79,6 +82,8 @@ ACTING_SENSES = 3
 PLACING = ('put.v.01', 'transport.v.02', 'bring.v.04', 'travel.v.01', 'leave.v.01')
 _PURPOSE_WORDS = ('for', 'to', 'in')  # "for sweeping", "used to roll", "used in paring"
 _PARTICLES = ('up', 'down', 'out', 'off', 'away', 'over')  # wipe_up, roll_out, peel_off
+_REMOVE, _USE = {'remove', 'removing', 'from', 'of', 'off'}, {'with', 'use', 'using'}
+LISTED_GLOSS_WINDOW = 3
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
 LEXNAMES = (
     'adj.all adj.pert adv.all noun.Tops noun.act noun.animal noun.artifact noun.attribute '
@@ -246,6 +251,32 @@ def listed_noun_scores(wn, listed: Dict[str, Dict[str, Sequence[str]]]) -> Dict[
     return scores
 
 
+def listed_gloss_scores(wn, listed: Dict[str, Dict[str, Sequence[str]]]) -> Dict[str, dict]:
+    """Return verb -> class scores of verbs whose gloss removes a listed object or uses a tool.
+
+    "shell: remove from the shell", "husk: remove the husks from", "degrease: remove grease
+    from", "knife: use a knife on": a listed object within `LISTED_GLOSS_WINDOW` words after
+    one of `_REMOVE`, a listed tool after one of those or of `_USE`, in one of the first
+    `VERB_SENSES` senses; score `GLOSS` x `SENSE_DECAY` per sense rank. Not "fry: cook on a hot
+    surface", "bread: cover with crumbs" (no removal of the object).
+    """
+    owner = {entry.replace(' ', '_'): (label, _REMOVE | (_USE if kind == 'tools' else set()))
+             for label, kinds in listed.items()
+             for kind in ('objects', 'tools') for entry in kinds.get(kind, ())}
+    scores: Dict[str, Dict[str, float]] = {}
+    for verb in wn.all_lemma_names('v'):
+        for rank, sense in enumerate(wn.synsets(verb, 'v')[:VERB_SENSES]):
+            words = _WORD.findall(sense.definition().lower())
+            for i, word in enumerate(words):
+                noun = word if word in owner else wn.morphy(word, 'n')
+                if noun not in owner or not set(
+                        words[max(i - LISTED_GLOSS_WINDOW, 0):i]) & owner[noun][1]:
+                    continue
+                found, label = scores.setdefault(verb, {}), owner[noun][0]
+                found[label] = max(found.get(label, 0.0), round(GLOSS * SENSE_DECAY ** rank, 3))
+    return scores
+
+
 def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
                  listed: Optional[Dict[str, Dict[str, Sequence[str]]]] = None) -> dict:
     """Return the cue tables for `class_words` (label -> verb and synonyms) and `listed` nouns.
@@ -270,6 +301,10 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
         for word, found in extra.items():
             table.setdefault(word, found)
     nouns.update(listed_noun_scores(wn, listed or {}))
+    for verb, found in listed_gloss_scores(wn, listed or {}).items():
+        if verb not in owner:
+            verbs[verb] = {label: max(score, verbs.get(verb, {}).get(label, 0.0))
+                           for label, score in {**verbs.get(verb, {}), **found}.items()}
     activity = sorted(v for v in wn.all_lemma_names('v') if _acts_on_things(wn, v))
     handling = sorted(v for v in wn.all_lemma_names('v') if _handles_things(wn, v))
     return {'classes': {k: list(v) for k, v in class_words.items()},

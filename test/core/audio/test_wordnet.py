@@ -5,8 +5,8 @@ import pytest
 from avar_ros.core.activities import ActivityClass, load_activities, UNKNOWN
 from avar_ros.core.audio.classifier import AudioClassifier, listed_nouns
 from avar_ros.core.audio.wordnet import (default_cache, LISTED_DECAY, LISTED_OBJECT, LISTED_TOOL,
-                                         listed_noun_scores, noun_scores, open_wordnet,
-                                         WordNetCues)
+                                         listed_gloss_scores, listed_noun_scores, noun_scores,
+                                         open_wordnet, WordNetCues)
 
 ACTIVITIES = load_activities()
 LABELS = [a.label for a in ACTIVITIES]
@@ -83,6 +83,15 @@ def test_listed_tools_and_objects_and_their_kinds_score_with_their_activity(cues
                         ('spatula', 'stir'), ('fondant', 'roll'), ('rind', 'peel')):
         assert best(cues.noun([noun])) == label, noun
     assert np.count_nonzero(cues.noun(['dust'])) == 1  # the list outranks the dictionary
+
+
+def test_verbs_whose_gloss_removes_a_listed_object_or_uses_a_listed_tool_score_with_it(cues):
+    wn = open_wordnet(default_cache())
+    found = listed_gloss_scores(wn, {'peel': {'objects': ['husk']}, 'cut': {'tools': ['knife']},
+                                     'sweep': {'objects': ['crumb']}})
+    assert found['husk'] == {'peel': 0.7} and found['knife'] == {'cut': 0.7}
+    assert 'bread' not in found  # "cover with crumbs": the object is not removed
+    assert best(cues.verb('shell')) == 'peel' and best(cues.verb('degrease')) == 'wipe'
 
 
 def test_listed_nouns_serve_words_wordnet_lacks_in_both_numbers():
