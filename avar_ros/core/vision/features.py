@@ -161,14 +161,17 @@ def body_frame(joints: np.ndarray, is_3d: bool) -> Tuple[np.ndarray, np.ndarray,
     joints = np.asarray(joints, np.float32)
     present = joints[..., 3].max(-2) > 0.0                       # (..., 25)
     centre, has_centre = _present_mean(joints, present, (NECK, MID_HIP))
-    anywhere, _ = _present_mean(joints, present, range(NUM_JOINTS))
-    centre = np.where(has_centre[..., None, None], centre, anywhere)
+    if not has_centre.all():  # no Neck nor MidHip: the mean of the joints present
+        anywhere, _ = _present_mean(joints, present, range(NUM_JOINTS))
+        centre = np.where(has_centre[..., None, None], centre, anywhere)
     both = present[..., NECK] & present[..., MID_HIP]
     torso = np.linalg.norm(joints[..., NECK, :3] - joints[..., MID_HIP, :3], axis=-1).mean(-1)
     relative = (joints[..., :3] - centre[..., None, :]) * present[..., None, :, None]
-    count = np.maximum(present.sum(-1) * joints.shape[-3], 1)
-    spread = np.sqrt((relative ** 2).sum((-1, -2, -3)) / count)  # RMS distance to the centre
-    size = np.where(both & (torso > 0), torso, 2.0 * spread)
+    size = torso.astype(np.float64)  # float64 either way (the spread below is)
+    if not (both & (torso > 0)).all():  # no torso: twice the RMS distance to the centre
+        count = np.maximum(present.sum(-1) * joints.shape[-3], 1)
+        spread = np.sqrt((relative ** 2).sum((-1, -2, -3)) / count)
+        size = np.where(both & (torso > 0), torso, 2.0 * spread)
     size = np.where(size > 0, size, 1.0)[..., None, None]
     positions, centre = relative / size[..., None], centre / size
     if is_3d:
