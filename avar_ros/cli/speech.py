@@ -119,13 +119,14 @@ def _score(recogniser, classifier, lines, snr, seed, activities):
     from avar_ros.core.speech.evaluation import names_activity, spoken_clip, word_error_rate
     from avar_ros.core.speech.synthesis import VOICES
     rng = np.random.default_rng(seed)
-    heard, decode = [], []
+    heard, confidence, decode = [], [], []
     for i, (text, _) in enumerate(lines):
         clip = spoken_clip(text, VOICES[i % len(VOICES)], snr, rng)
         t0 = time.perf_counter()
         results = decode_samples(recogniser, clip.samples, clip.rate)
         decode.append(time.perf_counter() - t0)
         heard.append(' '.join(r.text for r in results))
+        confidence.append([round(r.confidence, 4) for r in results])
     scored = evaluation.score(classifier, [(h, label) for h, (_, label) in zip(heard, lines)])
     m = evaluation.metrics(scored, classifier.labels, classifier.min_similarity)
     activity = [i for i, (_, label) in enumerate(lines) if label is not None]
@@ -137,8 +138,8 @@ def _score(recogniser, classifier, lines, snr, seed, activities):
             'accuracy': m['accuracy'], 'neutral_rejection': m['neutral_rejection'],
             'word_heard': word_heard / max(len(activity), 1),
             'decode_s_median': float(np.median(decode)),
-            'heard': [{'said': t, 'heard': h, 'label': label}
-                      for (t, label), h in zip(lines, heard)]}
+            'heard': [{'said': t, 'heard': h, 'label': label, 'confidence': c}
+                      for (t, label), h, c in zip(lines, heard, confidence)]}
 
 
 def evaluate_speech(args) -> int:

@@ -23,8 +23,17 @@ from avar_ros.core.data.spoken_lines import verb_forms
 _SOUNDS = (('ph', 'f'), ('ck', 'k'), ('qu', 'kw'), ('sh', 'S'), ('ch', 'C'), ('th', 'T'),
            ('ng', 'N'), ('wh', 'w'), ('x', 'ks'), ('c', 'k'), ('z', 's'), ('y', 'i'))
 # Words after which a verb is expected: "I will _", "let me _", "to _", "I'm _", "she _".
-VERB_CUES = frozenset("to will i'll i i'm im we we're you they he she am are let me please gonna "
-                      "should must can could just now then keep begin".split())
+VERB_CUES = frozenset("to will i'll i i'm im i've i'd we we're we've we'll you you'll they "
+                      "they'll he she am are let let's me please gonna should must can could "
+                      "just now then keep begin".split())
+# Words no rewrite replaces: articles, pronouns, auxiliaries, prepositions, conjunctions and
+# discourse markers are heard as such; rewriting them ("Well, I" -> "peel,", "Right, we're" ->
+# "wipe, we're", "be" -> "beat") took the places of the content words that were misheard.
+FUNCTION_WORDS = (VERB_CUES - {'keep', 'begin'}) | frozenset(
+    "a an the my your his her its our their it it's this that these those there here what who "
+    "is was were be been being do does did have has had would shall may might of in on at for "
+    "with from by up out off into and or but so if not no yes oh okay ok alright right all "
+    "well hmm um first next".split())
 
 
 def phonetic_key(text: str) -> str:
@@ -77,9 +86,10 @@ def candidates(text: str, forms: Dict[str, str], min_similarity: float = 0.5,
                limit: int = 24, spans: Sequence[int] = (1, 2)) -> List[str]:
     """Return up to `limit` rewrites of `text`, each with one word run replaced by a verb form.
 
-    A run of `spans` words is replaced by a form whose `similarity` to it is at least
-    `min_similarity`; the rewrites come most similar first (one-word runs, then earlier ones,
-    first among equals), each once. Punctuation around the run is kept.
+    A run of `spans` words, none of them in FUNCTION_WORDS, is replaced by a form whose
+    `similarity` to it is at least `min_similarity`; the rewrites come most similar first
+    (one-word runs, then earlier ones, first among equals), each once. Punctuation around the
+    run is kept.
     """
     tokens = text.split()
     plain = [''.join(_plain(t)) for t in tokens]
@@ -87,7 +97,7 @@ def candidates(text: str, forms: Dict[str, str], min_similarity: float = 0.5,
     for length in spans:
         for i in range(len(tokens) - length + 1):
             run = ''.join(plain[i:i + length])
-            if not run:
+            if not run or any(w in FUNCTION_WORDS for w in plain[i:i + length]):
                 continue
             lead = re.match(r"^[^\w']*", tokens[i]).group(0)
             trail = re.search(r"[^\w']*$", tokens[i + length - 1]).group(0)
@@ -121,7 +131,7 @@ def inflected_like(heard: str, word: str) -> str:
 def slot_rewrites(text: str, forms: Dict[str, str]) -> List[str]:
     """Return the rewrites of `text` with each activity word in each verb slot.
 
-    A verb slot is a word (not itself in VERB_CUES) after a word of VERB_CUES, or the first word
+    A verb slot is a word (not in FUNCTION_WORDS) after a word of VERB_CUES, or the first word
     of the text or of a clause (after ',' or '.'); the word put in is inflected like the
     word it replaces. Punctuation around it is kept; rewrites come slot by slot, each once.
     """
@@ -129,7 +139,7 @@ def slot_rewrites(text: str, forms: Dict[str, str]) -> List[str]:
     plain = [''.join(_plain(t)) for t in tokens]
     out: List[str] = []
     for i, word in enumerate(plain):
-        if not word or word in VERB_CUES or not (
+        if not word or word in FUNCTION_WORDS or not (
                 i == 0 or plain[i - 1] in VERB_CUES or tokens[i - 1].endswith((',', '.'))):
             continue
         lead = re.match(r"^[^\w']*", tokens[i]).group(0)

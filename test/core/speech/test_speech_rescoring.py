@@ -42,12 +42,13 @@ def test_names_a_form_matches_whole_words_only():
 
 
 def test_candidates_replace_a_word_or_two_by_a_form_that_sounds_alike():
+    # function words ("Well", "a", "and") are never replaced
     forms = activity_forms([('peel', ()), ('dice', ()), ('stir', ())])
     assert candidates('Well, a good deal.', forms, 0.5, 4) == [
-        'peel, a good deal.', 'Well, a good peel.', 'peeling good deal.', 'peeled good deal.']
+        'Well, a good peel.', 'Well, a good peels.', 'Well, a good dice.']
     assert candidates('I begin to nice it', forms, 0.5, 2) == ['I begin to dice it',
                                                                'I begin to dices it']
-    assert candidates('and ice', forms, 0.6, 3) == ['and dice', 'dice', 'and dices']
+    assert candidates('and ice', forms, 0.6, 3) == ['and dice', 'and dices', 'and dicing']
     assert candidates('hello robot', forms, 0.9, 10) == []
     assert candidates('', forms) == []
 
@@ -61,14 +62,16 @@ def test_inflected_like_follows_the_ending_of_the_word_heard(heard, word, form):
 
 
 def test_slot_rewrites_put_every_activity_word_in_each_verb_slot():
+    # a discourse marker ("Okay", "Right") is no verb slot; "I've" is a verb cue
     forms = activity_forms([('stir', ()), ('peel', ('skin',))])
     assert slot_rewrites('I want to just turn the pot.', forms) == [
         'I peel to just turn the pot.', 'I skin to just turn the pot.',
         'I stir to just turn the pot.', 'I want to just peel the pot.',
         'I want to just skin the pot.', 'I want to just stir the pot.']
     assert slot_rewrites('Okay, he turns it', forms) == [
-        'peel, he turns it', 'skin, he turns it', 'stir, he turns it',
         'Okay, he peels it', 'Okay, he skins it', 'Okay, he stirs it']
+    assert slot_rewrites("Right, I've turned it", forms) == [
+        "Right, I've peeled it", "Right, I've skinned it", "Right, I've stirred it"]
     assert slot_rewrites('I will stir it', forms) == ['I will peel it', 'I will skin it']
     assert slot_rewrites('to you', forms) == [] and slot_rewrites('', forms) == []
 
