@@ -108,6 +108,9 @@ def main(argv):
               'seconds': round(seconds, 1)}
     accuracy = {'network': {'val': model.info['validation']['accuracy'], 'later': float(
         np.mean(model_probabilities(model, later).argmax(1) == later.labels))}}
+    if result.before_refit is not None:
+        accuracy['network before the refit'] = {'val': accuracy['network']['val'], 'later': float(
+            np.mean(model_probabilities(result.before_refit, later).argmax(1) == later.labels))}
     # the baselines see what the network saw: training windows for val, + val for later (refit)
     fits = {'val': ('train', parts['val']), 'later': ('whole', later)}
     for key, (fit_on, windows) in fits.items():

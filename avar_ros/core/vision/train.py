@@ -6,12 +6,13 @@ frames, resampled to n_frames and turned into body-frame window graphs. Clips (n
 of one clip overlap) are split 70/20/10, stratified by label, with a seed. Training windows get
 the class-balancing augmentation, speed variants, and fresh on-the-fly augmentation every epoch
 (`augment.py`); then Adam on cross-entropy averaged over the message-passing steps plus L2, early
-stopping on validation loss, and the best epoch's weights are kept.
+stopping on validation loss, and the best epoch's weights are kept (for a split by time, refitted
+on training and validation windows: `train`).
 """
 import copy
 import time
 from collections import Counter
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -69,6 +70,7 @@ class TrainOptions:
     mirror: Optional[float] = None  # left/right mirrored share; None = `mirror_probability`
     epoch_windows: int = 1000      # training windows drawn per epoch (with replacement if fewer)
     split: str = 'auto'            # 'clips' 70/20/10, 'time' (early/later part of each clip), auto
+    refit: str = 'auto'            # 'on' retrain on train + val, 'off', 'auto' = on for 'time'
     seed: int = 0
     threads: int = 1               # torch threads; reproducible for a fixed count
 
@@ -83,6 +85,20 @@ def mirror_probability(options: TrainOptions) -> float:
     if options.mirror is not None:
         return options.mirror
     return 0.0 if options.split == 'time' else 0.5
+
+
+def refit_wanted(options: TrainOptions) -> bool:
+    """Return whether to retrain on training + validation windows ('auto': the time split).
+
+    The time split's validation part is the later 30 % of each of a few recordings, the part
+    nearest to what a user tests on; a clip split has data enough to leave it out.
+
+    Raises:
+        ValueError: refit is none of 'auto', 'on', 'off'.
+    """
+    if options.refit not in ('auto', 'on', 'off'):
+        raise ValueError(f"refit must be 'auto', 'on' or 'off', got {options.refit!r}")
+    return options.split == 'time' if options.refit == 'auto' else options.refit == 'on'
 
 
 def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) -> TrainOptions:
@@ -248,14 +264,14 @@ def dataset_windows(sequences: Sequence[SkeletonSequence], classes: Sequence[str
 
     Split 'time': the early part of each clip (`time_parts`) gives training windows, the later
     part validation windows (no test split: with few clips per class every clip trains); a
-    window never spans both parts. Split 'clips': `clip_windows`, split later by clip.
+    window never spans both parts. Validation keeps its speed variants for a refit (`train`).
+    Split 'clips': `clip_windows`, split later by clip.
     """
     if options.split != 'time':
         return clip_windows(sequences, classes, options, speeds)
     parts = [time_parts(s) for s in sequences]
     early = clip_windows([p[0] for p in parts], classes, options, speeds)
     later = clip_windows([p[1] for p in parts], classes, options, speeds)
-    later = later.subset(later.speeds == 1.0)
     return WindowData(*(np.concatenate([getattr(early, k), getattr(later, k)]) for k in (
         'stamps', 'joints', 'labels')), np.concatenate([early.clips, later.clips]),
         early.clip_labels, np.concatenate([early.speeds, later.speeds]), early.is_3d,
@@ -380,11 +396,12 @@ class Trainer:
             (outputs[-1].argmax(1) == labels).float().mean())
 
     def fit(self, epoch_data: Callable[[int], Tuple[np.ndarray, np.ndarray]],
-            val_x: np.ndarray, val_y: np.ndarray, progress: bool = True) -> None:
+            val_x: np.ndarray, val_y: np.ndarray, progress: bool = True,
+            keep_last: bool = False) -> None:
         """Train with early stopping on validation loss; keep the best epoch's weights.
 
         With `ema` > 0 an exponential moving average of the weights (updated after every step)
-        is what is validated and kept.
+        is what is validated and kept. keep_last: run every epoch and keep the last one's.
 
         Args:
             epoch_data: epoch -> ((W, N, 9) normalised node features, (W,) class indices) of
@@ -430,7 +447,7 @@ class Trainer:
             self.history['val_loss'].append(val_loss)
             self.history['val_accuracy'].append(val_accuracy)
             bar.set_postfix(val_loss=f'{val_loss:.3f}', val_acc=f'{val_accuracy:.2f}')
-            if val_loss < best:
+            if val_loss < best or keep_last:
                 best, waited, self.best_epoch = val_loss, 0, epoch
                 best_state = copy.deepcopy(
                     (self.network if average is None else average).state_dict())
@@ -462,6 +479,7 @@ class TrainResult:
     test_labels: np.ndarray
     seconds: float
     held_out: str = 'test'   # the split of test_metrics/features: 'test', or 'val' if no test
+    before_refit: Optional[VisionModel] = None  # the first run's model, when refitted
 
 
 def normalisation(features: np.ndarray):
@@ -477,13 +495,38 @@ def speed_variants(options: TrainOptions) -> Tuple[float, ...]:
     return (1.0 / (1.0 + options.speed), 1.0, 1.0 + options.speed)
 
 
+def _training_stream(part: WindowData, options: TrainOptions, rng: np.random.Generator):
+    """Return (mean, std, epoch -> (x, y), copies): normalisation, fresh windows per epoch.
+
+    The windows get the class-balancing copies (their count is returned) once, then every epoch
+    `epoch_windows` of them are drawn and augmented on the fly (`options.augment`).
+    """
+    count = len(part.labels)
+    part = balance_augment(part, rng) if options.augment else part
+    mean, std = normalisation(node_features(part.stamps, part.joints, part.is_3d))
+
+    def epoch_data(epoch: int):
+        total = len(part.labels)
+        pick = rng.choice(total, options.epoch_windows, replace=total < options.epoch_windows)
+        joints = part.joints[pick]
+        if options.augment:
+            joints = augment(joints, part.is_3d, rng,
+                             Augmentation(mirror=mirror_probability(options)))
+        x = (node_features(part.stamps[pick], joints, part.is_3d) - mean) / std
+        return x.astype(np.float32), part.labels[pick]
+    return mean, std, epoch_data, len(part.labels) - count
+
+
 def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
           data_info: Optional[dict] = None, progress: bool = True) -> TrainResult:
     """Split, augment, normalise, train and evaluate; return the model and its figures.
 
-    `data` holds the windows of every speed variant; validation and test use speed 1 only.
+    `data` holds the windows of every speed variant; validation and test use speed 1 only. With
+    a refit (`refit_wanted`) the model is a second network trained on training + validation
+    windows for the first one's best epoch count; the figures on validation stay the first's.
     """
     start = time.perf_counter()
+    refit = refit_wanted(options)
     split = data.window_split(options.seed)
     recorded = data.speeds == 1.0
     parts = {name: data.subset((split == i) & (recorded | (i == 0)))
@@ -493,44 +536,46 @@ def train(data: WindowData, classes: Sequence[str], options: TrainOptions,
         raise ValueError(f'a split is empty ({ {k: len(v.labels) for k, v in parts.items()} }): '
                          'give at least 3 clips per class, or longer clips')
     rng = np.random.default_rng(options.seed)
-    train_part = balance_augment(parts['train'], rng) if options.augment else parts['train']
     is_3d = data.is_3d
     held_out = 'test' if len(parts['test'].labels) else 'val'
     raw = {name: node_features(parts[name].stamps, parts[name].joints, is_3d)
            for name in ('val', held_out)}
-    mean, std = normalisation(node_features(train_part.stamps, train_part.joints, is_3d))
+    mean, std, epoch_data, copies = _training_stream(parts['train'], options, rng)
     feats = {k: ((v - mean) / std).astype(np.float32) for k, v in raw.items()}
-
-    def epoch_data(epoch: int):
-        total = len(train_part.labels)
-        pick = rng.choice(total, options.epoch_windows, replace=total < options.epoch_windows)
-        joints = train_part.joints[pick]
-        if options.augment:
-            joints = augment(joints, is_3d, rng, Augmentation(mirror=mirror_probability(options)))
-        x = (node_features(train_part.stamps[pick], joints, is_3d) - mean) / std
-        return x.astype(np.float32), train_part.labels[pick]
-
     trainer = Trainer(classes, options)
     trainer.fit(epoch_data, feats['val'], parts['val'].labels, progress)
-    seconds = time.perf_counter() - start
     val = metrics(softmax(trainer.step_outputs(feats['val'])[-1]), parts['val'].labels,
                   len(classes))
+    chosen = {'epochs_run': len(trainer.history['val_loss']), 'best_epoch': trainer.best_epoch}
+    first = None
+    if refit:  # val is the first run's: the refit trains on it
+        first = (trainer.config, mean, std, network_arrays(trainer.network))
+        whole = data.subset(split <= 1)
+        mean, std, epoch_data, copies = _training_stream(whole, options, rng)
+        feats = {k: ((v - mean) / std).astype(np.float32) for k, v in raw.items()}
+        trainer = Trainer(classes, replace(options, epochs=trainer.best_epoch + 1))
+        trainer.fit(epoch_data, feats['val'], parts['val'].labels, progress, keep_last=True)
+        parts['train'] = whole
+    seconds = time.perf_counter() - start
     test = val if held_out == 'val' else metrics(
         softmax(trainer.step_outputs(feats['test'])[-1]), parts['test'].labels, len(classes))
     info = {
         'options': asdict(options), 'data': data_info or {}, 'torch': torch.__version__,
         'windows': {k: int(len(v.labels)) for k, v in parts.items()},
-        'augmented_copies': int(len(train_part.labels) - len(parts['train'].labels)),
+        'augmented_copies': int(copies),
         'clips': {k: int(len(np.unique(parts[k].clips))) for k in SPLITS},
-        'skipped_windows': data.skipped, 'epochs_run': len(trainer.history['val_loss']),
-        'best_epoch': trainer.best_epoch, 'training_seconds': round(seconds, 1),
+        'skipped_windows': data.skipped, **chosen, 'refit': refit,
+        'training_seconds': round(seconds, 1),
         'test': test if held_out == 'test' else {}, 'validation': {
             k: v for k, v in val.items() if k != 'confusion'},
     }
-    model = VisionModel(config=trainer.config, classes=list(classes), n_frames=options.n_frames,
-                        window_duration=options.window_duration, hop=options.window_duration,
-                        is_3d=is_3d, feature_mean=mean, feature_std=std,
-                        weights=network_arrays(trainer.network), info=info,
-                        arch=options.arch)
-    return TrainResult(model, trainer, test, val, feats[held_out], parts[held_out].labels,
-                       seconds, held_out)
+
+    def model(config, mean, std, weights, info):
+        return VisionModel(config=config, classes=list(classes), n_frames=options.n_frames,
+                           window_duration=options.window_duration, hop=options.window_duration,
+                           is_3d=is_3d, feature_mean=mean, feature_std=std, weights=weights,
+                           info=info, arch=options.arch)
+    final = model(trainer.config, mean, std, network_arrays(trainer.network), info)
+    return TrainResult(final, trainer, test, val, feats[held_out], parts[held_out].labels,
+                       seconds, held_out,
+                       None if first is None else model(*first, {**info, 'refit': False}))

@@ -1,4 +1,6 @@
 """Training: split, augmentation, determinism, and a short run on synthetic clips that learns."""
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from vision_helpers import training_windows
@@ -49,10 +51,32 @@ def test_few_clips_per_class_are_split_in_time():
         (1 - VAL_FRACTION) * clips[0].duration, abs=0.1)
     options = derive_timing(clips, TrainOptions(n_frames=10))
     data = dataset_windows(clips, CLASSES, options, speed_variants(options))
-    assert set(data.split) == {0, 1} and np.all(data.speeds[data.split == 1] == 1.0)
+    assert set(data.split) == {0, 1}  # both parts with speed variants (a refit trains on both)
+    assert set(data.speeds[data.split == 1]) == set(data.speeds[data.split == 0])
     for clip in range(len(clips)):  # the parts' windows keep the clip's index
         assert set(data.labels[data.clips == clip]) == {data.clip_labels[clip]}
     assert np.array_equal(data.window_split(seed=5), data.split)
+
+
+def test_time_split_refits_on_training_and_validation_windows_for_the_chosen_epochs():
+    clips = [generate_clip(label, seed=s, duration=6.0, fps=15.0)
+             for s in range(3) for label in CLASSES]
+    options = derive_timing(clips, TrainOptions(epochs=3, patience=3, epoch_windows=64))
+    data = dataset_windows(clips, CLASSES, options, speed_variants(options))
+    refit = train(data, CLASSES, options, progress=False)
+    info = refit.model.info
+    assert info['refit'] and info['windows']['train'] == int(np.sum(data.split <= 1))
+    assert len(refit.trainer.history['val_loss']) == info['best_epoch'] + 1
+    plain = train(data, CLASSES, replace(options, refit='off'), progress=False)
+    assert not plain.model.info['refit']
+    assert plain.model.info['windows']['train'] == int(np.sum(data.split == 0))
+    assert refit.val_metrics == plain.val_metrics  # validation is the first run's
+    assert not all(np.array_equal(refit.model.weights[k], plain.model.weights[k])
+                   for k in plain.model.weights)
+    assert all(np.array_equal(refit.before_refit.weights[k], plain.model.weights[k])
+               for k in plain.model.weights) and plain.before_refit is None
+    with pytest.raises(ValueError, match='refit must be'):
+        train(data, CLASSES, replace(options, refit='yes'), progress=False)
 
 
 def test_clips_become_labelled_windows_of_the_window_duration(windows):
