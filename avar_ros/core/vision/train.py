@@ -401,7 +401,7 @@ class Trainer:
         """Train with early stopping on validation loss; keep the best epoch's weights.
 
         With `ema` > 0 an exponential moving average of the weights (updated after every step)
-        is what is validated and kept. keep_last: run every epoch and keep the last one's.
+        is what is validated and kept.
 
         Args:
             epoch_data: epoch -> ((W, N, 9) normalised node features, (W,) class indices) of
@@ -409,6 +409,7 @@ class Trainer:
             val_x: (V, N, 9) features of the validation windows.
             val_y: (V,) their class indices.
             progress: show a tqdm bar over epochs.
+            keep_last: no early stopping: run every epoch and keep the last one's weights.
         """
         from tqdm import tqdm
         opts = self.options
