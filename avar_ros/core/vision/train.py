@@ -6,8 +6,8 @@ frames, resampled to n_frames and turned into body-frame window graphs. Clips (n
 of one clip overlap) are split 70/20/10, stratified by label, with a seed. Training windows get
 the class-balancing augmentation, speed variants, and fresh on-the-fly augmentation every epoch
 (`augment.py`); then Adam on cross-entropy averaged over the message-passing steps plus L2, early
-stopping on validation loss, and the best epoch's weights are kept (for a split by time, refitted
-on training and validation windows: `train`).
+stopping on validation loss, and the best epoch's weights are kept (optionally refitted on
+training and validation windows: `train`, `refit_wanted`).
 """
 import copy
 import time
@@ -70,7 +70,7 @@ class TrainOptions:
     mirror: Optional[float] = None  # left/right mirrored share; None = `mirror_probability`
     epoch_windows: int = 1000      # training windows drawn per epoch (with replacement if fewer)
     split: str = 'auto'            # 'clips' 70/20/10, 'time' (early/later part of each clip), auto
-    refit: str = 'auto'            # 'on' retrain on train + val, 'off', 'auto' = on for 'time'
+    refit: str = 'off'             # 'on' retrain on train + val, 'off', 'auto' = on for 'time'
     seed: int = 0
     threads: int = 1               # torch threads; reproducible for a fixed count
 

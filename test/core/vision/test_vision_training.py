@@ -61,7 +61,8 @@ def test_few_clips_per_class_are_split_in_time():
 def test_time_split_refits_on_training_and_validation_windows_for_the_chosen_epochs():
     clips = [generate_clip(label, seed=s, duration=6.0, fps=15.0)
              for s in range(3) for label in CLASSES]
-    options = derive_timing(clips, TrainOptions(epochs=3, patience=3, epoch_windows=64))
+    options = derive_timing(clips, TrainOptions(epochs=3, patience=3, epoch_windows=64,
+                                                refit='auto'))
     data = dataset_windows(clips, CLASSES, options, speed_variants(options))
     refit = train(data, CLASSES, options, progress=False)
     info = refit.model.info
