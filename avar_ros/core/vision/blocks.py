@@ -73,34 +73,45 @@ class _Conv3x3(nn.Module):
 
 
 class _ConvLayer(nn.Module):
-    """Conv 3x3 -> GroupNorm(1 group) -> ReLU -> optional 2x2 max-pool -> dropout (y, x, c)."""
+    """Conv 3x3 -> optional 2x2 max-pool -> GroupNorm(1 group) -> ReLU -> dropout (y, x, c).
+
+    Pooling before the normalisation (ReLU and max-pool commute) puts the normalisation, the ReLU
+    and the dropout on the pooled map, a quarter of the values: most of a step was these
+    element-wise passes over the 8 x 8 x c map, not the products.
+    """
 
     def __init__(self, c_in: int, c_out: int, side: int, dropout: float, pool: bool):
         super().__init__()
         self.conv = _Conv3x3(c_in, c_out, side)
         self.norm = nn.GroupNorm(1, c_out)  # its affine parameters; statistics per sample
-        self.dropout = nn.Dropout(dropout)
+        self.dropout = nn.Dropout(dropout) if dropout > 0 else nn.Identity()
         self.side, self.channels, self.pool = side, c_out, pool
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         x = self.conv(x)
-        cells = self.side * self.side
+        side = self.side
+        if self.pool:  # a channels-last view, so max_pool2d runs its channels-last kernel
+            image = x.reshape(-1, side, side, self.channels).permute(0, 3, 1, 2)
+            x = nn.functional.max_pool2d(image, 2).permute(0, 2, 3, 1).reshape(len(x), -1)
+            side //= 2
+        cells = side * side
         x = torch.relu(nn.functional.layer_norm(  # one group: the statistics of the whole row
             x, x.shape[-1:], self.norm.weight.repeat(cells), self.norm.bias.repeat(cells),
             self.norm.eps))
-        if self.pool:  # a channels-last view, so max_pool2d runs its channels-last kernel
-            image = x.reshape(-1, self.side, self.side, self.channels).permute(0, 3, 1, 2)
-            x = nn.functional.max_pool2d(image, 2).permute(0, 2, 3, 1).reshape(len(x), -1)
         return self.dropout(x)
 
 
 class TabCNN(nn.Module):
-    """Dense up to a side x side matrix, 3 convolutions (the first two pooled), dense down.
+    """Dense up to a side x side matrix, 3 convolutions (the first two pooled), dense down, + skip.
 
     Expand (Linear, ReLU) -> image (side, side, 1) -> conv + pool, conv + pool, conv (at side/4)
-    -> flattened channels-last (y, x, c) -> Linear `hidden`, ReLU, dropout -> Linear to size_out.
-    Pooling early keeps the expansion (side^2) and the final map (channels * (side/4)^2) and
-    costs a quarter of the multiply-adds of pooling after the second and third convolutions.
+    -> flattened channels-last (y, x, c) -> Linear `hidden`, ReLU, dropout -> Linear to size_out,
+    plus a linear map of the input (`skip`, ResNet's projection shortcut): the block never passes
+    less of its input than a linear map, so a stack of them (conf3: message -> node -> global;
+    conf4: encoder to decoder) carries the window to the output from the first step (without it
+    conf3 sat at chance for 7 epochs and conf4 for all 20). Pooling early keeps the expansion
+    (side^2) and the final map (channels * (side/4)^2) and costs a quarter of the multiply-adds
+    of pooling after the second and third convolutions.
     """
 
     def __init__(self, size_in: int, size_out: int, side: int = 8, channels: int = 8,
@@ -108,21 +119,22 @@ class TabCNN(nn.Module):
         """Build the block; `side` must be a multiple of 4."""
         super().__init__()
         self.expand = nn.Linear(size_in, side * side)
+        self.skip = nn.Linear(size_in, size_out, bias=False)
         self.convs = nn.ModuleList([_ConvLayer(1, channels, side, dropout, True),
                                     _ConvLayer(channels, channels, side // 2, dropout, True),
                                     _ConvLayer(channels, channels, side // 4, dropout, False)])
         self.hidden = nn.Linear(channels * (side // 4) ** 2, hidden)
-        self.dropout = nn.Dropout(dropout)
+        self.dropout = nn.Dropout(dropout) if dropout > 0 else nn.Identity()
         self.out = nn.Linear(hidden, size_out)
         for layer in (self.expand, self.hidden):
             nn.init.kaiming_normal_(layer.weight, nonlinearity='relu')
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """Map (M, size_in) to (M, size_out)."""
-        x = torch.relu(self.expand(x))
+        image = torch.relu(self.expand(x))
         for conv in self.convs:
-            x = conv(x)
-        return self.out(self.dropout(torch.relu(self.hidden(x))))
+            image = conv(image)
+        return self.out(self.dropout(torch.relu(self.hidden(image)))) + self.skip(x)
 
 
 def block_factory(kind: str, config: Mapping) -> Callable[[int, int], nn.Module]:

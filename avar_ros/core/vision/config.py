@@ -33,7 +33,7 @@ CONFIGS: Dict[str, dict] = {
     },
     'conf1': {'_base_': 'base'},
     'conf2': {'_base_': 'conf1', 'aggregation': 'sum'},
-    'conf3': {'_base_': 'conf1', 'core': 'tabcnn'},
+    'conf3': {'_base_': 'conf1', 'core': 'tabcnn', 'tabcnn': {'dropout': 0.0}},
     'conf4': {'_base_': 'conf3', 'encoder': 'tabcnn', 'decoder': 'tabcnn'},
 }
 CONFIG_NAMES = ('conf1', 'conf2', 'conf3', 'conf4')
@@ -152,6 +152,7 @@ def block_parameter_shapes(prefix: str, kind: str, size_in: int, size_out: int,
         side, channels = tab['side'], tab['channels']
         shapes[f'{prefix}.expand.weight'] = (side * side, size_in)
         shapes[f'{prefix}.expand.bias'] = (side * side,)
+        shapes[f'{prefix}.skip.weight'] = (size_out, size_in)
         for k, c_in in enumerate((1, channels, channels)):
             shapes[f'{prefix}.convs.{k}.conv.weight'] = (channels, c_in, 3, 3)
             shapes[f'{prefix}.convs.{k}.conv.bias'] = (channels,)

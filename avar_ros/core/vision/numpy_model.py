@@ -90,20 +90,27 @@ class NumpyTabCNN:
     """TabCNN block in eval mode: (M, size_in) -> (M, size_out).
 
     As in the torch block, each convolution of the tiny side x side images is one product with
-    its unrolled dense matrix (`conv_matrix`).
+    its unrolled dense matrix (`conv_matrix`). The expansion and the skip map are one linear map
+    (`first`, side^2 + size_out columns), so the graph network can split it by input part as it
+    splits an NMLP's first layer.
     """
 
     def __init__(self, weights: Mapping[str, np.ndarray], prefix: str, side: int):
         """Collect the weights of block `prefix` and unroll its convolutions."""
-        self.first = _linear(weights, f'{prefix}.expand')
+        expand_w, expand_b = _linear(weights, f'{prefix}.expand')
+        skip_w = weights[f'{prefix}.skip.weight'].T.astype(np.float32)
+        self.first = (np.ascontiguousarray(np.concatenate([expand_w, skip_w], 1)),
+                      np.concatenate([expand_b, np.zeros(skip_w.shape[1], np.float32)]))
+        self.cells = side * side
         self.convs = []
         for k, size in enumerate((side, side // 2, side // 4)):
             conv, norm = f'{prefix}.convs.{k}.conv', f'{prefix}.convs.{k}.norm'
             w = weights[f'{conv}.weight']
+            normed = (size // 2 if k < 2 else size) ** 2  # the first two are pooled before it
             self.convs.append((conv_matrix(w, size),
                                np.tile(weights[f'{conv}.bias'], size * size).astype(np.float32),
-                               np.tile(weights[f'{norm}.weight'], size * size),
-                               np.tile(weights[f'{norm}.bias'], size * size), size, len(w)))
+                               np.tile(weights[f'{norm}.weight'], normed),
+                               np.tile(weights[f'{norm}.bias'], normed), size, len(w)))
         self.hidden_w, self.hidden_b = _linear(weights, f'{prefix}.hidden')
         self.out = _linear(weights, f'{prefix}.out')
 
@@ -120,15 +127,18 @@ class NumpyTabCNN:
         return self.after(x @ self.first[0] + self.first[1])
 
     def after(self, x: np.ndarray) -> np.ndarray:
-        """Apply the block to the output of its first linear map (`first`, the expansion)."""
+        """Apply the block to the output of its first linear map (`first`: expansion, skip)."""
         lead = x.shape[:-1]
-        x = np.maximum(x.reshape(-1, x.shape[-1]), 0.0)
+        x = x.reshape(-1, x.shape[-1])
+        skip = x[:, self.cells:]
+        x = np.maximum(x[:, :self.cells], 0.0)
         for k, (matrix, bias, gain, shift, side, channels) in enumerate(self.convs):
-            x = np.maximum(_normalise(x @ matrix + bias) * gain + shift, 0.0)
-            if k < 2:  # the first two convolutions are pooled
+            x = x @ matrix + bias
+            if k < 2:  # the first two convolutions are pooled, before the normalisation
                 x = self._pool(x, side, channels)
+            x = np.maximum(_normalise(x) * gain + shift, 0.0)
         x = np.maximum(x @ self.hidden_w + self.hidden_b, 0.0)
-        return (x @ self.out[0] + self.out[1]).reshape(lead + (-1,))
+        return (x @ self.out[0] + self.out[1] + skip).reshape(lead + (-1,))
 
 
 class NumpyGraphNetwork:

@@ -131,3 +131,27 @@ def test_tabcnn_passes_back_a_gradient_comparable_to_an_nmlp():
             passed.append(float(x_in.grad.norm() / grad_out.norm()))
         ratios.append(passed[1] / passed[0])
     assert np.mean(ratios) > 0.45, ratios
+
+
+@pytest.mark.parametrize('conf', CONFIG_NAMES)
+def test_the_window_reaches_the_output_at_initialisation(conf):
+    # Across-window std / mean |value| of the latent global after the last step, at init: conf1
+    # 0.38, conf3 / conf4 0.03-0.05 before the TabCNN's skip map (they sat at chance for 7 and
+    # 20 epochs), 0.20-0.21 with it (docs/vision_search/window_reach_probe.py).
+    _, network = random_network(conf)
+    torch.manual_seed(1)
+    with torch.no_grad():
+        latent = network.latent_globals(torch.randn(16, 250, 9), torch.zeros(16, len(CLASSES)))
+    assert float(latent[-1].std(0).mean() / latent[-1].abs().mean()) > 0.15
+
+
+def test_tabcnn_is_its_skip_map_when_the_convolution_path_is_silent():
+    from avar_ros.core.vision.blocks import TabCNN
+    torch.manual_seed(0)
+    block = TabCNN(20, 32).eval()
+    with torch.no_grad():
+        block.out.weight.zero_()
+        block.out.bias.zero_()
+        x = torch.randn(7, 20)
+        np.testing.assert_allclose(block(x).numpy(), (x @ block.skip.weight.T).numpy(),
+                                   rtol=1e-6, atol=1e-6)
