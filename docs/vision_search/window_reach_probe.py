@@ -2,9 +2,9 @@
 
 For 16 windows of random node features, the std across windows of each block's output divided
 by its mean |value|, per block and message-passing step. Near 0 the block answers (almost) the
-same for every window: conf3's latent global gives 0.04-0.05 (it sat at chance for 7 epochs),
-conf4's 0.03 (it never left chance in 20 epochs; docs/vision.md "Configurations"), conf1's
-0.29-0.38.
+same for every window. Before the TabCNN's skip map, conf3's latent global gave 0.04-0.05 (it sat
+at chance for 7 epochs) and conf4's 0.03 (it never left chance in 20 epochs); with it 0.26 / 0.21
+and 0.21 / 0.20 (steps 1 / 2), conf1 0.29 / 0.38 (docs/vision.md "Configurations").
 
     python docs/vision_search/window_reach_probe.py [conf1,conf3,conf4]
 """
