@@ -21,18 +21,11 @@ def _linear(weights: Mapping[str, np.ndarray], layer: str):
             weights[f'{layer}.bias'].astype(np.float32))
 
 
-def _normalise(x: np.ndarray) -> np.ndarray:
-    """Zero mean, unit variance per row (LayerNorm / one-group GroupNorm without affine)."""
-    width = x.shape[-1]
-    centred = x - (x.sum(-1, keepdims=True) * (1.0 / width))
-    variance = np.einsum('...i,...i->...', centred, centred)[..., None] * (1.0 / width)
-    return centred * (1.0 / np.sqrt(variance + NORM_EPS))
-
-
 def _normalise_relu_(x: np.ndarray, gain: np.ndarray, shift: np.ndarray) -> np.ndarray:
-    """ReLU(`_normalise`(x) * gain + shift), computed in x's own memory (x is overwritten).
+    """ReLU(normalised x * gain + shift), computed in x's own memory (x is overwritten).
 
-    The same float operations in the same order as `_normalise`, without its temporaries.
+    The normalisation is zero mean, unit variance per row (LayerNorm / one-group GroupNorm
+    without affine); gain and shift are the affine parameters.
     """
     width = x.shape[-1]
     x -= x.sum(-1, keepdims=True) * (1.0 / width)
@@ -155,7 +148,7 @@ class NumpyTabCNN:
             x = x @ matrix + bias
             if k < 2:  # the first two convolutions are pooled, before the normalisation
                 x = self._pool(x, side, channels)
-            x = np.maximum(_normalise(x) * gain + shift, 0.0)
+            x = _normalise_relu_(x, gain, shift)
         x = np.maximum(x @ self.hidden_w + self.hidden_b, 0.0)
         return (x @ self.out[0] + self.out[1] + skip).reshape(lead + (-1,))
 
