@@ -17,6 +17,8 @@ Two banks beside the generated ones of `avar_ros.core.data.spoken_lines.unlisted
   dough, recur).
 - `HOLD1`, `HOLD2`: written in one go in the third round, before any change of that round, and
   committed before their first measurement; from then on `FRESH` and `KITCHEN` are tuning banks.
+- `HOLD3`, `HOLD4`: written in one go in the fourth round, before any change of that round, and
+  committed before their first measurement; from then on every other bank is a tuning bank.
 
 Each activity line names its activity by a manner or near-synonym verb, a tool, or only the thing
 worked on; `*_NEUTRAL` lines name tools and objects in talk that names no activity. Labels are
@@ -551,4 +553,196 @@ HOLD2_NEUTRAL = (
     'the potatoes are soft now', 'put the butter back in the fridge',
     'the cloth is soaking in the sink', "I've burnt the toast", "I'm frying some bacon",
     'the spoon is in the dishwasher', "I'm tasting the curry", 'the dough is rising nicely',
+)
+
+# Fourth round (issue 11): two banks written in one go before any change of that round and
+# committed before their first measurement; from then on every bank above is a tuning bank.
+# HOLD3 leans on British wording, HOLD4 on American; both mix commands, questions, first person,
+# past tense, only a tool, only the food, manner and phrasal verbs and a few typos, with words
+# that neither config/activities.yaml nor the banks above hold wherever that was natural.
+# Reported, never tuned on, read only as totals.
+HOLD3 = (
+    # sweep
+    ('the tiles are covered in cornflakes, could you see to them with the bristle brush',
+     'sweep'),
+    ("get the besom out, the patio's covered in leaves", 'sweep'),
+    ('I shoved all the spilled oats into one heap on the linoleum', 'sweep'),
+    ('round up the birdseed scattered across the porch', 'sweep'),
+    ('could you sweap up the glitter under the table', 'sweep'),
+    ('I ran the bristles along the skirting boards and got all the hair out', 'sweep'),
+    ("there's cat biscuits all over the hallway, the long-handled brush please", 'sweep'),
+    ('the popcorn by the sofa, pan and brush please', 'sweep'),
+    ('nudge the broken glass into the corner with the besom, carefully', 'sweep'),
+    ("shall I do the hallway? it's all gravel and leaves", 'sweep'),
+    # wipe
+    ('swipe a damp flannel over the breakfast bar', 'wipe'),
+    ('could you towel off the benchtop', 'wipe'),
+    ('sop up the spilt juice with a napkin', 'wipe'),
+    ('I went over the kitchen island with a J-cloth', 'wipe'),
+    ('the coffee rings on the dining table need a wet flannel', 'wipe'),
+    ('give the splashback a quick freshen-up with some antibacterial wipes', 'wipe'),
+    ('the greasy marks on the cooker front, can you get at them with a damp chamois', 'wipe'),
+    ('whipe the benchtop before dinner', 'wipe'),
+    ("I'm getting the sticky patches off the placemats with a damp napkin", 'wipe'),
+    ('wet a flannel and go along the window sill with it', 'wipe'),
+    # cut
+    ('chiffonade the basil leaves', 'cut'),
+    ('could you do the courgettes into batons', 'cut'),
+    ('I bisected the avocados', 'cut'),
+    ('the santoku on the cucumber please', 'cut'),
+    ('score the pork belly before it goes in', 'cut'),
+    ('slash the top of the loaf', 'cut'),
+    ('can you make matchsticks out of the ginger', 'cut'),
+    ("I've sectioned the grapefruit", 'cut'),
+    ('spiralise the courgette for tea', 'cut'),
+    ('grab the cheese wire and go through the block of cheddar', 'cut'),
+    # stir
+    ('swizzle the gin and tonic with the cocktail stick', 'stir'),
+    ("keep working the roux so it doesn't burn", 'stir'),
+    ("scrape the bottom of the pan so the bechamel doesn't stick", 'stir'),
+    ("could you tend to the bolognese while I'm on the phone, it sticks if you leave it",
+     'stir'),
+    ('I kept the polenta moving over a low heat', 'stir'),
+    ('give the chowder a spin with the big spoon', 'stir'),
+    ('stirr the dal', 'stir'),
+    ('the lentils need going round with the wooden scoop every few minutes', 'stir'),
+    ('drag the silicone scraper round the edge of the jam pan', 'stir'),
+    ("I'm swooshing the hot chocolate round in the saucepan", 'stir'),
+    # roll
+    ('run a wine bottle over the chapatis', 'roll'),
+    ('squash the ball of gnocchi mix flat on the floured board', 'roll'),
+    ('get the filo to the thickness of a pound coin', 'roll'),
+    ('I opened out the naan balls into ovals', 'roll'),
+    ('can you make the sugar paste thin enough to drape over the cake', 'roll'),
+    ('iron out the gingerbread mixture with the wooden dowel', 'roll'),
+    ('the tapered dowel for the strudel', 'roll'),
+    ("I've been coaxing the shortcrust out to the edges of the tin", 'roll'),
+    ("make the puff a bit thinner, it's still too thick", 'roll'),
+    ('roul out the flatbreads', 'roll'),
+    # mix
+    ('shake the vinaigrette up in a jam jar', 'mix'),
+    ('meld the garlic and the butter together with a fork', 'mix'),
+    ('whizz the chickpeas up in the Magimix', 'mix'),
+    ('I got the KitchenAid going on the buttercream', 'mix'),
+    ('rub the butter in until it looks like breadcrumbs', 'mix'),
+    ('could you get the eggs and sugar pale and fluffy', 'mix'),
+    ('integrate the cocoa into the frosting', 'mix'),
+    ('the egg whites need to reach stiff peaks', 'mix'),
+    ('chuck the fruit and yoghurt in the Nutribullet', 'mix'),
+    ('wisk the eggs for the omelette', 'mix'),
+    # peel
+    ('slip the tomatoes out of their jackets after blanching', 'peel'),
+    ('take the casings off the sausages', 'peel'),
+    ('peal the carrots for me', 'peel'),
+    ('could you get the papery layers off the shallots', 'peel'),
+    ('I took the coats off all the clementines', 'peel'),
+    ('unzip the bananas for the kids', 'peel'),
+    ('the Y-shaped gadget on the parsnips please', 'peel'),
+    ('get the tough outer layer off the kiwis', 'peel'),
+    ('the beetroots need their jackets taking off', 'peel'),
+    ("I've been popping the broad beans out of their tough little coats", 'peel'),
+)
+
+HOLD3_NEUTRAL = (
+    "I'm doing the washing up", 'bring the pan of water to the boil',
+    "I'm frying an egg for my breakfast", 'can you unscrew the lid of the pickle jar',
+    'fetch the colander from the top shelf', 'I tasted the stock and it needs salt',
+    "I'm poaching the salmon", 'defrost the mince in the microwave',
+    "I'm unloading the dishwasher", 'crack a couple of eggs into the pan',
+    'the besom lives in the shed', 'whose J-cloth is this', 'the santoku was a wedding present',
+    'the Magimix is too noisy', 'I left the flannel on the radiator',
+    'the chowder was lovely last night', 'do we have any napkins left',
+    'the gingerbread men are for the school fair', 'is there any more buttercream',
+    "I'll be home by six",
+)
+
+HOLD4 = (
+    # sweep
+    ('can you get the Cheerios off the hardwood', 'sweep'),
+    ('the garage needs doing, get the push brush', 'sweep'),
+    ('broomed the porch this morning', 'sweep'),
+    ('scoot the pine needles off the deck', 'sweep'),
+    ('the Swiffer over the hardwood, please', 'sweep'),
+    ("shall I have a go at the tiles? they're gritty", 'sweep'),
+    ('whoosh the leaves off the front step', 'sweep'),
+    ('could you corral all the spilled cereal into a pile', 'sweep'),
+    ("there's kibble everywhere by the dog bowl, can you sort it with the bristles", 'sweep'),
+    ('I got all the cat hair out from under the couch with the long-handled brush', 'sweep'),
+    # wipe
+    ('swipe the stovetop with a Clorox wipe', 'wipe'),
+    ('pat the breakfast nook table dry with a dish towel', 'wipe'),
+    ('I spritzed the glass and went over it with newspaper', 'wipe'),
+    ('get the gunk off the microwave door', 'wipe'),
+    ('give the doorknobs a going-over with the Lysol', 'wipe'),
+    ('can you take care of the jelly on the booster seat', 'wipe'),
+    ('run a damp washcloth along the baseboards', 'wipe'),
+    ('I freshened up the kitchen island with the microfiber towel', 'wipe'),
+    ('absorb the spilled wine with a wad of tissues', 'wipe'),
+    ('wype the stovetop', 'wipe'),
+    # cut
+    ('brunoise the shallots', 'cut'),
+    ('could you do the bell peppers into half-moons', 'cut'),
+    ('I butterflied the chicken breast', 'cut'),
+    ('spatchcock the chicken', 'cut'),
+    ('the pizza wheel on the margherita', 'cut'),
+    ('the kitchen shears on the chicken backbone', 'cut'),
+    ('sever the stalks from the broccoli', 'cut'),
+    ('a mezzaluna for the parsley', 'cut'),
+    ('could you do the onion nice and fine?', 'cut'),
+    ('sclice the ham thin', 'cut'),
+    # stir
+    ('round and round the oatmeal with the spurtle', 'stir'),
+    ("I've been keeping the grits from sticking for twenty minutes", 'stir'),
+    ('use a chopstick on the iced coffee', 'stir'),
+    ('shuffle the mushrooms around the pan', 'stir'),
+    ('stiring the chowder', 'stir'),
+    ("keep the jambalaya going or it'll catch", 'stir'),
+    ('could you give the cheese sauce a quick go with the wooden spoon', 'stir'),
+    ('move the cornmeal about constantly as it thickens', 'stir'),
+    ('the dal keeps catching, can you mind it with the big spoon', 'stir'),
+    ('I ran the spoon around the bottom of the pot', 'stir'),
+    # roll
+    ('the pie dough needs to be an eighth of an inch thick', 'roll'),
+    ('make the roti dough into rounds with the belan', 'roll'),
+    ('I worked the empanada dough into thin circles', 'roll'),
+    ('use the marble roller on the sugar cookie dough', 'roll'),
+    ('bash the ball of dough out with the heel of your hand', 'roll'),
+    ('can you do the top crust with the wooden dowel', 'roll'),
+    ('widen the circle of pasta until you can see your hand through it', 'roll'),
+    ('rolll out the cookie dough', 'roll'),
+    ('ease the phyllo dough out as thin as paper', 'roll'),
+    ('extend the puff pastry a few more inches each way', 'roll'),
+    # mix
+    ('blitz the salsa in the Cuisinart', 'mix'),
+    ('shake up the margaritas', 'mix'),
+    ('dump the pancake stuff in a bowl and go at it with a fork', 'mix'),
+    ('the milk frother on the matcha', 'mix'),
+    ('I jumbled the granola bits together in a big bowl', 'mix'),
+    ('puree the roasted peppers', 'mix'),
+    ('could you get the yolks and sugar to a pale ribbon', 'mix'),
+    ('unite the two mixtures gently', 'mix'),
+    ('blennd the milkshake', 'mix'),
+    ('I threw together the coleslaw', 'mix'),
+    # peel
+    ("crank the apple parer, there's a whole bag of Granny Smiths", 'peel'),
+    ('get the leathery outside off the avocados', 'peel'),
+    ('the cloves need their wrappers taking off', 'peel'),
+    ('could you uncase the salami', 'peel'),
+    ('the clementines, can you do them for the kids', 'peel'),
+    ('pel the potatos before they go in', 'peel'),
+    ('pinch the blanched almonds out of their brown coverings', 'peel'),
+    ("I've taken the bumpy outsides off the lychees", 'peel'),
+    ('shave the woody outside off the asparagus', 'peel'),
+    ('the oranges need their outsides taking off, pith and all', 'peel'),
+)
+
+HOLD4_NEUTRAL = (
+    "I'm doing the dishes", "the water's boiling, drop the pasta in", "I'm sauteing the garlic",
+    'open a new bag of flour', 'grab the milk out of the fridge',
+    'taste the chili and tell me if it needs salt', "I'm deep-frying the chicken wings",
+    "I'm preheating the griddle", 'pop the lid off the yogurt', "I'm marinating the steak",
+    'the Cuisinart was on sale', "where's the spurtle", 'the apple parer is in the drawer',
+    'the lino needs replacing', 'my mezzaluna is blunt', 'the margaritas were too strong',
+    'what time is the game on', "the avocados aren't ripe yet",
+    'I love the smell of fresh bread', 'does anyone want coffee',
 )
