@@ -12,7 +12,9 @@ its place, the first in text order (`VerbExtraction.mentions`): speech transcrip
 sweep). Such words heading a noun phrase or modifying a noun ("the sweeping brush", "a bread
 roll", "is it clean") do not count. One-word class words only. A class word that modifies the
 noun of a tool ("the peeling knife", "a wiping cloth") names its class as a tool noun does, as in
-a WordNet compound (`COMPOUND`), also where WordNet lacks the compound.
+a WordNet compound (`COMPOUND`), also where WordNet lacks the compound. Failing that, a word in
+no English lemma table one typing slip (`one_slip`) away from a form of a class word is read as
+it ("stirr the soup", "wisk the eggs"; written lines have typos; "peal" is a word and stays).
 
 Verbs no class lists (with `cues`, WordNet's tables of wordnet.py): an unlisted verb's similarity
 with a class is its WordNet score (julienne is a manner of cutting), or for a verb WordNet does
@@ -87,6 +89,24 @@ def listed_nouns(activities: Sequence[ActivityClass]) -> Dict[str, np.ndarray]:
                     row = out.setdefault(form, np.zeros(len(activities), np.float32))
                     row[i] = max(row[i], score)
     return out
+
+
+def one_slip(typed: str, word: str) -> bool:
+    """Whether `typed` is `word` with one letter added, dropped, changed or two swapped.
+
+    Neither word may be shorter than 3 letters, nor both shorter than 4 ("cit" is no "cut").
+    """
+    if typed == word or min(len(typed), len(word)) < 3 or max(len(typed), len(word)) < 4:
+        return False
+    if len(typed) == len(word):
+        diff = [i for i, (a, b) in enumerate(zip(typed, word)) if a != b]
+        return len(diff) == 1 or (len(diff) == 2 and diff[1] == diff[0] + 1
+                                  and typed[diff[0]] == word[diff[1]]
+                                  and typed[diff[1]] == word[diff[0]])
+    short, long = sorted((typed, word), key=len)
+    if len(long) - len(short) != 1:
+        return False
+    return any(long[:i] + long[i + 1:] == short for i in range(len(long)))
 
 
 def softmax(x: np.ndarray, temperature: float) -> np.ndarray:
@@ -183,6 +203,14 @@ class AudioClassifier:
                 return word
         return None
 
+    def misspelt_class_word(self, unknown) -> Optional[str]:
+        """Return the class word one of the `unknown` words is a typing slip of (first wins)."""
+        for typed in unknown:
+            for form, word in self._forms.items():
+                if one_slip(typed, form):
+                    return word
+        return None
+
     def _compound_class(self, term: str) -> Optional[np.ndarray]:
         """Return COMPOUND for the class whose word is part of a compound ("peeling_knife").
 
@@ -260,7 +288,8 @@ class AudioClassifier:
         extraction = self.extractor.extract(text)
         verb = extraction.verb
         if verb not in self._listed:
-            verb = self.class_word(extraction.mentions) or verb
+            verb = (self.class_word(extraction.mentions)
+                    or self.misspelt_class_word(extraction.unknown) or verb)
         sims = None if verb is None else self.similarities(verb)
         if self.cues is not None and verb in GENERIC_VERBS and verb not in self._listed:
             sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing

@@ -40,7 +40,8 @@ Every word that may be a verb wherever it stands is returned too (`mentions`, in
 (no determiner, possessive, number or adjective before it), modifies no noun ("the sweeping
 brush", "cake mix") and is no predicate ("is the processor clean"). A speech transcript is noisy
 ("Alright, type a gun, dice, and miss in"): the classifier takes a class word among them when the
-content verb names no class.
+content verb names no class. So are the words in no English lemma table (`unknown`): the
+classifier reads one a typing slip away from a class word as that word ("stirr", "wisk").
 
 Text that is mostly not English (fewer than `min_english` of its words are in spaCy's English
 lemma tables or stop words: "Ich schneide die Zwiebeln") yields None as well, with reason
@@ -89,6 +90,7 @@ class VerbExtraction:
     objects: Tuple[Tuple[str, ...], ...] = ()  # tool / object nouns, each as its terms
     instruments: int = 0  # how many of the first `objects` follow "with" / "using"
     mentions: Tuple[Tuple[str, str], ...] = ()  # (form, lemma) of every word that may be a verb
+    unknown: Tuple[str, ...] = ()  # words in no English lemma table: maybe typed wrong ("stirr")
 
 
 class VerbExtractor:
@@ -137,10 +139,13 @@ class VerbExtractor:
                 candidates.append(verb)
                 first = first or sentence
         mentions = tuple((t.lower_, t.lemma_.lower()) for t in words if self._may_be_verb(t))
+        unknown = tuple(t.lower_ for t in words if t.lower_ not in self._known_words
+                        and t.lemma_.lower() not in self._known_words)
         if not candidates:
             objects = tuple(o for sentence in doc.sents if not _says_where(sentence)
                             for o in _objects(sentence, False)[0])
-            return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions)
+            return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions,
+                                  unknown=unknown)
         given = next((t for t in first if _worked_on(t) is not None), None)
         if given is not None and candidates[0] == 'do':
             objects, instruments = _given_objects(given), 0
@@ -149,7 +154,7 @@ class VerbExtractor:
         else:
             objects, instruments = _objects(first, True)
         return VerbExtraction(candidates[0], tuple(candidates), objects=objects,
-                              instruments=instruments, mentions=mentions)
+                              instruments=instruments, mentions=mentions, unknown=unknown)
 
     def _may_be_verb(self, token) -> bool:
         """Whether `token` may be a verb wherever it stands (module docstring)."""

@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from avar_ros.core.activities import UNKNOWN, load_activities
-from avar_ros.core.audio.classifier import AudioClassifier, softmax, weigh_by_confidence
+from avar_ros.core.audio.classifier import (AudioClassifier, one_slip, softmax,
+                                            weigh_by_confidence)
 
 
 @pytest.fixture(scope='module')
@@ -161,3 +162,24 @@ def test_a_class_word_in_a_noun_phrase_names_no_activity(classifier, text):
 
 def test_a_listed_main_verb_is_kept_over_a_later_class_word(classifier):
     assert classifier.classify('I cut the bread and then wipe the table').verb == 'cut'
+
+
+@pytest.mark.parametrize('typed,word,slip', [
+    ('stirr', 'stir', True), ('wisk', 'whisk', True), ('wpie', 'wipe', True),
+    ('sweap', 'sweep', True), ('pel', 'peel', True), ('stir', 'stir', False),
+    ('cit', 'cut', False), ('stirrr', 'stir', False), ('peal', 'peeler', False)])
+def test_one_slip_is_one_letter_added_dropped_changed_or_swapped(typed, word, slip):
+    assert one_slip(typed, word) is slip
+
+
+@pytest.mark.parametrize('text,label', [('please wpie the shelf', 'wipe'),
+                                        ('now mixx it all up', 'mix'),
+                                        ('srtir it now', 'stir')])
+def test_a_typing_slip_of_a_class_word_names_its_class(classifier, text, label):
+    result = classifier.classify(text)
+    assert result.prediction.label == label
+
+
+def test_a_real_word_near_a_class_word_is_no_slip(classifier):
+    result = classifier.classify('the bells peal at noon')
+    assert result.prediction is None or result.prediction.label == UNKNOWN
