@@ -224,8 +224,8 @@ class AudioClassifier:
                 return scores
         return None
 
-    def object_similarities(self, verb: Optional[str], objects,
-                            instruments: int = 0) -> Tuple[Optional[np.ndarray], Optional[str]]:
+    def object_similarities(self, verb: Optional[str], objects, instruments: int = 0,
+                            path: bool = False) -> Tuple[Optional[np.ndarray], Optional[str]]:
         """Return the scores of the tool / object nouns, and the term of the strongest one.
 
         Each noun with a score counts, the later ones weakened by `NOUN_DECAY` per place (tools
@@ -236,7 +236,8 @@ class AudioClassifier:
         """
         if self.cues is None:
             return None, None
-        if not (verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)):
+        if not (verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)
+                or path):
             if not self.cues.handles_things(verb):
                 return None, None
             objects = objects[:instruments]
@@ -296,7 +297,7 @@ class AudioClassifier:
         cue = None
         if verb not in self._listed:
             found, cue = self.object_similarities(verb, extraction.objects,
-                                                  extraction.instruments)
+                                                  extraction.instruments, extraction.path)
             if found is not None:  # a generic verb says nothing: its nouns alone decide
                 alone = None if verb is None or verb in GENERIC_VERBS else sims
                 sims = found if alone is None else np.maximum(alone, found)

@@ -91,6 +91,7 @@ class VerbExtraction:
     instruments: int = 0  # how many of the first `objects` follow "with" / "using"
     mentions: Tuple[Tuple[str, str], ...] = ()  # (form, lemma) of every word that may be a verb
     unknown: Tuple[str, ...] = ()  # words in no English lemma table: maybe typed wrong ("stirr")
+    path: bool = False  # the verb moves its object along a path: "run the pin over the dough"
 
 
 class VerbExtractor:
@@ -154,7 +155,8 @@ class VerbExtractor:
         else:
             objects, instruments = _objects(first, True)
         return VerbExtraction(candidates[0], tuple(candidates), objects=objects,
-                              instruments=instruments, mentions=mentions, unknown=unknown)
+                              instruments=instruments, mentions=mentions, unknown=unknown,
+                              path=_moves_along_a_path(first, candidates[0]))
 
     def _may_be_verb(self, token) -> bool:
         """Whether `token` may be a verb wherever it stands (module docstring)."""
@@ -252,6 +254,8 @@ _NOUN_PHRASE = ('det', 'poss', 'nummod', 'amod', 'compound')
 _PREDICATE = ('appos', 'attr', 'acomp', 'oprd')  # "is the processor clean", "it is a mix"
 _OBJECT_DEPS = ('dobj', 'pobj', 'nsubjpass', 'conj', 'attr', 'oprd', 'npadvmod', 'appos', 'ROOT')
 _INSTRUMENT = ('with', 'using')
+_PATH = ('over', 'across', 'along', 'around', 'round', 'through', 'about')
+_HERE = ('here', 'there')
 
 
 def _after_root_noun(token) -> bool:
@@ -286,6 +290,23 @@ def _given_objects(give) -> Tuple[Tuple[str, ...], ...]:
 def _says_where(sentence) -> bool:
     """Whether a verbless sentence is "the broom's behind the door" (spaCy: a possessive 's)."""
     return any(c.dep_ == 'case' and c.lower_ in ("'s", "’s") for c in sentence.root.children)
+
+
+def _moves_along_a_path(sentence, verb: str) -> bool:
+    """Whether `verb` has an object and a path (`_PATH`) in `sentence`: "move it around the pan".
+
+    The path word may hang on the object ("run the pin over the dough"). Not "put the knife in
+    the drawer", "bring the bowl over here".
+    """
+    for token in sentence:
+        objects = [c for c in token.children if c.dep_ == 'dobj']
+        if token.lemma_.lower() != verb or not objects:
+            continue
+        for child in [c for t in [token] + objects for c in t.children]:
+            if child.lower_ in _PATH and (child.dep_ == 'prep' or child.dep_ == 'prt'
+                                          and not any(c.lower_ in _HERE for c in child.children)):
+                return True
+    return False
 
 
 def _hands_over_or_asks(sentence) -> bool:

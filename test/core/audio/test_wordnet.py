@@ -152,6 +152,18 @@ def test_after_a_verb_that_moves_things_only_its_tool_counts(classifier):
     assert classifier.object_similarities('carry', (('dough',),), 0) == (None, None)
 
 
+PATHS = [('move the cloth across the shelf', 'wipe'), ('pass the pin over the dough', 'roll'),
+         ('bring the spoon over here', None), ('put the knife in the drawer', None)]
+
+
+@pytest.mark.parametrize('text, label', PATHS, ids=[t for t, _ in PATHS])
+def test_a_thing_moved_along_a_path_is_worked_with(classifier, text, label):
+    extraction = classifier.extractor.extract(text)
+    assert extraction.path is (label is not None)
+    result = classifier.classify(text)
+    assert result.prediction.label == (label or UNKNOWN)
+
+
 LISTED_WINS = [('I sweep the floor with the sponge', 'sweep'),
                ('chop the dough', 'cut'), ('stir the batter with the whisk', 'stir')]
 
