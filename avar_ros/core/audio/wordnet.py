@@ -24,7 +24,9 @@ synonyms) this module builds one small table per class list:
   `ASSOC_BASE * share * min(1, log(lift) / log(ASSOC_LIFT)) * (1 - exp(-co_total / ASSOC_COUNT))`.
   A word without any takes, times `ASSOC_GLOSS`, the best association of a noun in the gloss of
   its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir). Stop
-  words take no part: as nouns ("a": vitamin A, "be": beryllium) they joined every gloss.
+  words take no part: as nouns ("a": vitamin A, "be": beryllium) they joined every gloss. A
+  verb most of whose tagged uses (SemCor counts, `CONFIDENT_SHARE`) are its first sense takes
+  none: "roast", "bake", "toast" are what WordNet says, not cutting or rolling.
 - listed nouns: the `tools` and `objects` of an activity (config/activities.yaml) score
   `LISTED_TOOL` / `LISTED_OBJECT` with it, and so do the nouns whose first `NOUN_SENSES` senses
   are kinds of a listed noun's first sense, up to `LISTED_DEPTH` hypernym steps (decayed by
@@ -39,7 +41,8 @@ synonyms) this module builds one small table per class list:
   (lexicographer files verb.contact, verb.change, verb.creation, verb.motion: "push the broom",
   "shell": remove the husks), unless the first sense places, carries or travels (below `PLACING`:
   put, set, lay, bring, carry, pass, walk, move) or is no action (verb.emotion, cognition,
-  perception, possession, communication, stative, social: "love", "forget", "buy", "want");
+  perception, possession, communication, social: "love", "forget", "buy", "want"; a stative
+  first sense does not count: "stretch: occupy a large area", "stretch the pasta sheet");
   only with such a verb (or none) does a tool or object decide the activity ("buy a knife",
   "love this whisk" do not; "pass me the knife" neither: its recipient says so).
   `handling_verbs`: those left out only by `PLACING`; after them only a tool ("with the ladle")
@@ -75,8 +78,11 @@ DERIVED, COMPOUND, PURPOSE, GLOSS, HYPERNYM_DECAY = 0.85, 0.85, 0.8, 0.7, 0.85
 LISTED_TOOL, LISTED_OBJECT, LISTED_DEPTH, LISTED_DECAY = 0.9, 0.8, 2, 0.85
 ACTIVITY_LEXNAMES = ('verb.contact', 'verb.change', 'verb.creation', 'verb.motion')
 NOT_ACTING_LEXNAMES = ('verb.emotion', 'verb.cognition', 'verb.perception', 'verb.possession',
-                       'verb.communication', 'verb.stative', 'verb.social')
+                       'verb.communication', 'verb.social')
 ACTING_SENSES = 3
+# A verb's first sense is a confident one when it holds this share of the verb's tagged uses
+# (SemCor counts, cntlist.rev) and at least this many: such a verb takes no association score.
+CONFIDENT_SHARE, CONFIDENT_COUNT = 0.5, 3
 # First senses below these place, carry or travel, and do not work on the thing: put, set, lay;
 # bring, carry, fetch; pass, walk, move (travel.v.01); leave.
 PLACING = ('put.v.01', 'transport.v.02', 'bring.v.04', 'travel.v.01', 'leave.v.01')
@@ -115,7 +121,7 @@ def open_wordnet(cache: Path):
     folder.mkdir(parents=True, exist_ok=True)
     for name in [f'{kind}.{pos}' for kind in ('data', 'index')
                  for pos in ('noun', 'verb', 'adj', 'adv')] + [
-                     f'{pos}.exc' for pos in ('noun', 'verb', 'adj', 'adv')]:
+                     f'{pos}.exc' for pos in ('noun', 'verb', 'adj', 'adv')] + ['cntlist.rev']:
         target = folder / name
         if not target.is_file() or target.stat().st_size != (WORDNET_DIR / name).stat().st_size:
             shutil.copyfile(WORDNET_DIR / name, target)
@@ -297,6 +303,8 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
         if found:
             nouns[noun] = found
     associated = association_tables(owner, wn)
+    associated['v'] = {verb: found for verb, found in associated['v'].items()
+                       if not _confident_first_sense(wn, verb)}
     for table, extra in ((verbs, associated['v']), (nouns, associated['n'])):
         for word, found in extra.items():
             table.setdefault(word, found)
@@ -383,6 +391,18 @@ def association_tables(owner: Dict[str, str], wn) -> Dict[str, dict]:
             if found and max(found.values()) >= ASSOC_KEEP:
                 out[pos][lemma] = found
     return out
+
+
+def _confident_first_sense(wn, verb: str) -> bool:
+    """Whether most tagged uses of `verb` are its first sense (`CONFIDENT_SHARE`, SemCor).
+
+    "roast: cook with dry heat" (4 of 4), "toast" (5 of 6), "bake" (6 of 8): a verb WordNet
+    relates to no class by such a sense is what it says, other kitchen work; its dictionary
+    association with a class ("toast" beside "slice") is left out.
+    """
+    counts = [sum(lemma.count() for lemma in s.lemmas() if lemma.name() == verb)
+              for s in wn.synsets(verb, 'v')]
+    return bool(counts) and counts[0] >= max(CONFIDENT_COUNT, CONFIDENT_SHARE * sum(counts))
 
 
 def _handles_things(wn, verb: str) -> bool:

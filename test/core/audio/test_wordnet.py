@@ -68,6 +68,12 @@ def test_association_with_a_class_stays_low_for_everyday_verbs(cues):
         assert scores is None or scores.max() < 0.5, (verb, scores)
 
 
+def test_a_verb_whose_tagged_uses_are_mostly_one_sense_takes_no_association(cues):
+    for verb in ('roast', 'bake', 'toast'):  # "toast" beside "slice" in the dictionaries
+        scores = cues.verb(verb)
+        assert scores is None or scores.max() < 0.5, (verb, scores)
+
+
 def test_placing_and_handing_over_are_not_acting_on_a_thing(cues):
     assert not any(cues.acts_on_things(v) for v in ('put', 'hand', 'pass', 'bring', 'forget',
                                                     'carry', 'walk', 'want', 'love', 'buy'))
@@ -105,8 +111,10 @@ def test_listed_nouns_serve_words_wordnet_lacks_in_both_numbers():
 
 def test_a_verb_wordnet_knows_scores_by_wordnet_alone(vectors, cues, classifier):
     cosine = AudioClassifier(vectors, ACTIVITIES).similarities
-    assert np.array_equal(classifier.similarities('sing'), cues.verb('sing'))
-    assert (cosine('sing') > cues.verb('sing') + 0.1).any()  # the cosine would say more
+    wordnet = cues.verb('sing')
+    wordnet = np.zeros(len(LABELS)) if wordnet is None else wordnet
+    assert np.array_equal(classifier.similarities('sing'), wordnet)
+    assert (cosine('sing') > wordnet + 0.1).any()  # the cosine would say more
     assert not cues.knows_verb('zqxv')
     assert np.array_equal(classifier.similarities('zqxv'), cosine('zqxv'))
 
