@@ -19,8 +19,9 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    needs a bit of mixing"), else the first "-ing" word ("time for some sweeping", lemmatised as a
    verb), neither of them modifying a noun ("the mixing bowl is in the cupboard": a kind of
    bowl), else the light verb itself ("I need the salt" -> need), else a noun or proper noun
-   root or interjection root that opens the sentence or has an object and is a known verb lemma:
-   an imperative spaCy mis-tagged ("Brush the floor", "peel", "okay dice the onions").
+   root or interjection root that opens the sentence or has an object and is a known verb lemma,
+   or such an adjective root with an object: an imperative spaCy mis-tagged ("Brush the floor",
+   "peel", "okay dice the onions", "zest the orange": a superlative to spaCy).
 4. Several verbs: the main clause wins over conjuncts and subordinate clauses ("I cut the bread and
    then wipe the table" -> cut), and across sentences the first sentence with a content verb wins
    ("Okay. Now I am going to stir." -> stir). All candidates are returned for inspection.
@@ -197,8 +198,9 @@ class VerbExtractor:
         if opener is not None and root.i in (opener.i, opener.head.i):
             imperatives.append(opener)
         for candidate in imperatives:
-            if (candidate.pos_ in ('NOUN', 'PROPN', 'INTJ')
-                    and candidate.lower_ in self._known_verbs):
+            pos = ('NOUN', 'PROPN', 'INTJ') + (
+                ('ADJ',) if any(c.dep_ == 'dobj' for c in candidate.children) else ())
+            if candidate.pos_ in pos and candidate.lower_ in self._known_verbs:
                 return candidate.lower_
         return None
 

@@ -113,6 +113,7 @@ OBJECTS = [
     ("I'm busy with the peeler", None, (('peeler',),)),
     ('mop the floor with the sponge', 'mop', (('sponge',), ('floor',))),
     ('the dough is in the fridge', None, ()),
+    ('zest the orange', 'zest', (('orange',),)),  # spaCy: a superlative adjective root
 ]
 
 
