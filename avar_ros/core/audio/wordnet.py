@@ -6,7 +6,9 @@ that dough is "stiff enough to knead or roll". From the class words of the activ
 synonyms) this module builds one small table per class list:
 
 - `verbs`: verb lemma -> score per class. A verb scores with a class when one of its first
-  `VERB_SENSES` senses, or a hypernym of it up to `VERB_DEPTH` steps up (a troponym is a manner
+  `VERB_SENSES` senses that is no feeling, thought, perception, possession, communication or
+  social act (`NOT_ACTING_LEXNAMES`: not "mince: make less severe", "heat: arouse feelings" ->
+  stir up), or a hypernym of it up to `VERB_DEPTH` steps up (a troponym is a manner
   of its hypernym), holds a class word (or one with a particle: wipe_up): score
   `VERB_BASE * SENSE_DECAY**rank * DEPTH_DECAY**depth`; or when the sense's gloss holds one
   ("mop: to wash or wipe with a mop"), scored as in a noun's gloss.
@@ -173,6 +175,8 @@ def verb_scores(wn, verb: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
     """Return class -> score of `verb` through its senses, hypernyms and glosses."""
     scores: Dict[str, float] = {}
     for rank, sense in enumerate(wn.synsets(verb, 'v')[:VERB_SENSES]):
+        if sense.lexname() in NOT_ACTING_LEXNAMES:
+            continue
         found = {label: score * VERB_BASE
                  for label, score in synset_scores(sense, owner, verb).items()}
         for label, score in _gloss_scores(wn, sense, owner, prefixes, verb).items():

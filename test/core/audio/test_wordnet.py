@@ -74,6 +74,11 @@ def test_a_verb_whose_tagged_uses_are_mostly_one_sense_takes_no_association(cues
         assert scores is None or scores.max() < 0.5, (verb, scores)
 
 
+def test_senses_of_feeling_or_thought_relate_a_verb_to_no_class(cues):
+    assert cues.verb('heat') is None  # "heat: arouse or excite feelings" shares stir_up
+    assert best(cues.verb('mince')) == 'cut'  # "make less severe" first, then "cut small"
+
+
 def test_placing_and_handing_over_are_not_acting_on_a_thing(cues):
     assert not any(cues.acts_on_things(v) for v in ('put', 'hand', 'pass', 'bring', 'forget',
                                                     'carry', 'walk', 'want', 'love', 'buy'))
