@@ -373,7 +373,7 @@ DEV3_NEUTRAL = (
 # committed before their first measurement; FRESH and KITCHEN became tuning banks. HOLD1 leans on
 # short commands and descriptions of what one is doing, HOLD2 on questions, chat, phrasal verbs
 # and British / American kitchen words; both name the activity by a manner, a near-synonym,
-# only the tool or only the food. Reported, never tuned on, read only as totals.
+# only the tool or only the food. Read only as totals in the third round; tuning banks since.
 HOLD1 = (
     # sweep
     ("grab the broom, the floor's full of crumbs", 'sweep'),
