@@ -7,7 +7,10 @@ Applied to (W, T, 25, 4) windows in the camera frame, before the body frame:
   it, what stays is its estimation error), a camera tilt (3D, about x) or roll (2D, in the image);
 - anisotropic scale (camera aspect, build); isotropic scale and translation need no augmentation:
   the body frame divides by the body size and subtracts the centre;
-- joint dropout: a joint undetected for the whole window (legs behind a table, a missed wrist).
+- joint dropout: a joint undetected for the whole window (a missed wrist, an ear);
+- limb dropout: a limb's outer joints undetected for the whole window, from the elbow or the
+  wrist, the knee or the ankle on (a hand out of the image or behind the body, legs behind a
+  table): real pose estimators lose joints in chains, not one by one.
 Playback speed is augmented when the windows are cut (`train.clip_windows`): a window of
 speed x duration seconds is played back as one of the model's duration.
 """
@@ -15,9 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from avar_ros.core.skeleton.body25 import BODY_25
+from avar_ros.core.skeleton.body25 import BODY_25, JOINT_INDEX
 
 MIRROR = np.asarray(BODY_25.mirror_index)
+# Each limb's joints from the body outwards; a dropped limb loses them from one of the first
+# two on (elbow or wrist, knee or ankle).
+LIMBS = tuple(tuple(JOINT_INDEX[side + name] for name in chain) for side in 'RL' for chain in (
+    ('Elbow', 'Wrist'), ('Knee', 'Ankle', 'Heel', 'BigToe', 'SmallToe')))
 
 
 @dataclass
@@ -29,6 +36,7 @@ class Augmentation:
     tilt: float = 0.15           # 3D: camera tilt about x; 2D: roll in the image plane
     scale: float = 0.1           # per-axis factor uniform in 1 +- scale
     joint_dropout: float = 0.05  # probability per joint and window
+    limb_dropout: float = 0.0    # probability per limb and window
 
 
 def _rotation(axis: int, angle: np.ndarray) -> np.ndarray:
@@ -61,6 +69,12 @@ def augment(joints: np.ndarray, is_3d: bool, rng: np.random.Generator,
                       joints[..., :3] - centre[:, None, None])
     joints[..., :3] = np.where(present, moved + centre[:, None, None], joints[..., :3])
     dropped = rng.uniform(size=(count, 1, joints.shape[2])) < options.joint_dropout
+    if options.limb_dropout > 0:
+        for limb in LIMBS:
+            lost = rng.uniform(size=count) < options.limb_dropout
+            first = rng.integers(0, 2, size=count)
+            for depth, joint in enumerate(limb):
+                dropped[:, 0, joint] |= lost & (first <= depth)
     joints[..., 3] = np.where(dropped, 0.0, joints[..., 3])
     joints[..., :3] = np.where(dropped[..., None], 0.0, joints[..., :3])
     return joints

@@ -43,7 +43,8 @@ NOSE = JOINT_INDEX['Nose']
 class TrainOptions:
     """Everything a training run depends on (recorded in the model file).
 
-    window_duration, train_hop and min_frames of 0 and mirror None are derived from the data
+    window_duration, train_hop and min_frames of 0, mirror and limb_dropout None are derived from
+    the data
     (`derive_timing`); the model file records the values used.
     """
 
@@ -57,6 +58,7 @@ class TrainOptions:
     max_missing_fraction: float = 0.7
     epochs: int = 60
     patience: int = 8              # epochs without a better validation loss before stopping
+    stop_windows: int = 600        # validation windows whose loss stops early (0 = all)
     batch_size: int = 32
     lr: float = 2e-3
     lr_decay: float = 1.0          # factor on the learning rate after every epoch
@@ -68,6 +70,7 @@ class TrainOptions:
     augment: bool = True           # class balancing, on-the-fly augmentation, speed variants
     speed: float = 0.2             # speed variants at 1 / (1 + speed) and 1 + speed
     mirror: Optional[float] = None  # left/right mirrored share; None = `mirror_probability`
+    limb_dropout: Optional[float] = None  # windows losing a limb, per limb; None = derived
     epoch_windows: int = 1000      # training windows drawn per epoch (with replacement if fewer)
     split: str = 'auto'            # 'clips' 70/20/10, 'time' (early/later part of each clip), auto
     refit: str = 'off'             # 'on' retrain on train + val, 'off', 'auto' = on for 'time'
@@ -87,6 +90,21 @@ def mirror_probability(options: TrainOptions) -> float:
     return 0.0 if options.split == 'time' else 0.5
 
 
+def limb_dropout_share(options: TrainOptions) -> float:
+    """Return the share of training windows that lose a limb's outer joints, per limb.
+
+    `options.limb_dropout`, else 0.05 for the time split and 0 otherwise. A few recordings per
+    class show a few occlusions only; on a 2D stand-in of held postures the network then called
+    left_up both_up or left_side in the later windows where the right or the left arm was lost,
+    where a random forest on summaries did not (96.2 vs 98.5 %; 98.5 % with it). Many clips of
+    a class bring their own occlusions: there it cost 0.2-0.8 points of synthetic validation
+    accuracy (docs/vision.md, "Limb dropout").
+    """
+    if options.limb_dropout is not None:
+        return options.limb_dropout
+    return 0.05 if options.split == 'time' else 0.0
+
+
 def refit_wanted(options: TrainOptions) -> bool:
     """Return whether to retrain on training + validation windows ('auto': the time split).
 
@@ -102,7 +120,7 @@ def refit_wanted(options: TrainOptions) -> bool:
 
 
 def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) -> TrainOptions:
-    """Fill split, window_duration, train_hop, min_frames and mirror ('auto', 0, None).
+    """Fill split, window_duration, train_hop, min_frames, mirror, limb_dropout ('auto', 0, None).
 
     The split is by time when a class has fewer than CLIP_SPLIT_MIN clips (`split_mode`). The
     window is 2 s, or less when the shorter clips (20th percentile) are short: half their
@@ -127,6 +145,7 @@ def derive_timing(sequences: Sequence[SkeletonSequence], options: TrainOptions) 
         frames = 0.5 * out.window_duration * np.percentile(rates, 10)
         out.min_frames = int(np.clip(np.floor(frames), 3, 8))
     out.mirror = mirror_probability(out)
+    out.limb_dropout = limb_dropout_share(out)
     return out
 
 
@@ -350,6 +369,18 @@ def metrics(probabilities: np.ndarray, labels: np.ndarray, num_classes: int) -> 
             'windows': int(len(labels)), 'confusion': confusion.tolist()}
 
 
+def stopping_windows(count: int, limit: int, seed: int) -> np.ndarray:
+    """Return the indices of the validation windows whose loss decides the early stopping.
+
+    All of them up to `limit` (0: no limit), else a seeded draw of `limit`: the pass over the
+    validation windows after every epoch took as long as the epoch's training steps on the 1881
+    windows of a 300-clips-per-class set. The validation figures a run reports use every window.
+    """
+    if limit <= 0 or count <= limit:
+        return np.arange(count)
+    return np.sort(np.random.default_rng(seed).choice(count, limit, replace=False))
+
+
 EVAL_BATCH = 64  # windows per eval-mode pass: one pass over thousands took twice as long
 
 
@@ -406,14 +437,16 @@ class Trainer:
         Args:
             epoch_data: epoch -> ((W, N, 9) normalised node features, (W,) class indices) of
                 that epoch's (freshly augmented) training windows.
-            val_x: (V, N, 9) features of the validation windows.
+            val_x: (V, N, 9) features of the validation windows (at most `stop_windows` of
+                them are evaluated after each epoch: `stopping_windows`).
             val_y: (V,) their class indices.
             progress: show a tqdm bar over epochs.
             keep_last: no early stopping: run every epoch and keep the last one's weights.
         """
         from tqdm import tqdm
         opts = self.options
-        vx, vy = torch.from_numpy(val_x), torch.from_numpy(val_y)
+        keep = stopping_windows(len(val_y), opts.stop_windows, opts.seed)
+        vx, vy = torch.from_numpy(val_x[keep]), torch.from_numpy(val_y[keep])
         generator = torch.Generator().manual_seed(opts.seed)
         schedule = torch.optim.lr_scheduler.ExponentialLR(self.optimiser, opts.lr_decay)
         best, best_state, waited = float('inf'), None, 0
@@ -516,7 +549,8 @@ def _training_stream(part: WindowData, options: TrainOptions, rng: np.random.Gen
         joints = part.joints[pick]
         if options.augment:
             joints = augment(joints, part.is_3d, rng,
-                             Augmentation(mirror=mirror_probability(options)))
+                             Augmentation(mirror=mirror_probability(options),
+                                          limb_dropout=limb_dropout_share(options)))
         x = (node_features(part.stamps[pick], joints, part.is_3d) - mean) / std
         return x.astype(np.float32), part.labels[pick]
     return mean, std, epoch_data, len(part.labels) - count

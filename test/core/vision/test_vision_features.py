@@ -178,3 +178,21 @@ def test_mirroring_swaps_left_and_right_joints():
                                atol=1e-5)
     np.testing.assert_allclose(flipped[:, index['LWrist'], 1:], joints[:, index['RWrist'], 1:],
                                atol=1e-5)
+
+
+def test_limb_dropout_loses_a_limb_from_its_elbow_or_wrist_outwards():
+    _, joints = resample(*window(9), 10)
+    rng = np.random.default_rng(0)
+    from avar_ros.core.vision.augment import Augmentation, LIMBS
+    index = BODY_25.joint_index
+    batch = np.repeat(joints[None], 400, 0)
+    out = augment(batch, True, rng, Augmentation(0.0, 0.0, 0.0, 0.0, 0.0, limb_dropout=0.3))
+    absent = out[..., 3].max(1) == 0.0                       # (400, 25)
+    assert np.all(absent[:, index['RElbow']] <= absent[:, index['RWrist']])  # outwards only
+    assert np.all(absent[:, index['LElbow']] <= absent[:, index['LWrist']])
+    assert 0.2 < absent[:, [index['RWrist'], index['LWrist']]].mean() < 0.4  # per limb
+    assert 0.05 < absent[:, index['RElbow']].mean() < 0.25    # half of those from the elbow
+    limb_joints = {j for limb in LIMBS for j in limb}
+    others = [j for j in range(25) if j not in limb_joints]
+    assert not absent[:, others].any()  # the window sees every joint
+    np.testing.assert_array_equal(out[..., :3][absent[:, None].repeat(out.shape[1], 1)], 0.0)
