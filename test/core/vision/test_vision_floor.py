@@ -16,10 +16,10 @@ from avar_ros.core.vision.window import SlidingWindows
 MODEL = Path(__file__).resolve().parents[3] / 'models' / 'vision_default.npz'
 FLOOR_SEED = 7301
 CLIPS_PER_CLASS = 12
-# Measured on the committed model: 95.3 % of these 215 windows, weakest class wipe 87.5 % (28 of
-# 32), stir 90.0 % (27 of 30); 97.0 % on 40 fresh clips per class of seed 999, weakest stir 91.1 %
-# (`avar data generate --clips-per-class 40 --seed 999`, `avar evaluate vision --split all`). The
-# same protocol on eight other seeds: 93.7-99.6 % (docs/vision.md). The floor.
+# Measured on the committed model: 95.8 % of these 215 windows, weakest class stir 90.0 % (27 of
+# 30), wipe 90.6 % (29 of 32); 97.5 % on 40 fresh clips per class of seed 999, weakest peel and
+# stir 95.0 % (`avar data generate --clips-per-class 40 --seed 999`, `avar evaluate vision --split
+# all`). The same protocol on eight other seeds: 93.2-99.6 % (docs/vision.md). The floor.
 MIN_WINDOW_ACCURACY = 0.93
 MIN_CLASS_ACCURACY = 0.85
 

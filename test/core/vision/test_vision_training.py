@@ -9,8 +9,8 @@ from avar_ros.core.data.synthetic import generate_clip
 from avar_ros.core.vision.features import fine_length
 from avar_ros.core.vision.train import (balance_augment, dataset_windows,
                                         derive_timing, metrics, speed_variants, split_clips,
-                                        split_mode, time_parts, train, TrainOptions, VAL_FRACTION,
-                                        WindowData, window_nose)
+                                        split_mode, stopping_windows, time_parts, train,
+                                        TrainOptions, VAL_FRACTION, WindowData, window_nose)
 
 CLASSES = ['sweep', 'cut', 'roll']
 
@@ -37,6 +37,18 @@ def test_timing_follows_the_clips_when_they_are_short():
     assert derive_timing(long_clips, by_clip).mirror == 0.5
     assert by_time.mirror == 0.0  # few recordings: their classes may differ by side
     assert derive_timing(long_clips, TrainOptions(mirror=0.25)).mirror == 0.25
+    assert by_time.limb_dropout == 0.05  # few recordings: few occlusions of their own
+    assert derive_timing(long_clips, by_clip).limb_dropout == 0.0
+    assert derive_timing(long_clips, TrainOptions(limb_dropout=0.2)).limb_dropout == 0.2
+
+
+def test_early_stopping_sees_a_seeded_draw_of_at_most_stop_windows():
+    np.testing.assert_array_equal(stopping_windows(400, 600, 0), np.arange(400))
+    np.testing.assert_array_equal(stopping_windows(1881, 0, 0), np.arange(1881))
+    drawn = stopping_windows(1881, 600, 3)
+    assert len(drawn) == 600 == len(set(drawn)) and np.all(np.diff(drawn) > 0)
+    np.testing.assert_array_equal(drawn, stopping_windows(1881, 600, 3))
+    assert not np.array_equal(drawn, stopping_windows(1881, 600, 4))
 
 
 def test_few_clips_per_class_are_split_in_time():
