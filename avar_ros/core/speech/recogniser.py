@@ -146,6 +146,7 @@ class WhisperRecogniser:
         self._model = WhisperModel(str(self.model_dir), device='cpu', compute_type='int8',
                                    cpu_threads=threads, local_files_only=True)
         self.beam_size = beam_size
+        self.threads = threads
         self.prompt = prompt
         self.context_pad = context_pad
         self.denoise = denoise
@@ -169,14 +170,22 @@ class WhisperRecogniser:
         speech comes back with empty text and `no_speech` set. With `second_look` False a
         transcript that names no activity is not rescored yet but comes back `pending`, for
         `second_look` once it is known to be wanted (a speculative decode that was confirmed).
+        The numpy side runs on `threads` BLAS threads whatever the process set before (a vision
+        classifier limits them to one): the thread count changes the sums, and with them a
+        borderline transcript.
         """
+        from threadpoolctl import threadpool_limits
+        with threadpool_limits(limits=self.threads, user_api='blas'):
+            return self._transcribe(audio, second_look)
+
+    def _transcribe(self, audio: np.ndarray, second_look: bool) -> Recognition:
         audio = spectral_subtraction(audio, RECOGNISER_RATE, self.denoise)
         pad = np.random.default_rng(0).normal(0.0, PAD_NOISE, int(PAD * RECOGNISER_RATE))
         x = np.concatenate([pad, np.asarray(audio, np.float64)
                             + np.random.default_rng(1).normal(0.0, PAD_NOISE, len(audio)), pad])
         if self.context_pad > 0:
             result = self._transcribe_short(x.astype(np.float32))
-            return self.second_look(result) if second_look else result
+            return self._second_look(result) if second_look else result
         segments, _ = self._model.transcribe(
             x.astype(np.float32), language='en', beam_size=self.beam_size,
             initial_prompt=self.prompt or None, condition_on_previous_text=False,
@@ -249,7 +258,13 @@ class WhisperRecogniser:
         scored by the sum of its token log-probabilities given the audio and the prompt
         (Whisper's alignment pass, one text per call: batching and the median filter cost more
         than they save); the confidence of a rewrite is exp(its per-token mean).
+        Runs on `threads` BLAS threads, as `transcribe`.
         """
+        from threadpoolctl import threadpool_limits
+        with threadpool_limits(limits=self.threads, user_api='blas'):
+            return self._second_look(result)
+
+    def _second_look(self, result: Recognition) -> Recognition:
         if result.pending is None:
             return result
         encoded, frames, prompt = result.pending

@@ -98,3 +98,19 @@ def test_a_later_hypothesis_naming_the_activity_is_taken_when_more_likely(kitche
     assert 'peel' not in best.text.lower()
     assert 'peel' in taken.text.lower() and recogniser.nbest_picked == before + 1
     assert kept.text == best.text and recogniser.nbest_picked == before + 1
+
+
+def test_a_blas_limit_set_earlier_in_the_process_does_not_change_the_transcript(
+        kitchen_recogniser):
+    from threadpoolctl import threadpool_limits
+    samples, rate = speak('I will peel the potatoes', Voice('en-gb-scotland', 150))
+    audio = resample(samples.astype(np.float32) / 32768, rate)
+    recogniser = kitchen_recogniser
+    recogniser.rescore_margin, recogniser.hypotheses = 0.0, 1
+    try:
+        own = recogniser.transcribe(audio).text
+        with threadpool_limits(limits=1, user_api='blas'):  # as a vision classifier sets it
+            limited = recogniser.transcribe(audio).text
+    finally:
+        recogniser.rescore_margin, recogniser.hypotheses = RESCORE_MARGIN, HYPOTHESES
+    assert limited == own  # one BLAS thread heard 'peel' where two heard 'be on'
