@@ -44,8 +44,7 @@ class TrainOptions:
     """Everything a training run depends on (recorded in the model file).
 
     window_duration, train_hop and min_frames of 0, mirror and limb_dropout None are derived from
-    the data
-    (`derive_timing`); the model file records the values used.
+    the data (`derive_timing`); the model file records the values used.
     """
 
     arch: str = 'gn'               # 'gn' graph network (conf, steps) or 'stgcn' (stgcn.py)
@@ -374,7 +373,8 @@ def stopping_windows(count: int, limit: int, seed: int) -> np.ndarray:
 
     All of them up to `limit` (0: no limit), else a seeded draw of `limit`: the pass over the
     validation windows after every epoch took as long as the epoch's training steps on the 1881
-    windows of a 300-clips-per-class set. The validation figures a run reports use every window.
+    windows of a 300-clips-per-class set. The learning curves show the draw; the validation
+    figures a run reports use every window.
     """
     if limit <= 0 or count <= limit:
         return np.arange(count)
