@@ -43,11 +43,17 @@ def _interp(times: np.ndarray, stamps: np.ndarray, values: np.ndarray) -> np.nda
     """Linear interpolation of (F, ...) values at `times`, held constant beyond the stamps."""
     if len(stamps) == 1:
         return np.broadcast_to(values[:1], (len(times),) + values.shape[1:]).copy()
-    right = np.clip(np.searchsorted(stamps, times, side='right'), 1, len(stamps) - 1)
+    right = np.maximum(np.minimum(np.searchsorted(stamps, times, side='right'),
+                                  len(stamps) - 1), 1)
     left = right - 1
-    w = np.clip((times - stamps[left]) / (stamps[right] - stamps[left]), 0.0, 1.0)
+    w = _unit_clip((times - stamps[left]) / (stamps[right] - stamps[left]))
     w = w.reshape((-1,) + (1,) * (values.ndim - 1)).astype(np.float32)
     return values[left] * (1 - w) + values[right] * w
+
+
+def _unit_clip(x: np.ndarray) -> np.ndarray:
+    """Clip x to [0, 1] in its own memory (np.clip costs several times more on small arrays)."""
+    return np.maximum(np.minimum(x, 1.0, out=x), 0.0, out=x)
 
 
 @lru_cache(maxsize=16)
@@ -80,43 +86,48 @@ def resample(stamps: np.ndarray, joints: np.ndarray,
     """
     seconds = stamp_seconds(stamps)
     joints = np.asarray(joints, np.float32)
-    fine_times = np.linspace(0.0, seconds[-1], fine_length(n_frames))
-    detected = joints[..., 3] > 0.0
-    fine = _interp(fine_times, seconds, joints)  # every joint over all frames
-    missing = np.flatnonzero(~detected.all(0))   # joints missing in some frames: over the rest
-    if len(missing):
-        fine[:, missing, :3] = _interp_detected(fine_times, seconds, joints[:, missing, :3],
-                                                detected[:, missing])
-    return fine_times, fine
+    fine = fine_length(n_frames)
+    fine_times = np.arange(fine) * (seconds[-1] / (fine - 1))
+    resampled = np.empty((fine,) + joints.shape[1:], np.float32)
+    resampled[..., 3] = _interp(fine_times, seconds, joints[..., 3])
+    resampled[..., :3] = _interp_detected(fine_times, seconds, joints)
+    return fine_times, resampled
 
 
-def _interp_detected(times: np.ndarray, stamps: np.ndarray, values: np.ndarray,
-                     detected: np.ndarray) -> np.ndarray:
-    """Interpolate each joint of (F, K, 3) values over its detected frames only, at `times`.
+def _interp_detected(times: np.ndarray, stamps: np.ndarray, joints: np.ndarray) -> np.ndarray:
+    """Interpolate each joint's position over its detected frames only, at `times`.
 
-    For every joint at once, the same as `_interp` on that joint's detected frames: linear between
-    the detected frames around a time, held beyond the first and last; 0 where never detected.
+    Per joint, the same as `_interp` on that joint's detected frames: linear between the detected
+    frames around a time, held beyond the first and last; 0 where never detected. All joints go
+    through one `np.interp` per axis: joint k's detected stamps are shifted by k times a span
+    longer than the window, and its query times are clamped to its own first and last detection.
+
+    Args:
+        times: (T,) query seconds, within [stamps[0], stamps[-1]].
+        stamps: (F,) strictly increasing seconds.
+        joints: (F, K, 4) x, y, z, confidence; detected where the confidence is > 0.
+
+    Returns:
+        (T, K, 3) float32.
     """
-    count = len(stamps)
-    frames = np.arange(count)[:, None]
-    last = np.maximum.accumulate(np.where(detected, frames, -1), 0)           # last seen <= f
-    first = np.minimum.accumulate(np.where(detected, frames, count)[::-1], 0)[::-1]
-    upcoming = np.concatenate([first[1:], first[-1:]])                         # first seen > f
-    upcoming[-1] = count
-    upcoming = np.where(upcoming < count, upcoming, last)    # after the last detection: hold it
-    last = np.where(last >= 0, last, first)                  # before the first: hold that one
-    never = last >= count
-    frame = np.searchsorted(stamps, times, side='right') - 1
-    left, right = last[frame], upcoming[frame]               # (T, K)
-    left[never[frame]] = right[never[frame]] = 0
-    span = stamps[right] - stamps[left]
-    held = span <= 0
-    w = np.clip((times[:, None] - stamps[left]) / np.where(held, 1.0, span), 0.0, 1.0)
-    w[held] = 0.0
-    w = w.astype(np.float32)[..., None]
-    joint = np.arange(values.shape[1])
-    out = values[left, joint] * (1 - w) + values[right, joint] * w
-    out[:, never[0]] = 0.0
+    detected = joints[..., 3] > 0.0
+    out = np.zeros((len(times), joints.shape[1], 3), np.float32)
+    counts = detected.sum(0)
+    seen = np.flatnonzero(counts)
+    if not len(seen):
+        return out
+    joint, frame = np.nonzero(detected[:, seen].T)  # sorted by joint, then by frame
+    shift = stamps[-1] - stamps[0] + 1.0
+    points = stamps[frame] + joint * shift
+    ends = np.cumsum(counts[seen])
+    first, last = stamps[frame[ends - counts[seen]]], stamps[frame[ends - 1]]
+    queries = np.minimum(np.maximum(times, first[:, None]), last[:, None])
+    queries += np.arange(len(seen))[:, None] * shift     # (K', T)
+    known = np.take(joints.reshape(-1, joints.shape[-1]), frame * joints.shape[1] + seen[joint],
+                    axis=0).T                              # (4, points): x, y, z, confidence
+    queries = queries.ravel()
+    for axis in range(3):
+        out[:, seen, axis] = np.interp(queries, points, known[axis]).reshape(len(seen), -1).T
     return out
 
 
@@ -138,12 +149,15 @@ def _present_mean(joints: np.ndarray, present: np.ndarray, indices) -> Tuple[np.
     return total / np.maximum(count, 1.0)[..., None, None], count > 0
 
 
-def _turn(vectors: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    """Turn (..., *, 3) vectors about the y axis by -angle (...,): the angle's direction -> +x."""
-    shape = angle.shape + (1,) * (vectors.ndim - angle.ndim - 1)
+def _turned(joints: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Return (..., T, 25, 4) joints turned about the y axis by -angle (...,): angle -> +x."""
+    shape = angle.shape + (1, 1)
     cos, sin = np.cos(angle).reshape(shape), np.sin(angle).reshape(shape)
-    x, y, z = vectors[..., 0], vectors[..., 1], vectors[..., 2]
-    return np.stack([cos * x + sin * z, y, -sin * x + cos * z], -1)
+    x, z = joints[..., 0], joints[..., 2]
+    turned = joints.copy()
+    turned[..., 0] = cos * x + sin * z
+    turned[..., 2] = cos * z - sin * x
+    return turned
 
 
 def body_frame(joints: np.ndarray, is_3d: bool) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -160,12 +174,19 @@ def body_frame(joints: np.ndarray, is_3d: bool) -> Tuple[np.ndarray, np.ndarray,
     """
     joints = np.asarray(joints, np.float32)
     present = joints[..., 3].max(-2) > 0.0                       # (..., 25)
+    if is_3d:  # the turn first: centre, sizes and presence do not change under it
+        pairs = np.array(PAIRS)
+        ok = (present[..., pairs[:, 0]] & present[..., pairs[:, 1]])[..., None, :, None]
+        across = ((joints[..., pairs[:, 0], :3] - joints[..., pairs[:, 1], :3]) * ok).sum((-3, -2))
+        angle = np.arctan2(across[..., 2], across[..., 0])      # about y (down): x-z plane
+        joints = _turned(joints, angle)
     centre, has_centre = _present_mean(joints, present, (NECK, MID_HIP))
     if not has_centre.all():  # no Neck nor MidHip: the mean of the joints present
         anywhere, _ = _present_mean(joints, present, range(NUM_JOINTS))
         centre = np.where(has_centre[..., None, None], centre, anywhere)
     both = present[..., NECK] & present[..., MID_HIP]
-    torso = np.linalg.norm(joints[..., NECK, :3] - joints[..., MID_HIP, :3], axis=-1).mean(-1)
+    spine = joints[..., NECK, :3] - joints[..., MID_HIP, :3]
+    torso = np.sqrt((spine * spine).sum(-1)).mean(-1)
     relative = (joints[..., :3] - centre[..., None, :]) * present[..., None, :, None]
     size = torso.astype(np.float64)  # float64 either way (the spread below is)
     if not (both & (torso > 0)).all():  # no torso: twice the RMS distance to the centre
@@ -174,13 +195,6 @@ def body_frame(joints: np.ndarray, is_3d: bool) -> Tuple[np.ndarray, np.ndarray,
         size = np.where(both & (torso > 0), torso, 2.0 * spread)
     size = np.where(size > 0, size, 1.0)[..., None, None]
     positions, centre = relative / size[..., None], centre / size
-    if is_3d:
-        across = np.zeros(joints.shape[:-3] + (3,), np.float32)
-        for right, left in PAIRS:
-            ok = (present[..., right] & present[..., left])[..., None]
-            across += np.where(ok, (joints[..., right, :3] - joints[..., left, :3]).mean(-2), 0)
-        angle = np.arctan2(across[..., 2], across[..., 0])      # about y (down): x-z plane
-        positions, centre = _turn(positions, angle), _turn(centre, angle)
     return positions.astype(np.float32), centre.astype(np.float32), present
 
 
@@ -194,10 +208,20 @@ def time_derivative(values: np.ndarray, stamps: np.ndarray) -> np.ndarray:
     Returns:
         (..., T, K, 3) per second.
     """
-    steps = np.arange(values.shape[-3])
-    low, high = np.maximum(steps - 1, 0), np.minimum(steps + 1, len(steps) - 1)
-    dt = (stamps[..., high] - stamps[..., low])[..., None, None]
-    return (values[..., high, :, :] - values[..., low, :, :]) / dt
+    if values.shape[-3] < 3:  # two steps: the one difference for both
+        dt = (stamps[..., 1:] - stamps[..., :1])[..., None, None]
+        return np.concatenate([values[..., 1:, :, :] - values[..., :1, :, :]] * 2, -3) / dt
+    out = np.empty(np.broadcast_shapes(values.shape, stamps.shape + (1, 1)), np.result_type(
+        values, stamps))
+    out[..., 1:-1, :, :] = values[..., 2:, :, :] - values[..., :-2, :, :]
+    out[..., :1, :, :] = values[..., 1:2, :, :] - values[..., :1, :, :]
+    out[..., -1:, :, :] = values[..., -1:, :, :] - values[..., -2:-1, :, :]
+    dt = np.empty(stamps.shape)
+    dt[..., 1:-1] = stamps[..., 2:] - stamps[..., :-2]
+    dt[..., :1] = stamps[..., 1:2] - stamps[..., :1]
+    dt[..., -1:] = stamps[..., -1:] - stamps[..., -2:-1]
+    out /= dt[..., None, None]
+    return out
 
 
 def node_features(stamps: np.ndarray, joints: np.ndarray, is_3d: bool) -> np.ndarray:

@@ -2,7 +2,9 @@
 
 Importing torch costs a node ~190 MB of resident memory; this path keeps vision_node lean.
 Normalisation uses per-row statistics (LayerNorm, one-group GroupNorm), dropout is the identity,
-and the 3x3 convolutions of the tiny TabCNN images are unrolled into dense matrices.
+and the 3x3 convolutions of the tiny TabCNN images are unrolled into dense matrices. An NMLP's
+LayerNorm is folded into the linear maps around it (`NumpyNMLP`), which leaves a row scale, an
+offset and the ReLU of the 7 elementwise passes of a plain LayerNorm and ReLU.
 """
 from typing import Dict, List, Mapping
 
@@ -13,12 +15,18 @@ from avar_ros.core.vision.config import AGGREGATIONS, block_sizes
 from avar_ros.core.vision.graph import NUM_EDGE_TYPES, topology
 
 NORM_EPS = 1e-5  # torch.nn.LayerNorm / GroupNorm default
+GAIN_FLOOR = 1e-12  # |gain| below it is taken as it (a gain of exactly 0 stays finite)
 
 
 def _linear(weights: Mapping[str, np.ndarray], layer: str):
     """Return (W^T, b) of a linear layer, ready for x @ W^T + b."""
     return (np.ascontiguousarray(weights[f'{layer}.weight'].T, np.float32),
             weights[f'{layer}.bias'].astype(np.float32))
+
+
+def _relu_(x: np.ndarray) -> np.ndarray:
+    """ReLU in x's own memory; a product with the mask is branch-free, np.maximum with 0 is not."""
+    return np.multiply(x, x > 0.0, out=x)
 
 
 def _normalise_relu_(x: np.ndarray, gain: np.ndarray, shift: np.ndarray) -> np.ndarray:
@@ -33,33 +41,63 @@ def _normalise_relu_(x: np.ndarray, gain: np.ndarray, shift: np.ndarray) -> np.n
     x *= 1.0 / np.sqrt(variance + NORM_EPS)
     x *= gain
     x += shift
-    return np.maximum(x, 0.0, out=x)
+    return _relu_(x)
+
+
+def _rescale_relu_(x: np.ndarray, offset: np.ndarray) -> np.ndarray:
+    """ReLU(x / RMS(x) + offset) per row, in x's own memory (x is overwritten).
+
+    The rows of x have zero mean by construction (`NumpyNMLP`), so their RMS is the standard
+    deviation LayerNorm divides by.
+    """
+    mean_square = np.einsum('...i,...i->...', x, x)[..., None]
+    x *= 1.0 / np.sqrt(mean_square * (1.0 / x.shape[-1]) + NORM_EPS)
+    x += offset
+    return _relu_(x)
 
 
 class NumpyNMLP:
-    """NMLP block: (M, size_in) -> (M, size_out)."""
+    """NMLP block: (M, size_in) -> (M, size_out), its LayerNorms folded into the linear maps.
+
+    Each hidden layer is ReLU(LayerNorm(x W + b) * gain + shift). Exactly the same function:
+    - the columns of W and b are centred (the row mean of x W + b is then 0: no mean to subtract);
+    - a column with a negative gain is negated (the normalised value changes sign, the RMS not);
+    - ReLU(n * gain + shift) = |gain| ReLU(n + shift / |gain|), and |gain| scales the rows of the
+      next linear map.
+    """
 
     def __init__(self, weights: Mapping[str, np.ndarray], prefix: str, layers: int):
-        """Collect the weights of block `prefix`."""
+        """Collect the weights of block `prefix` and fold its normalisations."""
         self.layers = []
+        scale = None  # |gain| of the previous layer, to fold into this layer's rows
         for i in range(layers):
             w, b = _linear(weights, f'{prefix}.layers.{i}.linear')
+            if scale is not None:
+                w = w * scale[:, None]
             norm = f'{prefix}.layers.{i}.norm'
-            self.layers.append((w, b, weights[f'{norm}.weight'].astype(np.float32),
-                                weights[f'{norm}.bias'].astype(np.float32)))
-        self.out = _linear(weights, f'{prefix}.out')
+            gain = weights[f'{norm}.weight'].astype(np.float64)
+            sign = np.where(gain < 0, -1.0, 1.0)
+            scale = np.maximum(np.abs(gain), GAIN_FLOOR)
+            w = (w - w.mean(1, keepdims=True)) * sign
+            b = (b - b.mean()) * sign
+            offset = weights[f'{norm}.bias'] / scale
+            self.layers.append(tuple(a.astype(np.float32) for a in (w, b, offset)))
+        w, b = _linear(weights, f'{prefix}.out')
+        self.out = ((w * scale[:, None]).astype(np.float32), b)
         self.first = self.layers[0][:2]
 
     def after(self, x: np.ndarray) -> np.ndarray:
-        """Apply the block to the output of its first linear map (`first`)."""
-        for k, (w, b, gain, shift) in enumerate(self.layers):
+        """Apply the block to the output of its first linear map (`first`), (..., hidden)."""
+        lead = x.shape[:-1]
+        x = x.reshape(-1, x.shape[-1])  # one matrix product, not one per leading index
+        for k, (w, b, offset) in enumerate(self.layers):
             if k:
                 x = x @ w
                 x += b
-            x = _normalise_relu_(x, gain, shift)
+            x = _rescale_relu_(x, offset)
         x = x @ self.out[0]
         x += self.out[1]
-        return x
+        return x.reshape(lead + (-1,))
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """Apply the block."""
@@ -182,7 +220,7 @@ class NumpyGraphNetwork:
         self._edge_w = {'encoded': w[:d], 'latent': w[d:2 * d],
                         'type': np.ascontiguousarray(w[2 * d:])}  # (2, h): one row per type
         w, self._node_bias = self.blocks['core_node'].first
-        self._node_w = {'encoded': w[:d], 'latent': w[d:2 * d], 'aggregate': w[2 * d:3 * d],
+        self._node_w = {'encoded': w[:d], 'latent_aggregate': w[d:3 * d],
                         'global_encoded': w[3 * d:4 * d], 'global_latent': w[4 * d:]}
         self._node_w = {k: np.ascontiguousarray(v) for k, v in self._node_w.items()}
         self._edge_w = {k: np.ascontiguousarray(v) for k, v in self._edge_w.items()}
@@ -195,18 +233,20 @@ class NumpyGraphNetwork:
         table = self.blocks['core_edge'].after(sender[:, :, None] + self._edge_w['type'])
         table = table.reshape(batch, num_nodes * NUM_EDGE_TYPES, -1)
         table = np.concatenate([table, np.zeros_like(table[:, :1])], 1)  # the padding row
-        aggregate = table[:, topo.incoming].sum(2)
+        aggregate = np.take(table, topo.incoming[:, 0], axis=1)
+        for slot in topo.incoming.T[1:]:  # slot by slot: faster than one gather and a sum
+            aggregate += np.take(table, slot, axis=1)
         if self.aggregation == 'avg':
             aggregate *= 1.0 / topo.in_degree[None, :, None]
         node_global = (encoded['node_global'] + latent_globals @ self._node_w['global_latent'])
-        pre = latent_nodes @ self._node_w['latent']
+        pre = np.concatenate([latent_nodes, aggregate], -1) @ self._node_w['latent_aggregate']
         pre += encoded['node']
-        pre += aggregate @ self._node_w['aggregate']
         pre += node_global[:, None]
         nodes = self.blocks['core_node'].after(pre)
         per_joint = nodes.reshape(batch, -1, NUM_JOINTS, nodes.shape[-1])  # pooled over time
-        pooled = (per_joint.mean(1) if self.aggregation == 'avg' else per_joint.sum(1)).reshape(
-            batch, -1)
+        pooled = per_joint.sum(1).reshape(batch, -1)
+        if self.aggregation == 'avg':
+            pooled *= 1.0 / per_joint.shape[1]
         globals_ = self.blocks['core_global'](
             np.concatenate([pooled, encoded_globals, latent_globals], -1))
         return nodes, globals_

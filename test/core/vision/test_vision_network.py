@@ -81,6 +81,25 @@ def test_numpy_path_matches_torch_to_float_tolerance(conf):
     assert float(np.abs(expected[-1]).max()) > 1e-3  # a real comparison, not of zeros
 
 
+@pytest.mark.parametrize('conf', ['conf1', 'conf3'])
+def test_folded_layer_norms_match_torch_with_negative_and_zero_gains(conf):
+    config, network = random_network(conf, seed=4, nmlp={'layers': 2})
+    generator = torch.Generator().manual_seed(5)
+    with torch.no_grad():
+        for module in network.modules():
+            if isinstance(module, torch.nn.LayerNorm):
+                module.weight.copy_(torch.randn(module.weight.shape, generator=generator))
+                module.weight[::7] = 0.0
+                module.bias.copy_(torch.randn(module.bias.shape, generator=generator))
+        nodes = torch.randn(3, 250, 9)
+        globals_ = torch.zeros(3, len(CLASSES))
+        expected = [o.numpy() for o in network(nodes, globals_)]
+    got = NumpyGraphNetwork(config, len(CLASSES), network_arrays(network))(
+        nodes.numpy(), globals_.numpy())
+    for e, g in zip(expected, got):
+        np.testing.assert_allclose(g, e, rtol=1e-4, atol=1e-4 * float(np.abs(e).max()))
+
+
 def test_numpy_path_and_classifier_never_import_torch():
     code = ('import sys\n'
             'import avar_ros.core.vision.classifier, avar_ros.core.vision.numpy_model\n'
