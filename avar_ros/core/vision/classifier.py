@@ -94,7 +94,10 @@ class VisionClassifier:
     def logits(self, features: np.ndarray) -> np.ndarray:
         """Return (B, C) logits of the last message-passing step for (B, N, 9) features."""
         zeros = np.broadcast_to(self._zeros, (len(features), self._zeros.shape[1]))
-        return np.asarray(self._network(features, zeros)[-1])
+        if self.model.arch == 'stgcn':
+            return np.asarray(self._network(features, zeros)[-1])
+        last = self._network.latent_globals(features, zeros)[-1]  # the other steps not decoded
+        return np.asarray(self._network.decode(last))
 
     def embeddings(self, windows: Sequence[tuple]) -> np.ndarray:
         """Return the (B, D) float32 embeddings of (stamps, joints) windows.
