@@ -11,7 +11,7 @@ from a base through `_base_` (the mmaction2 pattern) and differ only in the opti
 | conf4 | tabcnn | tabcnn | avg | tabcnn |
 """
 import copy
-from typing import Dict, Mapping, Optional, Tuple
+from typing import Callable, Dict, Mapping, Optional, Tuple
 
 from avar_ros.core.skeleton.body25 import NUM_JOINTS
 from avar_ros.core.vision.graph import NUM_EDGE_TYPES, NUM_NODE_FEATURES
@@ -71,20 +71,29 @@ def resolve_config(name: str, overrides: Optional[Mapping] = None) -> dict:
     return config
 
 
-def validate_config(config: Mapping) -> None:
-    """Check every option of a resolved configuration.
+def option_check(config: Mapping) -> Callable[[bool, str, str], None]:
+    """Return need(ok, key, allowed), which raises a ValueError naming the option unless ok.
 
-    Raises:
-        ValueError: naming the bad key and value and what is allowed.
+    The message names the configuration, the key (dotted for a nested option: "tabcnn.side"),
+    its value and what is allowed.
     """
-    def need(ok: bool, key: str, allowed: str):
+    def need(ok: bool, key: str, allowed: str) -> None:
         if not ok:
             value = config
             for part in key.split('.'):
                 value = value.get(part) if isinstance(value, Mapping) else None
             raise ValueError(f'configuration {config.get("name", "?")!r}: {key}={value!r} '
                              f'is invalid, {allowed}')
+    return need
 
+
+def validate_config(config: Mapping) -> None:
+    """Check every option of a resolved configuration.
+
+    Raises:
+        ValueError: naming the bad key and value and what is allowed.
+    """
+    need = option_check(config)
     for key in ('encoder', 'core', 'decoder'):
         need(config.get(key) in BLOCKS, key, f'must be one of {list(BLOCKS)}')
     need(config.get('aggregation') in AGGREGATIONS, 'aggregation',

@@ -17,6 +17,7 @@ import torch
 from torch import nn
 
 from avar_ros.core.skeleton.body25 import BODY_25, NUM_JOINTS
+from avar_ros.core.vision.config import option_check
 from avar_ros.core.vision.graph import NUM_NODE_FEATURES
 
 NAME = 'stgcn'
@@ -41,10 +42,7 @@ def validate_stgcn_config(config: Mapping) -> None:
     Raises:
         ValueError: naming the bad key and value and what is allowed.
     """
-    def need(ok: bool, key: str, allowed: str):
-        if not ok:
-            raise ValueError(f'configuration {config.get("name")!r}: {key}={config.get(key)!r} '
-                             f'is invalid, {allowed}')
+    need = option_check(config)
 
     def integers(value) -> bool:
         return (isinstance(value, list) and len(value) > 0
