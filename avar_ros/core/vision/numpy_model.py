@@ -25,7 +25,7 @@ def _linear(weights: Mapping[str, np.ndarray], layer: str):
 
 
 def _relu_(x: np.ndarray) -> np.ndarray:
-    """ReLU in x's own memory; a product with the mask is branch-free, np.maximum with 0 is not."""
+    """Apply the ReLU in x's own memory; a product with the mask is branch-free, np.maximum not."""
     return np.multiply(x, x > 0.0, out=x)
 
 
