@@ -19,6 +19,8 @@ Two banks beside the generated ones of `avar_ros.core.data.spoken_lines.unlisted
   committed before their first measurement; from then on `FRESH` and `KITCHEN` are tuning banks.
 - `HOLD3`, `HOLD4`: written in one go in the fourth round, before any change of that round, and
   committed before their first measurement; from then on every other bank is a tuning bank.
+- `HOLD5`, `HOLD6`: written in one go in the sixth round, before any change of that round, and
+  committed before their first measurement; from then on `HOLD3` and `HOLD4` are tuning banks.
 
 Each activity line names its activity by a manner or near-synonym verb, a tool, or only the thing
 worked on; `*_NEUTRAL` lines name tools and objects in talk that names no activity. Labels are
@@ -745,4 +747,197 @@ HOLD4_NEUTRAL = (
     'the lino needs replacing', 'my mezzaluna is blunt', 'the margaritas were too strong',
     'what time is the game on', "the avocados aren't ripe yet",
     'I love the smell of fresh bread', 'does anyone want coffee',
+)
+
+# Sixth round (issue 11): two banks written in one go before any change of that round and
+# committed before their first measurement; from then on HOLD1 to HOLD4 are tuning banks too.
+# Everyday kitchen talk, no brands or rare jargon: near-synonym and manner verbs, only a tool,
+# only the thing worked on, phrasal verbs, questions, past tense and a few typos, with words
+# other than those of config/activities.yaml and of the banks above wherever that was natural.
+# HOLD5 leans on requests to a helper, HOLD6 on telling others what one did or is doing.
+# Reported, never tuned on, read only as totals.
+HOLD5 = (
+    # sweep
+    ('can you clear the cereal off the kitchen tiles', 'sweep'),
+    ('push the spilt rice into a heap by the back door', 'sweep'),
+    ("the hallway's covered in leaves again, could you see to it", 'sweep'),
+    ("where's the long-handled brush, the garage needs doing", 'sweep'),
+    ("gather up the bits of broken biscuit under the kids' chairs", 'sweep'),
+    ("did you do the patio yet? it's all petals and twigs", 'sweep'),
+    ('I got the shards of that mug up off the tiles', 'sweep'),
+    ('swep the doorstep please', 'sweep'),
+    ("there's flour all over the tiles, get the pan and brush", 'sweep'),
+    ('I cleared the path of leaves and conkers this morning', 'sweep'),
+    # wipe
+    ("the breakfast bar's all sticky, can you deal with it", 'wipe'),
+    ('wring out the dishrag and go over the sideboard with it', 'wipe'),
+    ("get the ketchup off the kids' placemats", 'wipe'),
+    ('I towelled the taps dry', 'wipe'),
+    ("shine up the oven door, it's all streaky", 'wipe'),
+    ('the fridge handle is grubby, a damp tissue will do', 'wipe'),
+    ('give the tiles behind the cooker a good rub', 'wipe'),
+    ("there's coffee drips all down the cupboard doors", 'wipe'),
+    ('can you clear the jam drips off the bench', 'wipe'),
+    ('wpie down the sideboard please', 'wipe'),
+    # cut
+    ('top and tail the green beans', 'cut'),
+    ('slit the sausages down the middle', 'cut'),
+    ('I need the big sharp one for the squash', 'cut'),
+    ("where's the serrated one, the loaf is rock hard", 'cut'),
+    ('break the chicken down into thighs and breasts', 'cut'),
+    ('I divided the cake into eight', 'cut'),
+    ('thin slivers of garlic please, as fine as you can', 'cut'),
+    ('nick the tomatoes with a cross at the bottom', 'cut'),
+    ('the leeks need doing into rounds', 'cut'),
+    ('could you do the apples in quarters', 'cut'),
+    # stir
+    ('keep the rice pudding moving while I answer the door', 'stir'),
+    ('the fudge will catch, keep going round the pan with something', 'stir'),
+    ('whirl your teaspoon round the mug to melt the sugar', 'stir'),
+    ('could you give the chutney a swirl every now and then', 'stir'),
+    ('I kept the mulled wine turning on a low heat', 'stir'),
+    ("scrape round the bottom of the pot so the beans don't burn", 'stir'),
+    ('jiggle a straw around in the lemonade so the sugar dissolves', 'stir'),
+    ("the jam's sticking, where's the wooden spoon", 'stir'),
+    ('sitr the onions now and then', 'stir'),
+    ("poke the pasta around so it doesn't clump", 'stir'),
+    # roll
+    ('get the icing nice and thin so it covers the whole cake', 'roll'),
+    ('the lasagne sheets need to go through the machine again', 'roll'),
+    ('make a long log out of the cookie mixture', 'roll'),
+    ('thin the shortbread out a bit more', 'roll'),
+    ("spread the scone mixture out until it's about an inch deep", 'roll'),
+    ('even out the lid for the pie', 'roll'),
+    ('make the dumpling wrappers into thin circles', 'roll'),
+    ('I got the puff out to the size of the baking sheet', 'roll'),
+    ('open the pastry out big enough to line the tin', 'roll'),
+    ('the wooden roller for the biscuits please', 'roll'),
+    # mix
+    ('froth up the milk for the cappuccinos', 'mix'),
+    ('get the electric beaters on the cream', 'mix'),
+    ('I mashed the avocado with the lime for the guacamole', 'mix'),
+    ('chuck the eggs, milk and flour together for the pancakes', 'mix'),
+    ('pulse the breadcrumbs and herbs together', 'mix'),
+    ('work the grated cheese through the mash', 'mix'),
+    ('liquidise the tomatoes for the passata', 'mix'),
+    ('the eggs for the quiche need doing with a fork', 'mix'),
+    ('blnd the berries with the yoghurt', 'mix'),
+    ('fold the whipped cream through the lemon curd', 'mix'),
+    # peel
+    ('scrape the ginger with a teaspoon to get the brown off', 'peel'),
+    ('tear the tough outer bits off the leeks', 'peel'),
+    ('could you get the fuzzy outside off the kiwis', 'peel'),
+    ('strip the stringy bits off the celery', 'peel'),
+    ('pop the garlic cloves out of their papery wrapping', 'peel'),
+    ('I need the swivel thing for these potatoes', 'peel'),
+    ('did you do the satsumas for the lunchboxes?', 'peel'),
+    ('the boiled eggs need their outsides off', 'peel'),
+    ('the cucumber needs its green outside taking off', 'peel'),
+    ('rub the brown papery stuff off the onions', 'peel'),
+)
+
+HOLD5_NEUTRAL = (
+    'simmer the beans for ten more minutes', "I'm warming the plates in the oven",
+    'squeeze the lemon over the fish', 'can you strain the stock into the jug',
+    "I'm thawing the prawns", 'pop the bread in the toaster',
+    'season the chicken with salt and pepper', 'put the leftovers in a tub for tomorrow',
+    "I'm soaking the beans overnight", 'hang the mugs back on the hooks',
+    'the long-handled brush is in the shed', 'who left the teaspoon in the sink',
+    'the kiwis are too hard to eat', 'I bought some lasagne sheets',
+    'is the icing for the cake in the fridge', 'the electric beaters are making a funny noise',
+    'my mum always makes the best fudge', 'the leaves are turning orange already',
+    'what are we having for lunch', 'the breakfast bar needs new stools',
+)
+
+HOLD6 = (
+    # sweep
+    ("I've done the hall, it was full of dried mud from everyone's boots", 'sweep'),
+    ('the veranda has blossom all over it, can someone sort it out', 'sweep'),
+    ("I'll clear up the hamster bedding that's all round the cage", 'sweep'),
+    ('shift the peanut shells off the patio into the flowerbed', 'sweep'),
+    ('chase the rice grains into the corner with the brush', 'sweep'),
+    ("did anyone do under the dining chairs? there's couscous everywhere", 'sweep'),
+    ('I gathered up all the confetti after the party', 'sweep'),
+    ('can u sweeep the garage', 'sweep'),
+    ("grab the stiff yard brush, the driveway's full of leaves", 'sweep'),
+    ('get all the bits of pasta up from under the table before they get trodden in', 'sweep'),
+    # wipe
+    ('I rubbed down the dining table after tea', 'wipe'),
+    ('the taps are all water-spotted, can you buff them', 'wipe'),
+    ("wet a tissue and get the yoghurt off the baby's tray", 'wipe'),
+    ('I soaked up the milk with a bit of kitchen towel', 'wipe'),
+    ('the glass on the patio doors is covered in nose prints', 'wipe'),
+    ('I dusted the windowsills', 'wipe'),
+    ('the fridge shelves could do with a wash down', 'wipe'),
+    ('get the tea rings off the coffee table', 'wipe'),
+    ('the inside of the microwave is disgusting, can you get it sparkling', 'wipe'),
+    ('I gave the cooker hood a good scour', 'wipe'),
+    # cut
+    ('I made little squares out of the tofu', 'cut'),
+    ('mince up the chillies really fine', 'cut'),
+    ('the big chopper for the pumpkin please', 'cut'),
+    ('trim the crusts off the sandwiches', 'cut'),
+    ('could you halve the grapes for the baby', 'cut'),
+    ('make a couple of slits in the lamb for the garlic', 'cut'),
+    ('could you do bite-size bits of melon for the fruit salad', 'cut'),
+    ('split the chicken breasts open so they cook faster', 'cut'),
+    ('chpo the herbs', 'cut'),
+    ("I've quartered the potatoes for roasting", 'cut'),
+    # stir
+    ("I've been standing over the jam for half an hour keeping it moving", 'stir'),
+    ('give the hot chocolate a whirl so the powder dissolves', 'stir'),
+    ("move the mince about in the pan till it's brown", 'stir'),
+    ("grab the big wooden paddle, the jam's catching", 'stir'),
+    ("I kept the white sauce moving so it didn't go lumpy", 'stir'),
+    ('can you keep the pasta from sticking together in the pot', 'stir'),
+    ('kepe the onions moving in the pan', 'stir'),
+    ("work a fork through the noodles so they don't clump", 'stir'),
+    ("whirl the milk round the pan so it doesn't get a skin", 'stir'),
+    ('the beans keep catching on the bottom, can you keep them going', 'stir'),
+    # roll
+    ("I've done the pastry for the pie lid, it's nice and thin now", 'roll'),
+    ('smooth the icing out with the little roller', 'roll'),
+    ("run the ravioli sheets through the rollers until they're see-through", 'roll'),
+    ('I squished the cookie balls flat with the bottom of a glass', 'roll'),
+    ('make the crackers really thin before they go in', 'roll'),
+    ("use the empty wine bottle on the pie top, the real one's gone missing", 'roll'),
+    ('I thinned the pasta out by hand', 'roll'),
+    ('shape the playdough into long snakes for the kids', 'roll'),
+    ('the pie lid needs to be a bit bigger than the dish', 'roll'),
+    ('wrap the sushi up in the bamboo mat', 'roll'),
+    # mix
+    ("I've got the cake mixture nice and smooth", 'mix'),
+    ('bung the banana and the milk in the liquidiser', 'mix'),
+    ('shake the oil and lemon juice together in a jar', 'mix'),
+    ('I folded the berries through the muffin mixture', 'mix'),
+    ("smoosh the butter and the sugar together till it's pale", 'mix'),
+    ('get the balloon thing out, the eggs need fluffing up', 'mix'),
+    ('I ground the nuts and dates up into a paste in the processor', 'mix'),
+    ('whip up some cream for the trifle', 'mix'),
+    ('the cream needs to be thick enough to hold its shape', 'mix'),
+    ('swirl the two colours of icing together for a marble effect', 'mix'),
+    # peel
+    ('I pulled the stringy bits off the rhubarb', 'peel'),
+    ('take the heads and tails off the prawns', 'peel'),
+    ('scrape the new carrots for dinner', 'peel'),
+    ("where's the gadget with the swivel blade, the apples need doing", 'peel'),
+    ('take the silky threads and leaves off the corn cobs', 'peel'),
+    ('squash the garlic with the flat of the knife so the wrapper comes off', 'peel'),
+    ('peeel the pears', 'peel'),
+    ('the grapefruit needs the white bits and the outside taken off', 'peel'),
+    ('get the waxy coating off the cucumber with the scraper thing', 'peel'),
+    ('can you take the jackets off the boiled potatoes while they are warm', 'peel'),
+)
+
+HOLD6_NEUTRAL = (
+    "I've put the lasagne in the oven", 'sift the flour into the bowl',
+    "I'm browning the sausages in the pan", 'leave the meat to rest before you serve it',
+    'pour the gravy into the jug', 'I scraped the leftovers into the bin',
+    "I'm putting the dishes away", "I'm reheating last night's curry",
+    'can you lay out the cutlery', "I'm freezing the rest of the soup",
+    'the liquidiser jug is cracked', 'I love satsumas at christmas',
+    'my nan gave me that old chopper', 'where did you buy those lovely plates',
+    'the pie lid went soggy last time', 'the kids want pancakes for breakfast',
+    'is the dining table big enough for eight', 'the veranda looks nice with the lights on',
+    'do you want ice in your drink', "I'm knackered, let's sit down",
 )
