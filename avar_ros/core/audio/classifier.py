@@ -59,7 +59,11 @@ REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid by
 GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'finish', 'continue',
                            'start', 'get', 'go', 'prepare', 'take care', 'be', 'time', 'make',
                            'keep', 'take'})
+# Verbs with a particle that say one deals with something: "see to the floor", "sort it out".
+GENERIC_PHRASES = frozenset({('see', 'to'), ('tend', 'to'), ('attend', 'to'), ('sort', 'out'),
+                             ('look', 'after')})
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
+MIN_COVERINGS = 2  # listed coverings that make a class the one of taking coverings off
 
 
 @dataclass(frozen=True)
@@ -89,6 +93,17 @@ def listed_nouns(activities: Sequence[ActivityClass]) -> Dict[str, np.ndarray]:
                     row = out.setdefault(form, np.zeros(len(activities), np.float32))
                     row[i] = max(row[i], score)
     return out
+
+
+def covering_class(activities: Sequence[ActivityClass], cues: WordNetCues) -> Optional[int]:
+    """Return the class most of whose listed objects are coverings (peel: skin, husk, pod).
+
+    None when no class lists `MIN_COVERINGS` of them.
+    """
+    counts = [sum(o.lower().replace(' ', '_') in cues.coverings for o in a.objects)
+              for a in activities]
+    best = int(np.argmax(counts)) if counts else 0
+    return best if counts and counts[best] >= MIN_COVERINGS else None
 
 
 def one_slip(typed: str, word: str) -> bool:
@@ -178,6 +193,7 @@ class AudioClassifier:
         if cues is not None and cues.labels != self.labels:
             raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
         self.cues = cues
+        self._covering_class = None if cues is None else covering_class(activities, cues)
 
     def similarities(self, verb: str) -> np.ndarray:
         """Return the similarity of `verb` with each class.
@@ -194,6 +210,17 @@ class AudioClassifier:
         if self.cues.knows_verb(verb):
             return np.zeros(len(sims)) if related is None else related
         return sims if related is None else np.maximum(sims, related)
+
+    def wordnet_lemma(self, verb: Optional[str]) -> Optional[str]:
+        """Return the WordNet verb that spaCy's lemma of a rare form misses ("butterflie").
+
+        Unknown to WordNet, the lemma is tried with a final -ie as -y, with -e added or dropped.
+        """
+        if verb is None or self.cues is None or self.cues.knows_verb(verb):
+            return verb
+        tries = [verb[:-2] + 'y'] if verb.endswith('ie') else []
+        tries += [verb[:-1]] if verb.endswith('e') else [verb + 'e']
+        return next((t for t in tries if self.cues.knows_verb(t)), verb)
 
     def class_word(self, mentions) -> Optional[str]:
         """Return the class word of the first of `mentions` ((form, lemma) pairs) that is one."""
@@ -256,6 +283,24 @@ class AudioClassifier:
             best = scores if best is None else np.maximum(best, scores)
         return best, term
 
+    def covering_similarities(self, extraction) -> Optional[np.ndarray]:
+        """Return `LISTED_OBJECT` for the covering class when a covering comes off, else None.
+
+        A covering (WordNet: covering.n.01 / .02 but a lid or cap) comes off a food or off
+        nothing named ("take the casings off the sausages", "the beetroots need their jackets
+        taking off"), or a thing comes out of one ("slip the tomatoes out of their jackets").
+        """
+        if self._covering_class is None:
+            return None
+        covered = any(t in self.cues.coverings for terms in extraction.out_of for t in terms[-1:])
+        taken = any(t in self.cues.coverings for terms in extraction.taken_off for t in terms[-1:])
+        sources = [terms[-1] for terms in extraction.taken_from]
+        if not (covered or taken and (not sources or any(t in self.cues.foods for t in sources))):
+            return None
+        scores = np.zeros(len(self.labels))
+        scores[self._covering_class] = LISTED_OBJECT
+        return scores
+
     def _answer(self, sims: np.ndarray) -> str:
         best = int(np.argmax(sims))
         return self.labels[best] if sims[best] >= self.min_similarity else UNKNOWN
@@ -290,16 +335,25 @@ class AudioClassifier:
         verb = extraction.verb
         if verb not in self._listed:
             verb = (self.class_word(extraction.mentions)
-                    or self.misspelt_class_word(extraction.unknown) or verb)
+                    or self.misspelt_class_word(extraction.unknown) or self.wordnet_lemma(verb))
         sims = None if verb is None else self.similarities(verb)
-        if self.cues is not None and verb in GENERIC_VERBS and verb not in self._listed:
+        generic = (verb in GENERIC_VERBS
+                   or any((verb, p) in GENERIC_PHRASES for p in extraction.particles)
+                   or (extraction.kept_going and self.cues is not None
+                       and self.cues.handles_things(verb)))
+        other_work = (self.cues is not None and verb not in self._listed and not generic
+                      and self.cues.other_work(verb))  # "I'm frying the onions"
+        if self.cues is not None and verb not in self._listed and (generic or other_work):
             sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing
         cue = None
-        if verb not in self._listed:
-            found, cue = self.object_similarities(verb, extraction.objects,
+        if verb not in self._listed and not other_work:
+            found, cue = self.object_similarities(None if generic else verb, extraction.objects,
                                                   extraction.instruments, extraction.path)
+            covering = self.covering_similarities(extraction)
+            if covering is not None:
+                found = covering if found is None else np.maximum(found, covering)
             if found is not None:  # a generic verb says nothing: its nouns alone decide
-                alone = None if verb is None or verb in GENERIC_VERBS else sims
+                alone = None if verb is None or generic else sims
                 sims = found if alone is None else np.maximum(alone, found)
                 if alone is not None and self._answer(alone) == self._answer(sims):
                     cue = None  # the verb alone gives the same answer

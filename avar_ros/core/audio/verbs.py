@@ -93,6 +93,11 @@ class VerbExtraction:
     mentions: Tuple[Tuple[str, str], ...] = ()  # (form, lemma) of every word that may be a verb
     unknown: Tuple[str, ...] = ()  # words in no English lemma table: maybe typed wrong ("stirr")
     path: bool = False  # the verb moves its object along a path: "run the pin over the dough"
+    taken_off: Tuple[Tuple[str, ...], ...] = ()  # what comes off: "take the casings off (Y)"
+    taken_from: Tuple[Tuple[str, ...], ...] = ()  # Y, where it comes off
+    out_of: Tuple[Tuple[str, ...], ...] = ()  # what a thing comes out of: "out of their jackets"
+    kept_going: bool = False  # the verb is kept going: "keep the sauce moving"
+    particles: Tuple[str, ...] = ()  # the content verb's particles and prepositions: "see to"
 
 
 class VerbExtractor:
@@ -149,15 +154,19 @@ class VerbExtractor:
             return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions,
                                   unknown=unknown)
         given = next((t for t in first if _worked_on(t) is not None), None)
-        if given is not None and candidates[0] == 'do':
-            objects, instruments = _given_objects(given), 0
-        elif _hands_over_or_asks(first):
+        if given is not None:  # "give the pot a whirl with the spoon": X is no recipient
+            objects, instruments = _given_objects(given)
+        elif _hands_over_or_asks(first, candidates[0]):
             objects, instruments = (), 0
         else:
             objects, instruments = _objects(first, True)
+        taken_off, taken_from, out_of = _removals(first)
         return VerbExtraction(candidates[0], tuple(candidates), objects=objects,
                               instruments=instruments, mentions=mentions, unknown=unknown,
-                              path=_moves_along_a_path(first, candidates[0]))
+                              path=_moves_along_a_path(first, candidates[0]),
+                              taken_off=taken_off, taken_from=taken_from, out_of=out_of,
+                              kept_going=_kept_going(first, candidates[0]),
+                              particles=_particles(first, candidates[0]))
 
     def _may_be_verb(self, token) -> bool:
         """Whether `token` may be a verb wherever it stands (module docstring)."""
@@ -282,11 +291,17 @@ def _worked_on(token):
                  and (c.pos_ in ('NOUN', 'PROPN') or c.lower_ in ('it', 'them'))), None)
 
 
-def _given_objects(give) -> Tuple[Tuple[str, ...], ...]:
-    """Return the terms of X and of the tools of "give X a Y (with Z)": not Y (no thing)."""
-    nouns = [_worked_on(give)] + [t for t in give.subtree if t.dep_ == 'pobj'
-                                  and t.head.lower_ in _INSTRUMENT]
-    return tuple(_terms(t) for t in nouns if t.pos_ in ('NOUN', 'PROPN'))
+def _given_objects(give) -> Tuple[Tuple[Tuple[str, ...], ...], int]:
+    """Return the terms of the tools and of X of "give X a Y (with Z)" (not Y), and the tools'.
+
+    Returns:
+        the terms of each noun, tools first, and how many of them are tools.
+    """
+    tools = [_terms(t) for t in give.subtree if t.dep_ == 'pobj' and t.head.lower_ in _INSTRUMENT
+             and t.pos_ in ('NOUN', 'PROPN')]
+    worked_on = [_worked_on(give)]
+    nouns = tools + [_terms(t) for t in worked_on if t.pos_ in ('NOUN', 'PROPN')]
+    return tuple(nouns), len(tools)
 
 
 def _says_where(sentence) -> bool:
@@ -311,10 +326,55 @@ def _moves_along_a_path(sentence, verb: str) -> bool:
     return False
 
 
-def _hands_over_or_asks(sentence) -> bool:
-    """Whether the sentence names a recipient, asks with a wh-word or is passive."""
+def _nouns(tokens) -> Tuple[Tuple[str, ...], ...]:
+    return tuple(_terms(t) for t in tokens if t.pos_ in ('NOUN', 'PROPN'))
+
+
+def _removals(sentence):
+    """Return the terms of what comes off, where from, and what things come out of.
+
+    "take the casings off the sausages", "the beetroots need their jackets taking off",
+    "get the coats off them", "slip the tomatoes out of their jackets".
+    """
+    taken, sources, out_of = [], [], []
+    for token in sentence:
+        for child in token.children:
+            if child.dep_ in ('prt', 'prep') and child.lower_ in ('off', 'away', 'from'):
+                things = [c for c in token.children if c.dep_ in ('dobj', 'nsubj', 'nsubjpass')]
+                if not things and token.dep_ in _COMPLEMENTS:
+                    things = [c for c in token.head.children if c.dep_ == 'dobj']
+                taken += things
+                sources += [c for c in child.children if c.dep_ == 'pobj']
+            elif child.dep_ in ('prt', 'prep') and child.lower_ == 'out':
+                out_of += [c for of in child.children if of.lower_ == 'of'
+                           for c in of.children if c.dep_ == 'pobj']
+    return _nouns(taken), _nouns(sources), _nouns(out_of)
+
+
+def _particles(sentence, verb: str) -> Tuple[str, ...]:
+    """Return the particles and prepositions of `verb` in `sentence`: "see to them" -> ("to",)."""
+    return tuple(c.lower_ for t in sentence if t.lemma_.lower() == verb
+                 for c in t.children if c.dep_ in ('prt', 'prep'))
+
+
+def _kept_going(sentence, verb: str) -> bool:
+    """Whether `verb` is an -ing complement of "keep": "keep the sauce moving", "kept it going"."""
+    return any(t.lemma_.lower() == verb and t.tag_ == 'VBG' and t.dep_ in _COMPLEMENTS + ('oprd',)
+               and t.head.lemma_.lower() == 'keep' for t in sentence)
+
+
+def _hands_over_or_asks(sentence, verb: str) -> bool:
+    """Whether the clause of `verb` names a recipient, asks with a wh-word or is passive.
+
+    The clause: the children of `verb` and of the words above it ("the tiles are covered in
+    cornflakes, could you see to them": the passive is a clause below "see").
+    """
+    tokens = [t for t in sentence if t.lemma_.lower() == verb][:1] or [sentence.root]
+    while tokens[-1].head.i != tokens[-1].i:
+        tokens.append(tokens[-1].head)
     return any(t.dep_ in ('dative', 'auxpass', 'nsubjpass')
-               or t.tag_ in ('WP', 'WP$', 'WRB', 'WDT') for t in sentence)
+               or t.tag_ in ('WP', 'WP$', 'WRB', 'WDT')
+               for token in tokens for t in [token, *token.children])
 
 
 def _terms(token) -> Tuple[str, ...]:
@@ -324,6 +384,13 @@ def _terms(token) -> Tuple[str, ...]:
                   or (c.dep_ == 'amod' and (c.tag_ == 'VBG' or c.lower_.endswith('ing'))))]
     head = token.lemma_.lower()
     return ('_'.join(parts + [head]), head) if parts else (head,)
+
+
+def _small_clause_subject(token) -> bool:
+    """Whether `token` is X of "make X thin", "get X smooth": the thing the verb works on."""
+    head = token.head
+    return (token.dep_ == 'nsubj' and head.pos_ == 'ADJ' and head.dep_ in _COMPLEMENTS + ('oprd',)
+            and head.head.pos_ == 'VERB')
 
 
 def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int]:
@@ -338,7 +405,7 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int
             continue
         tool = token.dep_ == 'pobj' and token.head.lower_ in _INSTRUMENT
         if has_verb:
-            if token.dep_ not in _OBJECT_DEPS:
+            if token.dep_ not in _OBJECT_DEPS and not _small_clause_subject(token):
                 continue
         elif not (token.dep_ == 'ROOT' or tool or _after_root_noun(token)):
             continue

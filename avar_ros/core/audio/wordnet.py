@@ -92,6 +92,12 @@ _PURPOSE_WORDS = ('for', 'to', 'in')  # "for sweeping", "used to roll", "used in
 _PARTICLES = ('up', 'down', 'out', 'off', 'away', 'over')  # wipe_up, roll_out, peel_off
 _REMOVE, _USE = {'remove', 'removing', 'from', 'of', 'off'}, {'with', 'use', 'using'}
 LISTED_GLOSS_WINDOW = 3
+# Other kitchen work: a verb one of whose first OTHER_WORK_SENSES senses lies below these (cook,
+# heat: fry, toast, roast, sear, reheat) and whose senses relate it to no class.
+OTHER_WORK, OTHER_WORK_SENSES = ('cook.v.02', 'cook.v.03', 'heat.v.01'), 3
+# Coverings (skins, husks, jackets, casings, wrappers), not the tops that close a container.
+COVERINGS, NOT_COVERINGS = ('covering.n.01', 'covering.n.02'), ('top.n.09',)
+FOOD_LEXNAMES = ('noun.food', 'noun.plant', 'noun.animal')
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
 LEXNAMES = (
     'adj.all adj.pert adv.all noun.Tops noun.act noun.animal noun.artifact noun.attribute '
@@ -301,6 +307,7 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
         found = verb_scores(wn, verb, owner, prefixes)
         if found and verb not in owner:
             verbs[verb] = found
+    related = set(verbs) | set(owner)
     nouns = {}
     for noun in wn.all_lemma_names('n'):
         found = noun_scores(wn, noun, owner, prefixes)
@@ -317,12 +324,33 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
         if verb not in owner:
             verbs[verb] = {label: max(score, verbs.get(verb, {}).get(label, 0.0))
                            for label, score in {**verbs.get(verb, {}), **found}.items()}
+    other_work = sorted(v for v in wn.all_lemma_names('v')
+                        if v not in related and _other_work(wn, v))
     activity = sorted(v for v in wn.all_lemma_names('v') if _acts_on_things(wn, v))
     handling = sorted(v for v in wn.all_lemma_names('v') if _handles_things(wn, v))
     return {'classes': {k: list(v) for k, v in class_words.items()},
             'verbs': verbs, 'nouns': nouns, 'activity_verbs': activity,
             'handling_verbs': sorted(set(handling) - set(activity)),
-            'wordnet_verbs': sorted(wn.all_lemma_names('v'))}
+            'wordnet_verbs': sorted(wn.all_lemma_names('v')), 'other_work_verbs': other_work,
+            'coverings': sorted(n for n in wn.all_lemma_names('n') if _is_a(wn, n, COVERINGS)),
+            'foods': sorted(n for n in wn.all_lemma_names('n')
+                            if any(s.lexname() in FOOD_LEXNAMES
+                                   for s in wn.synsets(n, 'n')[:NOUN_SENSES]))}
+
+
+def _other_work(wn, verb: str) -> bool:
+    """Whether one of the first `OTHER_WORK_SENSES` senses of `verb` cooks or heats."""
+    return any(set(OTHER_WORK) & {s.name() for path in sense.hypernym_paths() for s in path}
+               for sense in wn.synsets(verb, 'v')[:OTHER_WORK_SENSES])
+
+
+def _is_a(wn, noun: str, kinds, not_kinds=NOT_COVERINGS) -> bool:
+    """Whether one of the first `NOUN_SENSES` senses of `noun` is a kind of `kinds`."""
+    for sense in wn.synsets(noun, 'n')[:NOUN_SENSES]:
+        above = {s.name() for path in sense.hypernym_paths() for s in path}
+        if set(kinds) & above and not set(not_kinds) & above:
+            return True
+    return False
 
 
 def _forms(word: str, pos: str) -> set:
@@ -439,6 +467,9 @@ class WordNetCues:
         self._activity_verbs = frozenset(str(v) for v in tables['activity_verbs'])
         self._wordnet_verbs = frozenset(str(v) for v in tables['wordnet_verbs'])
         self._handling_verbs = frozenset(str(v) for v in tables['handling_verbs'])
+        self._other_work = frozenset(str(v) for v in tables['other_work_verbs'])
+        self.coverings = frozenset(str(v) for v in tables['coverings'])
+        self.foods = frozenset(str(v) for v in tables['foods'])
 
     @staticmethod
     def _path(activities, cache: Optional[Path]):
@@ -504,6 +535,10 @@ class WordNetCues:
         """Whether `lemma` moves or places a thing (`PLACING`): its tool may name the activity."""
         return lemma in self._handling_verbs
 
+    def other_work(self, lemma: str) -> bool:
+        """Whether `lemma` cooks or heats (`OTHER_WORK`) and WordNet relates it to no class."""
+        return lemma in self._other_work
+
     def acts_on_things(self, lemma: str) -> bool:
         """Whether `lemma` is a verb whose object or tool may name the activity."""
         return lemma in self._activity_verbs
@@ -515,6 +550,8 @@ def compact(tables: dict) -> dict:
     out = {'labels': np.array(labels), 'activity_verbs': np.array(tables['activity_verbs']),
            'wordnet_verbs': np.array(tables['wordnet_verbs']),
            'handling_verbs': np.array(tables['handling_verbs'])}
+    for kind in ('other_work_verbs', 'coverings', 'foods'):
+        out[kind] = np.array(tables[kind])
     for kind, table in (('verb', tables['verbs']), ('noun', tables['nouns'])):
         scores = np.zeros((len(table), len(labels)), np.float32)
         for i, found in enumerate(table.values()):

@@ -149,11 +149,19 @@ def test_lines_naming_no_listed_verb_get_their_activity(classifier, text, label,
 
 def test_give_x_a_once_over_works_on_x_with_its_tools(classifier):
     extraction = classifier.extractor.extract('give the hob a once-over with the sponge')
-    assert extraction.verb == 'do' and extraction.objects == (('hob',), ('sponge',))
+    assert extraction.verb == 'do' and extraction.objects == (('sponge',), ('hob',))
+    assert extraction.instruments == 1
     result = classifier.classify('give the hob a once-over with the sponge')
     assert result.prediction.label == 'wipe'
     assert classifier.extractor.extract('give the sauce a stir').verb == 'stir'
     assert classifier.extractor.extract('give me a knife').objects == ()
+
+
+def test_give_x_an_unlisted_turn_works_on_x_with_its_tools(classifier):
+    extraction = classifier.extractor.extract('give the pot a whirl with the spoon')
+    assert extraction.verb == 'whirl' and extraction.objects == (('spoon',), ('pot',))
+    result = classifier.classify('give the pot a whirl with the spoon')
+    assert result.prediction.label == 'stir' and result.cue == 'spoon'
 
 
 def test_after_a_verb_that_moves_things_only_its_tool_counts(classifier):
@@ -218,3 +226,47 @@ def test_a_generic_verb_without_tool_or_object_says_nothing(classifier):
     result = classifier.classify('it is getting late')
     assert result.verb == 'get' and result.prediction.label == UNKNOWN
     assert set(result.similarities.values()) == {0.0}
+
+
+@pytest.mark.parametrize('text', ['get the casing off the salami',
+                                  'squeeze the peas out of their coats',
+                                  'the baked potatoes need their jackets taking off'])
+def test_a_covering_that_comes_off_a_food_names_the_class_listing_coverings(classifier, text):
+    assert classifier.covering_similarities(classifier.extractor.extract(text)) is not None
+    assert classifier.classify(text).prediction.label == 'peel'
+
+
+@pytest.mark.parametrize('text', ['take the lid off the jar', 'take the coat off the child'])
+def test_lids_and_coverings_off_things_not_food_are_no_peeling(classifier, text):
+    assert classifier.covering_similarities(classifier.extractor.extract(text)) is None
+
+
+def test_cooking_and_heating_verbs_wordnet_relates_to_no_class_reject(classifier):
+    assert classifier.cues.other_work('fry') and classifier.cues.other_work('sear')
+    assert not classifier.cues.other_work('stir') and not classifier.cues.other_work('julienne')
+    for text in ("I'm grilling the sausages", 'sear the steak in the pan', 'reheat the soup'):
+        assert classifier.classify(text).prediction.label == UNKNOWN, text
+
+
+def test_a_thing_kept_moving_and_a_thing_made_thin_are_worked_on(classifier):
+    assert classifier.extractor.extract('keep the custard moving').kept_going
+    assert classifier.classify('keep the custard moving').prediction.label == 'stir'
+    assert classifier.classify('make the tortilla nice and thin').prediction.label == 'roll'
+
+
+def test_see_to_deals_with_its_object_and_see_alone_does_not(classifier):
+    assert classifier.classify('could you see to the crumbs on the stairs').prediction.label == (
+        'sweep')
+    result = classifier.classify('I can see the crumbs on the stairs')
+    assert result.prediction is None or result.prediction.label == UNKNOWN
+
+
+def test_a_passive_clause_beside_the_verb_keeps_its_tools(classifier):
+    text = 'the hob is covered in grease, can you see to it with a sponge'
+    assert classifier.classify(text).prediction.label == 'wipe'
+    assert classifier.classify('the sponge was used by the kids').cue is None
+
+
+def test_a_rare_past_form_finds_its_wordnet_verb(classifier):
+    assert classifier.wordnet_lemma('butterflie') == 'butterfly'
+    assert classifier.wordnet_lemma('julienne') == 'julienne'
