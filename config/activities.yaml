@@ -24,7 +24,7 @@ activities:
   - label: stir
     verb: stir
     synonyms: []
-    tools: [spoon, wooden spoon, ladle, spatula, stirrer, swizzle stick]
+    tools: [spoon, wooden spoon, ladle, spatula, stirrer, swizzle stick, pan, pot, saucepan]
     objects: [soup, sauce, stew, risotto, porridge, custard, gravy, curry, caramel, chili]
   - label: roll
     verb: roll

@@ -29,8 +29,14 @@ generic verb (`GENERIC_VERBS`: use, work, do, make, keep, ...) or with no verb a
 decide ("I'm working with the rolling pin", "now the peeler"), and a generic verb without them
 scores 0 ("it is getting late"). Nouns count only after a verb that acts on or turns things (or
 a generic one): "buy a knife", "love this whisk" name no activity, nor do "pass me the knife",
-"who used my knife" (verbs.py gives no nouns there). A listed verb always wins, since it scores
-1. The recogniser's
+"who used my knife" (verbs.py gives no nouns there). A listed verb always wins, since it scores 1.
+Other kitchen work: an unlisted verb that cooks or heats and that WordNet relates to no class
+("I'm frying the onions", "toasting the bread") scores 0 for every class, nouns included. A
+covering (skin, jacket, casing, wrapper) taken off a food, or a food taken out of one ("take the
+casings off the sausages", "slip the tomatoes out of their jackets"), names the class that lists
+coverings among its objects (`covering_class`). Besides the generic verbs, a verb with a particle
+that deals with a thing (`GENERIC_PHRASES`: "see to", "sort out") and a moving verb kept going
+("keep the sauce moving") let their nouns decide. The recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
 probability 1 - c the transcript was misheard and says nothing (`weigh_by_confidence`).
 

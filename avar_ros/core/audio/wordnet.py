@@ -49,6 +49,13 @@ synonyms) this module builds one small table per class list:
   "love this whisk" do not; "pass me the knife" neither: its recipient says so).
   `handling_verbs`: those left out only by `PLACING`; after them only a tool ("with the ladle")
   decides.
+- `other_work_verbs`: verbs one of whose first `OTHER_WORK_SENSES` senses cooks or heats (below
+  `OTHER_WORK`: fry, toast, roast, sear, reheat) and whose senses relate them to no class: other
+  kitchen work, so the classifier gives them no class, by their association or their nouns.
+- `coverings`: nouns whose first `NOUN_SENSES` senses hold a kind of covering (`COVERINGS`:
+  skin, husk, pod, jacket, casing, wrapper; not a lid or cap, `NOT_COVERINGS`); `foods`: nouns
+  with a sense in `FOOD_LEXNAMES`. A covering taken off a food names the class most of whose
+  listed objects are coverings (classifier.py).
 
 nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
