@@ -43,7 +43,8 @@ synonyms) this module builds one small table per class list:
   (lexicographer files verb.contact, verb.change, verb.creation, verb.motion: "push the broom",
   "shell": remove the husks), unless the first sense places, carries or travels (below `PLACING`:
   put, set, lay, bring, carry, pass, walk, move) or is no action (verb.emotion, cognition,
-  perception, possession, communication, social: "love", "forget", "buy", "want"; a stative
+  perception, possession, communication, social: "love", "forget", "buy", "want"; only where
+  most of its tagged uses are that sense, `CONFIDENT_SHARE`: "sop up the juice" acts); a stative
   first sense does not count: "stretch: occupy a large area", "stretch the pasta sheet");
   only with such a verb (or none) does a tool or object decide the activity ("buy a knife",
   "love this whisk" do not; "pass me the knife" neither: its recipient says so).
@@ -446,7 +447,8 @@ def _confident_first_sense(wn, verb: str) -> bool:
 
 def _handles_things(wn, verb: str) -> bool:
     senses = wn.synsets(verb, 'v')
-    if not senses or senses[0].lexname() in NOT_ACTING_LEXNAMES:
+    if not senses or (senses[0].lexname() in NOT_ACTING_LEXNAMES
+                      and _confident_first_sense(wn, verb)):
         return False
     return any(s.lexname() in ACTIVITY_LEXNAMES for s in senses[:ACTING_SENSES])
 
