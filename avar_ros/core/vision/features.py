@@ -26,8 +26,9 @@ from avar_ros.core.vision.graph import NUM_NODE_FEATURES
 OVERSAMPLING = 4       # fine-grid points per output step before the low-pass
 SIGMA_STEPS = 0.6      # Gaussian width in output steps: gain 0.17 at the output Nyquist rate
 NECK, MID_HIP = JOINT_INDEX['Neck'], JOINT_INDEX['MidHip']
-PAIRS = ((JOINT_INDEX['RShoulder'], JOINT_INDEX['LShoulder']),
-         (JOINT_INDEX['RHip'], JOINT_INDEX['LHip']))
+# Shoulder and hip of each side: right minus left points across the body, normal to its facing.
+RIGHT_SIDE = np.array([JOINT_INDEX['RShoulder'], JOINT_INDEX['RHip']])
+LEFT_SIDE = np.array([JOINT_INDEX['LShoulder'], JOINT_INDEX['LHip']])
 
 
 def stamp_seconds(stamps: np.ndarray) -> np.ndarray:
@@ -175,9 +176,8 @@ def body_frame(joints: np.ndarray, is_3d: bool) -> Tuple[np.ndarray, np.ndarray,
     joints = np.asarray(joints, np.float32)
     present = joints[..., 3].max(-2) > 0.0                       # (..., 25)
     if is_3d:  # the turn first: centre, sizes and presence do not change under it
-        pairs = np.array(PAIRS)
-        ok = (present[..., pairs[:, 0]] & present[..., pairs[:, 1]])[..., None, :, None]
-        across = ((joints[..., pairs[:, 0], :3] - joints[..., pairs[:, 1], :3]) * ok).sum((-3, -2))
+        ok = (present[..., RIGHT_SIDE] & present[..., LEFT_SIDE])[..., None, :, None]
+        across = ((joints[..., RIGHT_SIDE, :3] - joints[..., LEFT_SIDE, :3]) * ok).sum((-3, -2))
         angle = np.arctan2(across[..., 2], across[..., 0])      # about y (down): x-z plane
         joints = _turned(joints, angle)
     centre, has_centre = _present_mean(joints, present, (NECK, MID_HIP))
