@@ -97,7 +97,7 @@ class VisionClassifier:
         if self.model.arch == 'stgcn':
             return np.asarray(self._network(features, zeros)[-1])
         last = self._network.latent_globals(features, zeros)[-1]  # the other steps not decoded
-        return np.asarray(self._network.decode(last))
+        return self.logits_from_embeddings(last)
 
     def embeddings(self, windows: Sequence[tuple]) -> np.ndarray:
         """Return the (B, D) float32 embeddings of (stamps, joints) windows.
