@@ -146,12 +146,13 @@ def evaluate_speech(args) -> int:
     """WER and speech->activity accuracy per SNR, the decoder variants, node latency + memory."""
     import os
 
-    from avar_ros.cli.audio import _make_classifier
+    from avar_ros.cli.audio import _make_classifier, _node_cues
     from avar_ros.core.activities import load_activities
     activities = load_activities(args.activities)
     lines = _lines(args)
     args.model, args.no_light_verbs = '', False
-    classifier = _make_classifier(args, model=os.environ.get('AVAR_FASTTEXT_MODEL'))
+    classifier = _make_classifier(args, model=os.environ.get('AVAR_FASTTEXT_MODEL'),
+                                  cues=_node_cues(args))
     text_only = _text_accuracy(classifier, lines)
     print(f'Speech chain on espeak-ng lines (SYNTHETIC voices, 4 voices/speeds, white noise), '
           f"{len(lines)} lines of the '{args.split}' template half "
