@@ -36,6 +36,10 @@
     slot_candidates: 3
     # A rewrite whose confidence (exp of its mean token log-probability) is lower is not taken.
     rewrite_min_confidence: 0.15
+    # Rescoring also decodes the utterance resampled to play this fast (0.8 = 20 % slower and
+    # lower) and scores the first of its hypotheses that names an activity with the rewrites, on
+    # the original audio; 0 = off.
+    second_look_speed: 0.8
     # Activities YAML for the prompt until /avar/activities arrives; '' = the installed one.
     activities_file: ''
     # Endpointing: onset and continuation levels above the adaptive noise floor (dB), the level

@@ -25,8 +25,9 @@ def register(commands, bench) -> None:
     parser.add_argument('--split', choices=('train', 'test'), default='test',
                         help="'test' = the reported lines; 'train' = the lines to tune on")
     parser.add_argument('--variants', action='store_true',
-                        help='also no rescoring, best hypothesis only, no slot rewrites, greedy, '
-                             'no prompt, 30 s window and no denoising at 15 dB (the choice)')
+                        help='also no rescoring, best hypothesis only, no slot rewrites, no '
+                             'decode at another speed, greedy, no prompt, 30 s window and no '
+                             'denoising at 15 dB (the choice)')
     parser.add_argument('--latency-lines', type=int, default=12,
                         help='lines spoken in real time to the installed speech_node (0 = skip)')
     parser.add_argument('--json', default=None, help='also write all figures to this file')
@@ -36,7 +37,8 @@ def register(commands, bench) -> None:
 
 def _recogniser_arguments(parser) -> None:
     from avar_ros.core.speech.recogniser import (
-        HYPOTHESES, NBEST_MARGIN, RESCORE_MARGIN, REWRITE_MIN_CONFIDENCE, SLOT_CANDIDATES)
+        HYPOTHESES, NBEST_MARGIN, RESCORE_MARGIN, REWRITE_MIN_CONFIDENCE, SECOND_LOOK_SPEED,
+        SLOT_CANDIDATES)
     parser.add_argument('--beam', type=int, default=5, help='beam width (1 = greedy)')
     parser.add_argument('--prompt', default=None,
                         help="decoder prompt (default: built from the activities; '' = none)")
@@ -58,10 +60,12 @@ def _recogniser_arguments(parser) -> None:
                         help='activity words rescoring tries per verb slot (0 = none)')
     parser.add_argument('--rewrite-min-confidence', type=float, default=REWRITE_MIN_CONFIDENCE,
                         help='a rewrite less confident than this is not taken')
+    parser.add_argument('--second-look-speed', type=float, default=SECOND_LOOK_SPEED,
+                        help='rescoring also decodes the utterance played this fast (0 = not)')
 
 
 def _recogniser(args, beam=None, prompt=None, context_pad=None, denoise=None, margin=None,
-                hypotheses=None, slots=None):
+                hypotheses=None, slots=None, speed=None):
     from avar_ros.core.activities import load_activities
     from avar_ros.core.speech.recogniser import build_prompt, WhisperRecogniser
     words = [(a.verb, a.synonyms) for a in load_activities(args.activities)]
@@ -74,7 +78,8 @@ def _recogniser(args, beam=None, prompt=None, context_pad=None, denoise=None, ma
                              hypotheses=args.hypotheses if hypotheses is None else hypotheses,
                              nbest_margin=args.nbest_margin,
                              slot_candidates=args.slot_candidates if slots is None else slots,
-                             rewrite_min_confidence=args.rewrite_min_confidence)
+                             rewrite_min_confidence=args.rewrite_min_confidence,
+                             second_look_speed=args.second_look_speed if speed is None else speed)
 
 
 def decode_samples(recogniser, samples, rate: int, channels: int = 1):
@@ -171,6 +176,8 @@ def evaluate_speech(args) -> int:
     rescoring = f", rescoring {args.rescore_margin:g}" if args.rescore_margin else ''
     if args.rescore_margin and args.slot_candidates:
         rescoring += f' + {args.slot_candidates} per slot'
+    if args.rescore_margin and args.second_look_speed:
+        rescoring += f' + speed {args.second_look_speed:g}'
     variants = [(decoder + rescoring, recogniser, s) for s in _snrs(args)]
     if args.variants:
         variants += [(f'{decoder}, no rescoring', _recogniser(args, margin=0.0), 15.0),
@@ -178,6 +185,8 @@ def evaluate_speech(args) -> int:
                       _recogniser(args, hypotheses=1), 15.0),
                      (f'{decoder}, rescoring {args.rescore_margin:g} without slots',
                       _recogniser(args, slots=0), 15.0),
+                     (f'{decoder}{rescoring}, no decode at another speed',
+                      _recogniser(args, speed=0.0), 15.0),
                      (f'greedy + prompt, {window}{rescoring}', _recogniser(args, beam=1), 15.0),
                      (f'beam {args.beam}, no prompt, {window}{rescoring}',
                       _recogniser(args, prompt=''), 15.0),

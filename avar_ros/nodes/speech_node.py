@@ -10,7 +10,7 @@ from avar_ros.core.speech.audio import SampleClock
 from avar_ros.core.speech.endpoint import EndpointConfig
 from avar_ros.core.speech.recogniser import (
     build_prompt, HYPOTHESES, MODEL_SHA256, NBEST_MARGIN, RESCORE_MARGIN,
-    REWRITE_MIN_CONFIDENCE, SLOT_CANDIDATES, WhisperRecogniser)
+    REWRITE_MIN_CONFIDENCE, SECOND_LOOK_SPEED, SLOT_CANDIDATES, WhisperRecogniser)
 from avar_ros.core.speech.rescoring import activity_forms
 from avar_ros.core.speech.transcriber import StreamingTranscriber
 from avar_ros.ros import qos, topics
@@ -52,6 +52,9 @@ PARAMETERS = (
           'this many activity words the decoder finds likeliest there; 0 = none', at_least(0)),
     Param('rewrite_min_confidence', REWRITE_MIN_CONFIDENCE, 'a rewrite whose confidence (exp of '
           'its mean token log-probability) is lower is not taken', in_range(0.0, 1.0)),
+    Param('second_look_speed', SECOND_LOOK_SPEED, 'rescoring also decodes the utterance played '
+          'this fast (0.8 = 20 % slower and lower) and scores what it hears that names an '
+          'activity with the rewrites; 0 = off', in_range(0.0, 2.0)),
     Param('activities_file', '', "activities YAML for the prompt; '' = the installed one",
           read_only=True),
     Param('start_db', 9.0, 'onset level above the noise floor, dB', greater_than(0.0), True),
@@ -87,7 +90,8 @@ class SpeechNode(GuardedNode):
             p['model_path'] or None, p['model_sha256'] or pinned,
             p['beam_size'], p['threads'], p['prompt'] or build_prompt(words),
             p['context_pad'], p['denoise'], words, p['rescore_margin'], p['hypotheses'],
-            p['nbest_margin'], p['slot_candidates'], p['rewrite_min_confidence'])
+            p['nbest_margin'], p['slot_candidates'], p['rewrite_min_confidence'],
+            p['second_look_speed'])
         self.transcriber = StreamingTranscriber(
             recogniser, self.transcript_ready,
             EndpointConfig(**{k: p[k] for k in ENDPOINT}), p['max_chunk_seconds'])
@@ -107,7 +111,8 @@ class SpeechNode(GuardedNode):
         """Apply run-time changes of the decoder settings."""
         recogniser = self.transcriber.recogniser
         for name in ('beam_size', 'context_pad', 'denoise', 'rescore_margin', 'hypotheses',
-                     'nbest_margin', 'slot_candidates', 'rewrite_min_confidence'):
+                     'nbest_margin', 'slot_candidates', 'rewrite_min_confidence',
+                     'second_look_speed'):
             setattr(recogniser, name, changed.get(name, getattr(recogniser, name)))
 
     def open_device(self):

@@ -37,6 +37,7 @@ RESCORE_MARGIN = 6.0  # nats; chosen on the tuning lines (docs/speech.md)
 HYPOTHESES, NBEST_MARGIN = 5, 0.0  # beam hypotheses looked at; nats (docs/speech.md)
 SLOT_CANDIDATES = 3  # slot rewrites scored per slot (docs/speech.md)
 REWRITE_MIN_CONFIDENCE = 0.15  # a rewrite less sure than this is not taken (docs/speech.md)
+SECOND_LOOK_SPEED = 0.8  # rescoring also decodes the utterance played this fast (docs/speech.md)
 
 
 def bundled_model_dir() -> Path:
@@ -104,7 +105,8 @@ class WhisperRecogniser:
                  words: Iterable[Tuple[str, Sequence[str]]] = (),
                  rescore_margin: float = RESCORE_MARGIN, hypotheses: int = HYPOTHESES,
                  nbest_margin: float = NBEST_MARGIN, slot_candidates: int = SLOT_CANDIDATES,
-                 rewrite_min_confidence: float = REWRITE_MIN_CONFIDENCE):
+                 rewrite_min_confidence: float = REWRITE_MIN_CONFIDENCE,
+                 second_look_speed: float = SECOND_LOOK_SPEED):
         """Check and load the model.
 
         Args:
@@ -130,6 +132,9 @@ class WhisperRecogniser:
                 the decoder finds most likely there (rescoring.slot_rewrites); 0 = none.
             rewrite_min_confidence: the best rewrite is not taken when its confidence
                 (exp of its mean token log-probability) is below this.
+            second_look_speed: rescoring also decodes the utterance resampled to play this
+                fast (0.8: 20 % slower and lower) and scores the first of its hypotheses that
+                names an activity with the rewrites, on the original audio; 0 = not.
 
         Raises:
             FileNotFoundError: no model.bin in `model_dir`.
@@ -158,6 +163,7 @@ class WhisperRecogniser:
         self.nbest_picked = 0  # transcripts taken from a hypothesis other than the best
         self.slot_candidates = slot_candidates
         self.rewrite_min_confidence = rewrite_min_confidence
+        self.second_look_speed = second_look_speed
         from faster_whisper.tokenizer import Tokenizer
         self._tokenizer = Tokenizer(self._model.hf_tokenizer, self._model.model.is_multilingual,
                                     task='transcribe', language='en')
@@ -208,6 +214,21 @@ class WhisperRecogniser:
 
     def _transcribe_short(self, x: np.ndarray) -> Recognition:
         """Encode only the utterance + `context_pad` s and decode it with beam search."""
+        encoded, frames, prompt, result = self._decode(x)
+        tokens = result.sequences_ids[0]
+        logprob = result.scores[0] * len(tokens) / (len(tokens) + 1)
+        silent = result.no_speech_prob > NO_SPEECH_PROB and logprob < NO_SPEECH_LOGPROB
+        text = drop_repeats(self._tokenizer.decode(tokens).strip())
+        if not silent and self.forms and not names_a_form(text, self.forms):
+            text, logprob = self._naming_hypothesis(result, text, logprob)
+        pending = None
+        if not silent and text and self.rescore_margin > 0 and self.forms and \
+                not names_a_form(text, self.forms):
+            pending = (encoded, frames, prompt, x)
+        return Recognition('' if silent else text, float(np.exp(logprob)), silent, pending)
+
+    def _decode(self, x: np.ndarray):
+        """Return the encoder output, its frames, the prompt and the beam search result of `x`."""
         import ctranslate2
         pad = np.zeros(int(self.context_pad * RECOGNISER_RATE), np.float32)
         features = self._model.feature_extractor(np.concatenate([x, pad]))
@@ -221,17 +242,24 @@ class WhisperRecogniser:
             num_hypotheses=max(1, min(self.hypotheses, self.beam_size)),
             max_length=min(limit, self._model.max_length), return_scores=True,
             return_no_speech_prob=True, suppress_blank=True, suppress_tokens=[-1])[0]
-        tokens = result.sequences_ids[0]
-        logprob = result.scores[0] * len(tokens) / (len(tokens) + 1)
-        silent = result.no_speech_prob > NO_SPEECH_PROB and logprob < NO_SPEECH_LOGPROB
-        text = drop_repeats(self._tokenizer.decode(tokens).strip())
-        if not silent and self.forms and not names_a_form(text, self.forms):
-            text, logprob = self._naming_hypothesis(result, text, logprob)
-        pending = None
-        if not silent and text and self.rescore_margin > 0 and self.forms and \
-                not names_a_form(text, self.forms):
-            pending = (encoded, frames, prompt)
-        return Recognition('' if silent else text, float(np.exp(logprob)), silent, pending)
+        return encoded, frames, prompt, result
+
+    def _heard_at_speed(self, x: np.ndarray) -> list:
+        """Return the first hypothesis naming an activity of `x` played `second_look_speed` fast.
+
+        Resampling changes tempo and pitch together; Whisper hears some words right only so.
+        Empty when the speed is 0 or no hypothesis names an activity.
+        """
+        if self.second_look_speed <= 0:
+            return []
+        n = int(len(x) / self.second_look_speed)
+        played = np.interp(np.arange(n) * self.second_look_speed, np.arange(len(x)), x)
+        result = self._decode(played.astype(np.float32))[3]
+        for tokens in result.sequences_ids:
+            text = drop_repeats(self._tokenizer.decode(tokens).strip())
+            if names_a_form(text, self.forms):
+                return [text]
+        return []
 
     def _naming_hypothesis(self, result, text: str, logprob: float) -> Tuple[str, float]:
         """Return the first other hypothesis naming an activity within `nbest_margin`, or `text`.
@@ -267,10 +295,11 @@ class WhisperRecogniser:
     def _second_look(self, result: Recognition) -> Recognition:
         if result.pending is None:
             return result
-        encoded, frames, prompt = result.pending
+        encoded, frames, prompt, x = result.pending
         text = result.text
         done = replace(result, pending=None)
         rewrites = candidates(text, self.forms, RESCORE_SIMILARITY, RESCORE_LIMIT)
+        rewrites += [t for t in self._heard_at_speed(x) if t not in rewrites and t != text]
         if self.slot_candidates > 0:
             rewrites += self._likely_in_slots(
                 encoded, prompt, text, [r for r in slot_rewrites(text, self.forms)

@@ -6,7 +6,7 @@ from avar_ros.core.activities import load_activities
 from avar_ros.core.speech.audio import resample
 from avar_ros.core.speech.recogniser import (
     build_prompt, bundled_model_dir, check_bundled_model, drop_repeats, file_sha256,
-    HYPOTHESES, MODEL_SHA256, NBEST_MARGIN, RESCORE_MARGIN, WhisperRecogniser)
+    HYPOTHESES, MODEL_SHA256, NBEST_MARGIN, RESCORE_MARGIN, SECOND_LOOK_SPEED, WhisperRecogniser)
 from avar_ros.core.speech.synthesis import speak, Voice
 
 
@@ -114,3 +114,19 @@ def test_a_blas_limit_set_earlier_in_the_process_does_not_change_the_transcript(
     finally:
         recogniser.rescore_margin, recogniser.hypotheses = RESCORE_MARGIN, HYPOTHESES
     assert limited == own  # one BLAS thread heard 'peel' where two heard 'be on'
+
+
+def test_the_second_look_hears_a_fast_voice_again_played_slower(kitchen_recogniser):
+    samples, rate = speak('right, next I skin everything here', Voice('en-us+f3', 180))
+    audio = resample(samples.astype(np.float32) / 32768, rate)
+    recogniser = kitchen_recogniser
+    try:
+        recogniser.second_look_speed = 0.0
+        plain = recogniser.transcribe(audio)
+        recogniser.second_look_speed = SECOND_LOOK_SPEED
+        before = recogniser.rescored
+        slower = recogniser.transcribe(audio)
+    finally:
+        recogniser.second_look_speed = SECOND_LOOK_SPEED
+    assert 'skin' not in plain.text.lower()  # "Right, next I can everything here."
+    assert 'skin' in slower.text.lower() and recogniser.rescored == before + 1
