@@ -21,6 +21,8 @@ Two banks beside the generated ones of `avar_ros.core.data.spoken_lines.unlisted
   committed before their first measurement; from then on every other bank is a tuning bank.
 - `HOLD5`, `HOLD6`: written in one go in the sixth round, before any change of that round, and
   committed before their first measurement; from then on `HOLD3` and `HOLD4` are tuning banks.
+- `HOLD7`, `HOLD8`: written in one go in the seventh round, before any change of that round, and
+  committed before their first measurement; from then on `HOLD5` and `HOLD6` are tuning banks.
 
 Each activity line names its activity by a manner or near-synonym verb, a tool, or only the thing
 worked on; `*_NEUTRAL` lines name tools and objects in talk that names no activity. Labels are
@@ -536,7 +538,7 @@ HOLD2 = (
     ('can you put the cake batter through the mixer', 'mix'),
     # peel
     ('shell the peas', 'peel'),
-    ('pare the pears', 'peel'),
+    ('pare the nectarines', 'peel'),
     ('get the rind off the mango', 'peel'),
     ('zest the lime', 'peel'),
     ('shuck the corn', 'peel'),
@@ -940,4 +942,218 @@ HOLD6_NEUTRAL = (
     'the pie lid went soggy last time', 'the kids want pancakes for breakfast',
     'is the dining table big enough for eight', 'the veranda looks nice with the lights on',
     'do you want ice in your drink', "I'm knackered, let's sit down",
+)
+
+# Seventh round (issue 11): two banks written in one go before any change of that round and
+# committed before their first measurement; from then on HOLD5 and HOLD6 are tuning banks too.
+# Everyday kitchen talk, no brands or rare jargon, with words other than those of
+# config/activities.yaml and of the banks above wherever that was natural: near-synonym and
+# manner verbs, only a tool, only the thing worked on, phrasal verbs, questions, past tense and
+# a few typos. HOLD7 holds short commands a robot would hear, HOLD8 longer sentences with a
+# clause before or after. Reported, never tuned on, read only as totals.
+HOLD7 = (
+    # sweep
+    ('clear the leaves off the back step', 'sweep'),
+    ('get the glitter up off the tiles', 'sweep'),
+    ('do the hallway, it is all gravel', 'sweep'),
+    ('heap up the spilt oats by the door', 'sweep'),
+    ('shovel the spilt cereal into the bin', 'sweep'),
+    ('pine needles under the tree, clear them up please', 'sweep'),
+    ('tidy up the bird seed on the patio', 'sweep'),
+    ('collect the dropped peas from under the high chair', 'sweep'),
+    ('sweap the porch', 'sweep'),
+    ('push the dry mud out of the back door', 'sweep'),
+    # wipe
+    ('go over the bench with a damp flannel', 'wipe'),
+    ('shine the kettle up', 'wipe'),
+    ('dab the wine off the tablecloth', 'wipe'),
+    ('get the sticky rings off the shelf', 'wipe'),
+    ('freshen up the highchair tray', 'wipe'),
+    ('swab the bench top', 'wipe'),
+    ('the oven door is smeary, sort it', 'wipe'),
+    ('degrease the extractor fan', 'wipe'),
+    ('baby wipes on the fridge handle please', 'wipe'),
+    ('wiep the draining board', 'wipe'),
+    # cut
+    ('carve the ham', 'cut'),
+    ('shred the red cabbage', 'cut'),
+    ('hack the melon in two', 'cut'),
+    ('the bread saw for the baguette please', 'cut'),
+    ('fillet the salmon', 'cut'),
+    ('snip the chives', 'cut'),
+    ('sliver the spring onions', 'cut'),
+    ('matchsticks of carrot please', 'cut'),
+    ('score the duck breast', 'cut'),
+    ('chopp the parsley', 'cut'),
+    # stir
+    ('swirl the hot milk', 'stir'),
+    ('keep the polenta moving', 'stir'),
+    ('twirl the noodles round the wok', 'stir'),
+    ('go round the wok with the slotted thing', 'stir'),
+    ('toss the onions in the skillet', 'stir'),
+    ('give the cocoa a swish', 'stir'),
+    ("move the lentils about so they don't catch", 'stir'),
+    ('the dhal is sticking, keep it going', 'stir'),
+    ('keep the sugar syrup from catching', 'stir'),
+    ('stri the beans', 'stir'),
+    # roll
+    ('thin out the naan', 'roll'),
+    ('press the biscuit mixture out flat', 'roll'),
+    ('spread the shortcrust out thin', 'roll'),
+    ('the wooden cylinder for the pie top', 'roll'),
+    ('make the chapatis thinner', 'roll'),
+    ('form the meatballs between your palms', 'roll'),
+    ('stretch the filo out over the tray', 'roll'),
+    ('get the sugarpaste nice and even over the cake', 'roll'),
+    ('make the flatbreads round and thin', 'roll'),
+    ('rool out the base', 'roll'),
+    # mix
+    ('combine the flour and the oats', 'mix'),
+    ('cream the butter and sugar', 'mix'),
+    ('whizz up the pesto', 'mix'),
+    ('toss the coleslaw together', 'mix'),
+    ('whip the egg whites', 'mix'),
+    ('puree the pumpkin', 'mix'),
+    ('the egg beater please', 'mix'),
+    ('incorporate the cocoa into the cream', 'mix'),
+    ('shake up the vinaigrette', 'mix'),
+    ('mxi the spices in', 'mix'),
+    # peel
+    ('pare the turnips', 'peel'),
+    ('shuck the peas', 'peel'),
+    ('husk the sweetcorn', 'peel'),
+    ('the Y-shaped gadget for the spuds please', 'peel'),
+    ('get the papery layers off the onion', 'peel'),
+    ('take the spiky outside off the pineapple', 'peel'),
+    ('pel the oranges', 'peel'),
+    ('pod the broad beans', 'peel'),
+    ('shell the hazelnuts', 'peel'),
+    ('the mango please, outside off', 'peel'),
+)
+
+HOLD7_NEUTRAL = (
+    'boil the kettle', 'warm the oven up to one eighty', 'drain the pasta', 'fry the bacon',
+    'defrost the chicken', 'load the dishwasher', 'fill the jug with water',
+    'butter the toast', 'put the milk back in the fridge', 'marinate the lamb overnight',
+    'what time is it', 'thanks robot', 'hold on a second', 'turn the radio down',
+    'is the post here yet', 'good morning', 'where are my keys', 'call mum',
+    'that smells amazing', 'whose is the big ladle on the side',
+)
+
+HOLD8 = (
+    # sweep
+    ('before the guests come, could you deal with the shingle the kids tracked into the hall',
+     'sweep'),
+    ('the wind blew a load of leaves into the conservatory, so they need gathering into a pile',
+     'sweep'),
+    ('when you have finished eating, round up the bits of toast under your chair', 'sweep'),
+    ('I knocked the bag of rice over, so there are grains all across the tiles', 'sweep'),
+    ("if you're heading outside, take the stiff bristled one to the front path", 'sweep'),
+    ('the dog shook mud everywhere after his walk, so the hall tiles need doing with the big '
+     'bristly thing', 'sweep'),
+    ("after I cut the kids' hair there were clippings all over the kitchen, so I cleared them "
+     'into a heap', 'sweep'),
+    ('since the pot plant fell over, the soil is all over the lino and wants clearing up',
+     'sweep'),
+    ('yesterday I did the decking, there were loads of seeds from the bird feeder', 'sweep'),
+    ('before dinner could you swepe under the table', 'sweep'),
+    # wipe
+    ('the little one got jam everywhere, so could you go over the high chair with something '
+     'damp', 'wipe'),
+    ("after you've finished the washing up, give the draining board a rub down with the "
+     'microfibre', 'wipe'),
+    ("if there's a tissue left, dab up the tea I knocked over", 'wipe'),
+    ('the window over the sink is all steamed and greasy, so can you shine it up', 'wipe'),
+    ('when the fish is done, get the splatter off the tiles behind the cooker', 'wipe'),
+    ('I disinfected the fridge handle and the light switches after handling the raw chicken',
+     'wipe'),
+    ('because the cat walked across it, the breakfast bar needs a going-over with the '
+     'antibacterial', 'wipe'),
+    ('I cleared the sticky patches off the benchtop before you got home', 'wipe'),
+    ('since you are up, could you swab the lino where the baby spat out his food', 'wipe'),
+    ('clena the glass table top, there are hand marks all over it', 'wipe'),
+    # cut
+    ('while the oil heats up, could you do the onions into thin half-moons', 'cut'),
+    ('so it cooks quickly, portion the salmon into four pieces', 'cut'),
+    ("the kids won't eat crusts, so could you lop them off", 'cut'),
+    ('before it goes in the wok, the beef needs to be in thin ribbons', 'cut'),
+    ('I sectioned the chicken into wings and legs for the barbecue', 'cut'),
+    ('when the roast has rested, could you do thin pieces off the joint with the electric '
+     'carver', 'cut'),
+    ('grab the kitchen shears and trim the fat off the lamb before it goes in', 'cut'),
+    ("if you're not busy, could you split the baguette lengthways", 'cut'),
+    ('for the chips, I sawed each potato lengthways into eight', 'cut'),
+    ("after you've washed the peppers, slcie them thinly", 'cut'),
+    # stir
+    ('while I lay the table, swish the lentils round every minute or so', 'stir'),
+    ("so the milk doesn't catch, drag something along the bottom of the pan now and then",
+     'stir'),
+    ('I kept the sugar syrup circling until the crystals had gone', 'stir'),
+    ('if the jam starts to spit, give it a turn with the long-handled spoon', 'stir'),
+    ("the stock's on the hob, so could you swizzle it from time to time", 'stir'),
+    ("after adding the cocoa, agitate the milk until it's all dissolved", 'stir'),
+    ('so nothing burns, I moved the vegetables round the wok the whole time', 'stir'),
+    ("while the oats thicken, don't stop going round the pot", 'stir'),
+    ("when the beans go in, fold them through the tomato so they don't break up", 'stir'),
+    ('the dal is catching, stier it before it burns', 'stir'),
+    # roll
+    ('once the pasta has rested, feed it through the crank thing a few times, each notch '
+     'thinner', 'roll'),
+    ('for the tart, the shortcrust needs to be thin enough to line the tin', 'roll'),
+    ('if the icing sheet is too thick, work it thinner before it goes on the cake', 'roll'),
+    ('to make the wraps, press each ball out into a big thin circle', 'roll'),
+    ("after it's chilled, even out the biscuit mixture so it's the same thickness all over",
+     'roll'),
+    ('the gnocchi mixture needs to be made into long ropes before I cut it', 'roll'),
+    ('if you have a minute, stretch the strudel over the back of your hands until you can see '
+     'through it', 'roll'),
+    ("when the jam's spread, curl the sponge up into a log", 'roll'),
+    ('the pie top is still too thick, so give it a few more passes with the wooden pin', 'roll'),
+    ('before it goes in the fridge, rol the cookie mixture into a sausage', 'roll'),
+    # mix
+    ("when the flour's in, fold everything together gently", 'mix'),
+    ("before the eggs go in, work the butter and sugar until it's pale", 'mix'),
+    ('for the smoothie, whizz the mango and yoghurt until smooth', 'mix'),
+    ('I combined the flour, the sugar and the baking powder in a big bowl', 'mix'),
+    ("so the vinaigrette doesn't separate, shake the jar hard", 'mix'),
+    ('if the mayo splits, blitz it again with an extra yolk', 'mix'),
+    ("when the egg whites are foamy, keep going with the electric beaters until they're stiff",
+     'mix'),
+    ('to make the crumble topping, rub the butter into the flour with your fingertips', 'mix'),
+    ('I rippled the raspberry puree through the ice cream before freezing it', 'mix'),
+    ("after the sugar's dissolved, blned in the eggs", 'mix'),
+    # peel
+    ('before the potatoes go in the pot, pare them thinly so we do not waste much', 'peel'),
+    ('once the eggs have cooled, crack them and pick the shell off', 'peel'),
+    ('for the fruit salad, the oranges need their pith and outer layer taken off', 'peel'),
+    ('I took the papery coat off the shallots before frying them', 'peel'),
+    ('if the mango is ripe, you can slide the outside off with your thumb', 'peel'),
+    ('to make the juice, the pineapple needs its tough coat taken off first', 'peel'),
+    ('when the chestnuts have roasted, strip the hard casing off them', 'peel'),
+    ('the prawns came whole, so they need shelling before they go in the curry', 'peel'),
+    ('after blanching the almonds, pop them out of their brown coats', 'peel'),
+    ('since the apples for the pie are washed, pele them now', 'peel'),
+)
+
+HOLD8_NEUTRAL = (
+    "while the oven heats up, I'll line the tray with baking paper",
+    'once the pasta is done, tip it into the colander',
+    "before the guests come, I'm going to chill the wine",
+    'I steamed the broccoli because the kids prefer it soft',
+    'if the kettle has boiled, pour some water over the tea bags',
+    'after the bread has proved, pop it in the oven',
+    'because it was frozen, I left the turkey out overnight to defrost',
+    "I'm grilling the halloumi, so can you open a window",
+    'when the timer goes, take the cake out and let it cool on the rack',
+    'I put the eggs on to poach while you were in the shower',
+    'if you get a minute, could you check when the bin men come',
+    'when my sister arrives, tell her to come straight in',
+    'after dinner, shall we watch a film',
+    "because it's Sunday, the shop closes early",
+    'could you remind me to ring the dentist tomorrow morning',
+    'when you were at the market, did they have any nice fish',
+    'the radio is too loud, so turn it down a bit',
+    "since you're up, what's the weather doing outside",
+    'my grandmother left me that old mixing bowl, so be careful with it',
+    "I had a lovely time at your mum's last weekend",
 )
