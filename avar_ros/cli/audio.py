@@ -225,15 +225,17 @@ def _evaluate_unlisted(args, activities, splits, model):
         'hold4': bank(line_banks.HOLD4, line_banks.HOLD4_NEUTRAL),
         'hold5': bank(line_banks.HOLD5, line_banks.HOLD5_NEUTRAL),
         'hold6': bank(line_banks.HOLD6, line_banks.HOLD6_NEUTRAL),
+        'hold7': bank(line_banks.HOLD7, line_banks.HOLD7_NEUTRAL),
+        'hold8': bank(line_banks.HOLD8, line_banks.HOLD8_NEUTRAL),
     }
     tuned = ('tune', 'dev', 'dev2', 'dev3', 'fresh', 'kitchen', 'hold1', 'hold2', 'hold3',
-             'hold4')
+             'hold4', 'hold5', 'hold6')
     print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on; synthetic '
           "lines, not real speech). Tuned on: the generated 'tune' bank and the hand-written "
-          "DEV, DEV2, FRESH, KITCHEN and HOLD1 to HOLD4 lines, and the neutral DEV3 lines (other "
+          "DEV, DEV2, FRESH, KITCHEN and HOLD1 to HOLD6 lines, and the neutral DEV3 lines (other "
           "kitchen work: 'I'm frying the onions'); min_similarity is fitted on them + the train "
           "lines. Not tuned on: the generated 'report' bank (words and templates disjoint from "
-          "'tune') and the hand-written HOLD5 and HOLD6 lines (read only as totals). Listed and "
+          "'tune') and the hand-written HOLD7 and HOLD8 lines (read only as totals). Listed and "
           'neutral: the '
           'test lines above; neutral rejection of the hand-written banks: their neutral lines. '
           '[95 % Wilson interval]\n')
@@ -241,7 +243,8 @@ def _evaluate_unlisted(args, activities, splits, model):
     activity = [name for name in banks if name != 'dev3']
     print('| WordNet cues | min_similarity | tune (tuned on) | DEV (tuned on) | DEV2 (tuned on) '
           '| report | FRESH (tuned on) | KITCHEN (tuned on) | HOLD1 (tuned on) '
-          '| HOLD2 (tuned on) | HOLD3 (tuned on) | HOLD4 (tuned on) | HOLD5 | HOLD6 '
+          '| HOLD2 (tuned on) | HOLD3 (tuned on) | HOLD4 (tuned on) | HOLD5 (tuned on) '
+          '| HOLD6 (tuned on) | HOLD7 | HOLD8 '
           '| listed verbs and forms '
           '| neutral rejection | '
           + ' | '.join(f'{name.upper()} neutral rejection' for name in hand_written)
