@@ -28,7 +28,8 @@ synonyms) this module builds one small table per class list:
   its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir). Stop
   words take no part: as nouns ("a": vitamin A, "be": beryllium) they joined every gloss. A
   verb most of whose tagged uses (SemCor counts, `CONFIDENT_SHARE`) are its first sense takes
-  none: "roast", "bake", "toast" are what WordNet says, not cutting or rolling.
+  none: "roast", "bake", "toast" are what WordNet says, not cutting or rolling. Nor does a food
+  (a noun with a sense in `FOOD_LEXNAMES`): a lemon, a prawn is cut, peeled, squeezed or thawed.
 - listed nouns: the `tools` and `objects` of an activity (config/activities.yaml) score
   `LISTED_TOOL` / `LISTED_OBJECT` with it, and so do the nouns whose first `NOUN_SENSES` senses
   are kinds of a listed noun's first sense, up to `LISTED_DEPTH` hypernym steps (decayed by
@@ -324,6 +325,10 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
     associated = association_tables(owner, wn)
     associated['v'] = {verb: found for verb, found in associated['v'].items()
                        if not _confident_first_sense(wn, verb)}
+    foods = sorted(n for n in wn.all_lemma_names('n')
+                   if any(s.lexname() in FOOD_LEXNAMES for s in wn.synsets(n, 'n')[:NOUN_SENSES]))
+    associated['n'] = {noun: found for noun, found in associated['n'].items()
+                       if noun not in set(foods)}
     for table, extra in ((verbs, associated['v']), (nouns, associated['n'])):
         for word, found in extra.items():
             table.setdefault(word, found)
@@ -341,9 +346,7 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
             'handling_verbs': sorted(set(handling) - set(activity)),
             'wordnet_verbs': sorted(wn.all_lemma_names('v')), 'other_work_verbs': other_work,
             'coverings': sorted(n for n in wn.all_lemma_names('n') if _is_a(wn, n, COVERINGS)),
-            'foods': sorted(n for n in wn.all_lemma_names('n')
-                            if any(s.lexname() in FOOD_LEXNAMES
-                                   for s in wn.synsets(n, 'n')[:NOUN_SENSES]))}
+            'foods': foods}
 
 
 def _other_work(wn, verb: str) -> bool:

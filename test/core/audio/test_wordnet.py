@@ -54,12 +54,18 @@ def test_the_compound_is_looked_up_before_its_head(cues):
     assert cues.noun(['zqxv']) is None and cues.verb('zqxv') is None
 
 
-@pytest.mark.parametrize('noun, label', [('filth', 'wipe'), ('smoothie', 'mix')])
+@pytest.mark.parametrize('noun, label', [('filth', 'wipe'), ('grime', 'wipe')])
 def test_words_wordnet_does_not_link_score_by_dictionary_association(cues, noun, label):
     wn = open_wordnet(default_cache())
     owner = {w: a.label for a in ACTIVITIES for w in (a.verb, *a.synonyms)}
     assert not noun_scores(wn, noun, owner, {w[:3] for w in owner})  # no WordNet path
     assert best(cues.noun([noun])) == label
+
+
+def test_foods_take_no_dictionary_association(cues):
+    for noun in ('lemon', 'prawn', 'smoothie'):  # "squeeze the lemon", "thaw the prawns"
+        assert noun in cues.foods and cues.noun([noun]) is None, noun
+    assert best(cues.noun(['minestrone'])) == 'stir'  # a kind of a listed object still counts
 
 
 def test_association_with_a_class_stays_low_for_everyday_verbs(cues):
