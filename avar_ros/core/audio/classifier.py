@@ -294,14 +294,19 @@ class AudioClassifier:
 
         A covering (WordNet: covering.n.01 / .02 but a lid or cap) comes off a food or off
         nothing named ("take the casings off the sausages", "the beetroots need their jackets
-        taking off"), or a thing comes out of one ("slip the tomatoes out of their jackets").
+        taking off"), a thing that is no food comes off a food ("pull the stringy bits off the
+        rhubarb", "take the heads off the prawns"), or a thing comes out of a covering ("slip
+        the tomatoes out of their jackets").
         """
         if self._covering_class is None:
             return None
         covered = any(t in self.cues.coverings for terms in extraction.out_of for t in terms[-1:])
-        taken = any(t in self.cues.coverings for terms in extraction.taken_off for t in terms[-1:])
+        taken = [terms[-1] for terms in extraction.taken_off]
         sources = [terms[-1] for terms in extraction.taken_from]
-        if not (covered or taken and (not sources or any(t in self.cues.foods for t in sources))):
+        off_food = any(t in self.cues.foods for t in sources)
+        if not (covered or any(t in self.cues.coverings for t in taken)
+                and (not sources or off_food)
+                or off_food and taken and not any(t in self.cues.foods for t in taken)):
             return None
         scores = np.zeros(len(self.labels))
         scores[self._covering_class] = LISTED_OBJECT

@@ -242,7 +242,16 @@ def test_a_covering_that_comes_off_a_food_names_the_class_listing_coverings(clas
     assert classifier.classify(text).prediction.label == 'peel'
 
 
-@pytest.mark.parametrize('text', ['take the lid off the jar', 'take the coat off the child'])
+@pytest.mark.parametrize('text', ['pull the hairy bits off the coconut',
+                                  'pull the wiry strings off the runner beans'])
+def test_a_thing_that_is_no_food_coming_off_a_food_names_the_class_listing_coverings(classifier,
+                                                                                   text):
+    assert classifier.covering_similarities(classifier.extractor.extract(text)) is not None
+
+
+@pytest.mark.parametrize('text', ['take the lid off the jar', 'take the coat off the child',
+                                  'take the beans off the heat', 'get the sardines off the tray',
+                                  'get the rice off the chicken'])
 def test_lids_and_coverings_off_things_not_food_are_no_peeling(classifier, text):
     assert classifier.covering_similarities(classifier.extractor.extract(text)) is None
 
