@@ -26,6 +26,8 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    then wipe the table" -> cut), and across sentences the first sentence with a content verb wins
    ("Okay. Now I am going to stir." -> stir). All candidates are returned for inspection.
 5. No verb at all ("hello there", "the kitchen is dirty") -> None: no evidence, not a guess.
+   A "please" root with a noun subject and no object is a verbless request ("the roller for
+   the pastry please"): no verb, its nouns are the tool / object nouns.
 
 Beside the verb, the nouns that may name a tool or the thing worked on are returned (`objects`):
 in the sentence of the content verb its objects, prepositional objects and conjuncts ("mop the
@@ -181,6 +183,8 @@ class VerbExtractor:
     def _sentence_verb(self, sentence) -> Optional[str]:
         """Return the content verb of one sentence (module docstring, steps 1-3), or None."""
         token = sentence.root
+        if any(_request_noun(c) for c in token.children):
+            return None  # "the santoku on the cucumber please": a verbless request
         if self.resolve_light_verbs:
             token = self._resolve(token)
             if _worked_on(token) is not None:
@@ -269,10 +273,22 @@ _PATH = ('over', 'across', 'along', 'around', 'round', 'through', 'about')
 _HERE = ('here', 'there')
 
 
+def _request_noun(token) -> bool:
+    """Whether `token` is the noun of a verbless request ("the roller for the pastry please").
+
+    spaCy makes "please" the root and the noun its subject; "please" with an object is a verb.
+    """
+    root = token.head
+    return (token.pos_ in ('NOUN', 'PROPN') and token.dep_ in ('nsubj', 'npadvmod')
+            and root.dep_ == 'ROOT' and root.lower_ == 'please'
+            and not any(c.dep_ == 'dobj' for c in root.children))
+
+
 def _after_root_noun(token) -> bool:
     """Whether `token` is the object of a preposition on a noun root ("the grit on the floor")."""
     head = token.head.head
-    return token.dep_ == 'pobj' and head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
+    return token.dep_ == 'pobj' and (head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
+                                     or _request_noun(head))
 
 
 def _names_a_kind_of_thing(token) -> bool:
@@ -407,7 +423,7 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int
         if has_verb:
             if token.dep_ not in _OBJECT_DEPS and not _small_clause_subject(token):
                 continue
-        elif not (token.dep_ == 'ROOT' or tool or _after_root_noun(token)):
+        elif not (token.dep_ == 'ROOT' or _request_noun(token) or tool or _after_root_noun(token)):
             continue
         (tools if tool else out).append(_terms(token))
     return tuple(tools + out), len(tools)

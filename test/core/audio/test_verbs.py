@@ -114,6 +114,8 @@ OBJECTS = [
     ('mop the floor with the sponge', 'mop', (('sponge',), ('floor',))),
     ('the dough is in the fridge', None, ()),
     ('zest the orange', 'zest', (('orange',),)),  # spaCy: a superlative adjective root
+    ('the cleaver on the ribs please', None, (('cleaver',), ('rib',))),  # "please" is the root
+    ('pass the salt please', 'pass', (('salt',),)),
 ]
 
 
