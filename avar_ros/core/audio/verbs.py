@@ -27,7 +27,9 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    ("Okay. Now I am going to stir." -> stir). All candidates are returned for inspection.
 5. No verb at all ("hello there", "the kitchen is dirty") -> None: no evidence, not a guess.
    A "please" root with a noun subject and no object is a verbless request ("the roller for
-   the pastry please"): no verb, its nouns are the tool / object nouns.
+   the pastry please"): no verb, its nouns are the tool / object nouns. Beside a verb, X of
+   "X needs doing", a tool asked for in a clause beside it ("where's the peeler, the spuds need
+   doing") and a noun phrase before it ("the bread knife, the loaf needs doing") count too.
 
 Beside the verb, the nouns that may name a tool or the thing worked on are returned (`objects`):
 in the sentence of the content verb its objects, prepositional objects and conjuncts ("mop the
@@ -409,6 +411,24 @@ def _small_clause_subject(token) -> bool:
             and head.head.pos_ == 'VERB')
 
 
+def _needs_doing(token) -> bool:
+    """Whether `token` is X of "X needs doing": the thing the -ing complement works on."""
+    return (token.dep_ == 'nsubj' and token.head.lemma_.lower() in ('need', 'want')
+            and any(c.dep_ == 'xcomp' and c.tag_ == 'VBG' for c in token.head.children))
+
+
+def _asked_for(token) -> bool:
+    """Whether `token` is X of a clause "where's X" beside the main one: the tool asked for."""
+    head = token.head
+    return (token.dep_ == 'nsubj' and head.dep_ == 'advcl' and head.lemma_.lower() == 'be'
+            and any(c.lower_ == 'where' for c in head.children))
+
+
+def _fragment(token) -> bool:
+    """Whether `token` is a noun phrase standing before the main clause ("the knife, ...")."""
+    return token.dep_ == 'dep' and token.head.dep_ == 'ROOT' and token.i < token.head.i
+
+
 def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int]:
     """Return the terms of the tool / object nouns of `sentence` (module docstring), tools first.
 
@@ -419,9 +439,10 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int
     for token in sentence:
         if token.pos_ not in ('NOUN', 'PROPN') or token.dep_ == 'compound':
             continue
-        tool = token.dep_ == 'pobj' and token.head.lower_ in _INSTRUMENT
+        tool = token.dep_ == 'pobj' and token.head.lower_ in _INSTRUMENT or _asked_for(token)
         if has_verb:
-            if token.dep_ not in _OBJECT_DEPS and not _small_clause_subject(token):
+            if (token.dep_ not in _OBJECT_DEPS and not _small_clause_subject(token)
+                    and not _needs_doing(token) and not tool and not _fragment(token)):
                 continue
         elif not (token.dep_ == 'ROOT' or _request_noun(token) or tool or _after_root_noun(token)):
             continue

@@ -116,6 +116,9 @@ OBJECTS = [
     ('zest the orange', 'zest', (('orange',),)),  # spaCy: a superlative adjective root
     ('the cleaver on the ribs please', None, (('cleaver',), ('rib',))),  # "please" is the root
     ('pass the salt please', 'pass', (('salt',),)),
+    ('the hob needs doing', 'do', (('hob',),)),  # X of "X needs doing" is worked on
+    ("where's the cleaver, the ribs need doing", 'do', (('cleaver',), ('rib',))),
+    ('the grater, the cheese needs doing', 'do', (('grater',), ('cheese',))),
 ]
 
 
