@@ -45,8 +45,9 @@ Every word that may be a verb wherever it stands is returned too (`mentions`, in
 (no determiner, possessive, number or adjective before it), modifies no noun ("the sweeping
 brush", "cake mix") and is no predicate ("is the processor clean"). A speech transcript is noisy
 ("Alright, type a gun, dice, and miss in"): the classifier takes a class word among them when the
-content verb names no class. So are the words in no English lemma table (`unknown`): the
-classifier reads one a typing slip away from a class word as that word ("stirr", "wisk").
+content verb names no class. So are the words in no English lemma table and no verb form of
+one (`unknown`; "iced" is "ice", no slip of "diced"): the classifier reads one a typing slip
+away from a class word as that word ("stirr", "wisk").
 
 Text that is mostly not English (fewer than `min_english` of its words are in spaCy's English
 lemma tables or stop words: "Ich schneide die Zwiebeln") yields None as well, with reason
@@ -151,7 +152,8 @@ class VerbExtractor:
                 first = first or sentence
         mentions = tuple((t.lower_, t.lemma_.lower()) for t in words if self._may_be_verb(t))
         unknown = tuple(t.lower_ for t in words if t.lower_ not in self._known_words
-                        and t.lemma_.lower() not in self._known_words)
+                        and t.lemma_.lower() not in self._known_words
+                        and self.verb_lemma(t.lower_) not in self._known_words)  # "iced"
         if not candidates:
             objects = tuple(o for sentence in doc.sents if not _says_where(sentence)
                             for o in _objects(sentence, False)[0])

@@ -180,6 +180,7 @@ def test_a_typing_slip_of_a_class_word_names_its_class(classifier, text, label):
     assert result.prediction.label == label
 
 
-def test_a_real_word_near_a_class_word_is_no_slip(classifier):
-    result = classifier.classify('the bells peal at noon')
+@pytest.mark.parametrize('text', ['the bells peal at noon', 'the iced buns are lovely'])
+def test_a_real_word_near_a_class_word_is_no_slip(classifier, text):
+    result = classifier.classify(text)  # "iced": a form of "ice" spaCy tags as an adjective
     assert result.prediction is None or result.prediction.label == UNKNOWN
