@@ -34,7 +34,9 @@ Other kitchen work: an unlisted verb that cooks or heats and that WordNet relate
 ("I'm frying the onions", "toasting the bread") scores 0 for every class, nouns included. A
 covering (skin, jacket, casing, wrapper) taken off a food, or a food taken out of one ("take the
 casings off the sausages", "slip the tomatoes out of their jackets"), names the class that lists
-coverings among its objects (`covering_class`). Besides the generic verbs, a verb with a particle
+coverings among its objects (`covering_class`); foods worked into each other or put together
+("work the butter into the flour", "throw the slaw together") name the class WordNet relates
+"combine" to (`COMBINING`). Besides the generic verbs, a verb with a particle
 that deals with a thing (`GENERIC_PHRASES`: "see to", "sort out") and a moving verb kept going
 ("keep the sauce moving") let their nouns decide. The recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
@@ -69,6 +71,7 @@ GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'fin
 GENERIC_PHRASES = frozenset({('see', 'to'), ('tend', 'to'), ('attend', 'to'), ('sort', 'out'),
                              ('look', 'after')})
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
+COMBINING = 'combine'  # foods put together are combined: the class WordNet relates this verb to
 MIN_COVERINGS = 2  # listed coverings that make a class the one of taking coverings off
 
 
@@ -200,6 +203,9 @@ class AudioClassifier:
             raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
         self.cues = cues
         self._covering_class = None if cues is None else covering_class(activities, cues)
+        combining = None if cues is None else cues.verb(COMBINING)
+        self._combining_class = (int(np.argmax(combining)) if combining is not None
+                                 and combining.max() >= min_similarity else None)
 
     def similarities(self, verb: str) -> np.ndarray:
         """Return the similarity of `verb` with each class.
@@ -312,6 +318,24 @@ class AudioClassifier:
         scores[self._covering_class] = LISTED_OBJECT
         return scores
 
+    def combining_similarities(self, extraction, verb: Optional[str]) -> Optional[np.ndarray]:
+        """Return `LISTED_OBJECT` for the class of `COMBINING` when foods are put together.
+
+        Foods worked into or through each other ("work the butter into the flour", "fold the
+        cream through the curd"), or put together ("chuck the eggs and milk together"), after a
+        verb that acts on or moves things, or a generic one; else None.
+        """
+        if self._combining_class is None or not (
+                verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)
+                or self.cues.handles_things(verb)):
+            return None
+        for group in extraction.joined:
+            if sum(terms[-1] in self.cues.foods for terms in group) >= min(2, len(group)):
+                scores = np.zeros(len(self.labels))
+                scores[self._combining_class] = LISTED_OBJECT
+                return scores
+        return None
+
     def _answer(self, sims: np.ndarray) -> str:
         best = int(np.argmax(sims))
         return self.labels[best] if sims[best] >= self.min_similarity else UNKNOWN
@@ -360,9 +384,10 @@ class AudioClassifier:
         if verb not in self._listed and not other_work:
             found, cue = self.object_similarities(None if generic else verb, extraction.objects,
                                                   extraction.instruments, extraction.path)
-            covering = self.covering_similarities(extraction)
-            if covering is not None:
-                found = covering if found is None else np.maximum(found, covering)
+            for extra in (self.covering_similarities(extraction),
+                          self.combining_similarities(extraction, None if generic else verb)):
+                if extra is not None:
+                    found = extra if found is None else np.maximum(found, extra)
             if found is not None:  # a generic verb says nothing: its nouns alone decide
                 alone = None if verb is None or generic else sims
                 sims = found if alone is None else np.maximum(alone, found)

@@ -103,6 +103,8 @@ class VerbExtraction:
     out_of: Tuple[Tuple[str, ...], ...] = ()  # what a thing comes out of: "out of their jackets"
     kept_going: bool = False  # the verb is kept going: "keep the sauce moving"
     particles: Tuple[str, ...] = ()  # the content verb's particles and prepositions: "see to"
+    # things put together: X and Y of "work X into / through Y", or X of "throw X together"
+    joined: Tuple[Tuple[Tuple[str, ...], ...], ...] = ()
 
 
 class VerbExtractor:
@@ -172,7 +174,8 @@ class VerbExtractor:
                               path=_moves_along_a_path(first, candidates[0]),
                               taken_off=taken_off, taken_from=taken_from, out_of=out_of,
                               kept_going=_kept_going(first, candidates[0]),
-                              particles=_particles(first, candidates[0]))
+                              particles=_particles(first, candidates[0]),
+                              joined=_joined(first, candidates[0]))
 
     def _may_be_verb(self, token) -> bool:
         """Whether `token` may be a verb wherever it stands (module docstring)."""
@@ -375,6 +378,25 @@ def _particles(sentence, verb: str) -> Tuple[str, ...]:
     """Return the particles and prepositions of `verb` in `sentence`: "see to them" -> ("to",)."""
     return tuple(c.lower_ for t in sentence if t.lemma_.lower() == verb
                  for c in t.children if c.dep_ in ('prt', 'prep'))
+
+
+def _joined(sentence, verb: str) -> Tuple[Tuple[Tuple[str, ...], ...], ...]:
+    """Return the groups of things `verb` puts together in `sentence`.
+
+    "work the butter into the flour" -> (butter, flour) and "fold the cream through the curd";
+    "chuck the eggs, milk and flour together" -> (egg, milk, flour), "throw together the slaw".
+    """
+    groups = []
+    for token in (t for t in sentence if t.lemma_.lower() == verb):
+        things = [c for c in token.children if c.dep_ == 'dobj']
+        things += [c for t in things for c in t.conjuncts]
+        into = [o for c in token.children if c.dep_ == 'prep' and c.lower_ in ('into', 'through')
+                for o in c.children if o.dep_ == 'pobj']
+        if things and into:
+            groups.append(_nouns(things) + _nouns(into[:1]))
+        if things and any(c.lower_ == 'together' for c in token.children):
+            groups.append(_nouns(things))
+    return tuple(groups)
 
 
 def _kept_going(sentence, verb: str) -> bool:

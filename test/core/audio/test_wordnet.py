@@ -256,6 +256,21 @@ def test_lids_and_coverings_off_things_not_food_are_no_peeling(classifier, text)
     assert classifier.covering_similarities(classifier.extractor.extract(text)) is None
 
 
+@pytest.mark.parametrize('text', ['work the sugar into the yolks',
+                                  'fold the almonds through the meringue',
+                                  'throw the sprouts and bacon together'])
+def test_foods_put_together_name_the_class_of_combining(classifier, text):
+    assert classifier.classify(text).prediction.label == 'mix'
+
+
+@pytest.mark.parametrize('text', ['crack the eggs into the pan', 'tip the peas into the colander',
+                                  'buy the eggs and milk together'])
+def test_foods_put_into_things_or_not_worked_are_not_combined(classifier, text):
+    extraction = classifier.extractor.extract(text)
+    verb = extraction.verb
+    assert classifier.combining_similarities(extraction, verb) is None
+
+
 def test_cooking_and_heating_verbs_wordnet_relates_to_no_class_reject(classifier):
     assert classifier.cues.other_work('fry') and classifier.cues.other_work('sear')
     assert not classifier.cues.other_work('stir') and not classifier.cues.other_work('julienne')
