@@ -295,6 +295,20 @@ class AudioClassifier:
             best = scores if best is None else np.maximum(best, scores)
         return best, term
 
+    def _surfaces_first(self, extraction):
+        """Return the nouns with Y of "X off Y" right after the tools, when Y is no food.
+
+        What comes off a surface says less than the surface ("get the tea rings off the coffee
+        table": rings are no pieces to cut, the table is wiped).
+        """
+        objects, tools = extraction.objects, extraction.instruments
+        if self.cues is None:
+            return objects
+        sources = [t for t in extraction.taken_from if t in objects[tools:]
+                   and t[-1] not in self.cues.foods]
+        return objects[:tools] + tuple(sources) + tuple(o for o in objects[tools:]
+                                                        if o not in sources)
+
     def covering_similarities(self, extraction) -> Optional[np.ndarray]:
         """Return `LISTED_OBJECT` for the covering class when a covering comes off, else None.
 
@@ -382,7 +396,8 @@ class AudioClassifier:
             sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing
         cue = None
         if verb not in self._listed and not other_work:
-            found, cue = self.object_similarities(None if generic else verb, extraction.objects,
+            found, cue = self.object_similarities(None if generic else verb,
+                                                  self._surfaces_first(extraction),
                                                   extraction.instruments, extraction.path)
             for extra in (self.covering_similarities(extraction),
                           self.combining_similarities(extraction, None if generic else verb)):

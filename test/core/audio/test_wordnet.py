@@ -256,6 +256,10 @@ def test_lids_and_coverings_off_things_not_food_are_no_peeling(classifier, text)
     assert classifier.covering_similarities(classifier.extractor.extract(text)) is None
 
 
+def test_the_surface_something_comes_off_counts_before_the_thing(classifier):
+    assert classifier.classify('get the rings off the worktop').prediction.label == 'wipe'
+
+
 @pytest.mark.parametrize('text', ['work the sugar into the yolks',
                                   'fold the almonds through the meringue',
                                   'throw the sprouts and bacon together'])
