@@ -11,7 +11,9 @@ synonyms) this module builds one small table per class list:
   stir up), or a hypernym of it up to `VERB_DEPTH` steps up (a troponym is a manner
   of its hypernym), holds a class word (or one with a particle: wipe_up): score
   `VERB_BASE * SENSE_DECAY**rank * DEPTH_DECAY**depth`; or when the sense's gloss holds one
-  ("mop: to wash or wipe with a mop"), scored as in a noun's gloss.
+  ("mop: to wash or wipe with a mop") or a noun derived from one ("fold: incorporate ... into
+  a mixture"), scored as in a noun's gloss. Words after a negation (`_NEGATION`: "... without
+  stirring or beating") count in no gloss.
 - `nouns`: noun lemma (compounds joined by '_') -> score per class, from its first `NOUN_SENSES`
   senses and their direct hypernyms: a verb sense derived from it that is its use (its gloss
   names the noun, or the noun is its agent: peeler -> peel, broom -> the verb broom, a manner of
@@ -98,6 +100,7 @@ CONFIDENT_SHARE, CONFIDENT_COUNT = 0.5, 3
 # bring, carry, fetch; pass, walk, move (travel.v.01); leave.
 PLACING = ('put.v.01', 'transport.v.02', 'bring.v.04', 'travel.v.01', 'leave.v.01')
 _PURPOSE_WORDS = ('for', 'to', 'in')  # "for sweeping", "used to roll", "used in paring"
+_NEGATION = ('without', 'not')  # "fold: ... turning it over without stirring": no stirring
 _PARTICLES = ('up', 'down', 'out', 'off', 'away', 'over')  # wipe_up, roll_out, peel_off
 _REMOVE, _USE = {'remove', 'removing', 'from', 'of', 'off'}, {'with', 'use', 'using'}
 LISTED_GLOSS_WINDOW = 3
@@ -194,7 +197,7 @@ def verb_scores(wn, verb: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
             continue
         found = {label: score * VERB_BASE
                  for label, score in synset_scores(sense, owner, verb).items()}
-        for label, score in _gloss_scores(wn, sense, owner, prefixes, verb).items():
+        for label, score in _gloss_scores(wn, sense, owner, prefixes, verb, True).items():
             found[label] = max(found.get(label, 0.0), score)
         for label, score in found.items():
             scores[label] = max(scores.get(label, 0.0), score * SENSE_DECAY ** rank)
@@ -202,13 +205,22 @@ def verb_scores(wn, verb: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
 
 
 def _gloss_scores(wn, synset, owner: Dict[str, str], prefixes,
-                  skip: str = '') -> Dict[str, float]:
+                  skip: str = '', nouns: bool = False) -> Dict[str, float]:
+    """Return class -> score of the class words in `synset`'s gloss, up to a negation.
+
+    With `nouns`, a noun derived from a class verb counts as it ("into a mixture": mix).
+    """
     words = _WORD.findall(synset.definition().lower())
+    words = words[:next((i for i, w in enumerate(words) if w in _NEGATION), len(words))]
     scores: Dict[str, float] = {}
     for i, word in enumerate(words):
         if word[:3] not in prefixes:
             continue
         lemma = word if word in owner else wn.morphy(word, 'v')
+        if nouns and lemma not in owner:
+            lemma = next((r.name() for sense in wn.synsets(word, 'n')[:1]
+                          for base in sense.lemmas() for r in base.derivationally_related_forms()
+                          if r.synset().pos() == 'v' and r.name() in owner), lemma)
         if lemma in owner and lemma != skip:
             purpose = i > 0 and words[i - 1] in _PURPOSE_WORDS
             score = PURPOSE if purpose else GLOSS

@@ -80,6 +80,12 @@ def test_a_verb_whose_tagged_uses_are_mostly_one_sense_takes_no_association(cues
         assert scores is None or scores.max() < 0.5, (verb, scores)
 
 
+def test_a_gloss_names_no_class_after_a_negation_and_a_derived_noun_names_its_verb(cues):
+    # fold: "incorporate a food ingredient into a mixture by ... turning it over without
+    # stirring or beating": a mixture, no stirring
+    assert best(cues.verb('fold')) == 'mix' and cues.verb('fold')[LABELS.index('stir')] == 0
+
+
 def test_senses_of_feeling_or_thought_relate_a_verb_to_no_class(cues):
     assert cues.verb('heat') is None  # "heat: arouse or excite feelings" shares stir_up
     assert best(cues.verb('mince')) == 'cut'  # "make less severe" first, then "cut small"
