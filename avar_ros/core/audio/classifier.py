@@ -276,7 +276,8 @@ class AudioClassifier:
         if self.cues is None:
             return None, None
         if not (verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)
-                or path):
+                or path or self.cues.acts_on_food(verb)
+                and any(terms[-1] in self.cues.foods for terms in objects[instruments:])):
             if not self.cues.handles_things(verb):
                 return None, None
             objects = objects[:instruments]

@@ -52,7 +52,9 @@ synonyms) this module builds one small table per class list:
   only with such a verb (or none) does a tool or object decide the activity ("buy a knife",
   "love this whisk" do not; "pass me the knife" neither: its recipient says so).
   `handling_verbs`: those left out only by `PLACING`; after them only a tool ("with the ladle")
-  decides.
+  decides. `acting_sense_verbs`: the others with such a sense among their first
+  `ACTING_SENSES` ("shape": influence, make, give form to); with a food as object they act on
+  it ("shape the dough into a sausage").
 - `other_work_verbs`: verbs one of whose first `OTHER_WORK_SENSES` senses cooks or heats (below
   `OTHER_WORK`: fry, toast, roast, sear, reheat) and whose senses relate them to no class: other
   kitchen work, so the classifier gives them no class, by their association or their nouns.
@@ -353,9 +355,13 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
                         if v not in related and _other_work(wn, v))
     activity = sorted(v for v in wn.all_lemma_names('v') if _acts_on_things(wn, v))
     handling = sorted(v for v in wn.all_lemma_names('v') if _handles_things(wn, v))
+    acting_sense = sorted(v for v in wn.all_lemma_names('v')
+                          if any(s.lexname() in ACTIVITY_LEXNAMES
+                                 for s in wn.synsets(v, 'v')[:ACTING_SENSES]))
     return {'classes': {k: list(v) for k, v in class_words.items()},
             'verbs': verbs, 'nouns': nouns, 'activity_verbs': activity,
             'handling_verbs': sorted(set(handling) - set(activity)),
+            'acting_sense_verbs': sorted(set(acting_sense) - set(handling)),
             'wordnet_verbs': sorted(wn.all_lemma_names('v')), 'other_work_verbs': other_work,
             'coverings': sorted(n for n in wn.all_lemma_names('n') if _is_a(wn, n, COVERINGS)),
             'foods': foods}
@@ -492,6 +498,7 @@ class WordNetCues:
         self._wordnet_verbs = frozenset(str(v) for v in tables['wordnet_verbs'])
         self._handling_verbs = frozenset(str(v) for v in tables['handling_verbs'])
         self._other_work = frozenset(str(v) for v in tables['other_work_verbs'])
+        self._acting_sense = frozenset(str(v) for v in tables['acting_sense_verbs'])
         self.coverings = frozenset(str(v) for v in tables['coverings'])
         self.foods = frozenset(str(v) for v in tables['foods'])
 
@@ -563,6 +570,14 @@ class WordNetCues:
         """Whether `lemma` cooks or heats (`OTHER_WORK`) and WordNet relates it to no class."""
         return lemma in self._other_work
 
+    def acts_on_food(self, lemma: str) -> bool:
+        """Whether `lemma` has a sense that acts on things, though its first is no action.
+
+        With a food as its object that sense is the one meant ("shape the dough": not
+        "influence").
+        """
+        return lemma in self._acting_sense
+
     def acts_on_things(self, lemma: str) -> bool:
         """Whether `lemma` is a verb whose object or tool may name the activity."""
         return lemma in self._activity_verbs
@@ -574,7 +589,7 @@ def compact(tables: dict) -> dict:
     out = {'labels': np.array(labels), 'activity_verbs': np.array(tables['activity_verbs']),
            'wordnet_verbs': np.array(tables['wordnet_verbs']),
            'handling_verbs': np.array(tables['handling_verbs'])}
-    for kind in ('other_work_verbs', 'coverings', 'foods'):
+    for kind in ('other_work_verbs', 'coverings', 'foods', 'acting_sense_verbs'):
         out[kind] = np.array(tables[kind])
     for kind, table in (('verb', tables['verbs']), ('noun', tables['nouns'])):
         scores = np.zeros((len(table), len(labels)), np.float32)

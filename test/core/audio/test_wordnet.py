@@ -262,6 +262,13 @@ def test_lids_and_coverings_off_things_not_food_are_no_peeling(classifier, text)
     assert classifier.covering_similarities(classifier.extractor.extract(text)) is None
 
 
+def test_a_verb_first_of_thought_acts_on_a_food_by_its_acting_sense(classifier):
+    assert classifier.cues.acts_on_food('shape') and not classifier.cues.acts_on_food('buy')
+    assert classifier.classify('shape the marzipan into a ball').prediction.label == 'roll'
+    for text in ('I forgot the dough', 'I love the pastry', 'I bought some dough'):
+        assert classifier.classify(text).prediction.label == UNKNOWN, text
+
+
 def test_the_surface_something_comes_off_counts_before_the_thing(classifier):
     assert classifier.classify('get the rings off the worktop').prediction.label == 'wipe'
 
