@@ -63,7 +63,7 @@ def test_words_wordnet_does_not_link_score_by_dictionary_association(cues, noun,
 
 
 def test_foods_take_no_dictionary_association(cues):
-    for noun in ('lemon', 'prawn', 'smoothie'):  # "squeeze the lemon", "thaw the prawns"
+    for noun in ('lemon', 'prawn', 'onion'):  # "squeeze the lemon", "thaw the prawns"
         assert noun in cues.foods and cues.noun([noun]) is None, noun
     assert best(cues.noun(['minestrone'])) == 'stir'  # a kind of a listed object still counts
 
@@ -250,8 +250,7 @@ def test_a_covering_that_comes_off_a_food_names_the_class_listing_coverings(clas
 
 @pytest.mark.parametrize('text', ['pull the hairy bits off the coconut',
                                   'pull the wiry strings off the runner beans'])
-def test_a_thing_that_is_no_food_coming_off_a_food_names_the_class_listing_coverings(classifier,
-                                                                                   text):
+def test_a_thing_that_is_no_food_coming_off_a_food_is_a_covering_off(classifier, text):
     assert classifier.covering_similarities(classifier.extractor.extract(text)) is not None
 
 
