@@ -34,7 +34,9 @@ Other kitchen work: an unlisted verb that cooks or heats and that WordNet relate
 ("I'm frying the onions", "toasting the bread") scores 0 for every class, nouns included. A
 covering (skin, jacket, casing, wrapper) taken off a food, or a food taken out of one ("take the
 casings off the sausages", "slip the tomatoes out of their jackets"), names the class that lists
-coverings among its objects (`covering_class`). Besides the generic verbs, a verb with a particle
+coverings among its objects (`covering_class`); foods worked into each other or put together
+("work the butter into the flour", "throw the slaw together") name the class WordNet relates
+"combine" to (`COMBINING`). Besides the generic verbs, a verb with a particle
 that deals with a thing (`GENERIC_PHRASES`: "see to", "sort out") and a moving verb kept going
 ("keep the sauce moving") let their nouns decide. The recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
@@ -69,6 +71,7 @@ GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'fin
 GENERIC_PHRASES = frozenset({('see', 'to'), ('tend', 'to'), ('attend', 'to'), ('sort', 'out'),
                              ('look', 'after')})
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
+COMBINING = 'combine'  # foods put together are combined: the class WordNet relates this verb to
 MIN_COVERINGS = 2  # listed coverings that make a class the one of taking coverings off
 
 
@@ -200,6 +203,9 @@ class AudioClassifier:
             raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
         self.cues = cues
         self._covering_class = None if cues is None else covering_class(activities, cues)
+        combining = None if cues is None else cues.verb(COMBINING)
+        self._combining_class = (int(np.argmax(combining)) if combining is not None
+                                 and combining.max() >= min_similarity else None)
 
     def similarities(self, verb: str) -> np.ndarray:
         """Return the similarity of `verb` with each class.
@@ -270,7 +276,8 @@ class AudioClassifier:
         if self.cues is None:
             return None, None
         if not (verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)
-                or path):
+                or path or self.cues.acts_on_food(verb)
+                and any(terms[-1] in self.cues.foods for terms in objects[instruments:])):
             if not self.cues.handles_things(verb):
                 return None, None
             objects = objects[:instruments]
@@ -289,23 +296,60 @@ class AudioClassifier:
             best = scores if best is None else np.maximum(best, scores)
         return best, term
 
+    def _surfaces_first(self, extraction):
+        """Return the nouns with Y of "X off Y" right after the tools, when Y is no food.
+
+        What comes off a surface says less than the surface ("get the tea rings off the coffee
+        table": rings are no pieces to cut, the table is wiped).
+        """
+        objects, tools = extraction.objects, extraction.instruments
+        if self.cues is None:
+            return objects
+        sources = [t for t in extraction.taken_from if t in objects[tools:]
+                   and t[-1] not in self.cues.foods]
+        return objects[:tools] + tuple(sources) + tuple(o for o in objects[tools:]
+                                                        if o not in sources)
+
     def covering_similarities(self, extraction) -> Optional[np.ndarray]:
         """Return `LISTED_OBJECT` for the covering class when a covering comes off, else None.
 
         A covering (WordNet: covering.n.01 / .02 but a lid or cap) comes off a food or off
         nothing named ("take the casings off the sausages", "the beetroots need their jackets
-        taking off"), or a thing comes out of one ("slip the tomatoes out of their jackets").
+        taking off"), a thing that is no food comes off a food ("pull the stringy bits off the
+        rhubarb", "take the heads off the prawns"), or a thing comes out of a covering ("slip
+        the tomatoes out of their jackets").
         """
         if self._covering_class is None:
             return None
         covered = any(t in self.cues.coverings for terms in extraction.out_of for t in terms[-1:])
-        taken = any(t in self.cues.coverings for terms in extraction.taken_off for t in terms[-1:])
+        taken = [terms[-1] for terms in extraction.taken_off]
         sources = [terms[-1] for terms in extraction.taken_from]
-        if not (covered or taken and (not sources or any(t in self.cues.foods for t in sources))):
+        off_food = any(t in self.cues.foods for t in sources)
+        if not (covered or any(t in self.cues.coverings for t in taken)
+                and (not sources or off_food)
+                or off_food and taken and not any(t in self.cues.foods for t in taken)):
             return None
         scores = np.zeros(len(self.labels))
         scores[self._covering_class] = LISTED_OBJECT
         return scores
+
+    def combining_similarities(self, extraction, verb: Optional[str]) -> Optional[np.ndarray]:
+        """Return `LISTED_OBJECT` for the class of `COMBINING` when foods are put together.
+
+        Foods worked into or through each other ("work the butter into the flour", "fold the
+        cream through the curd"), or put together ("chuck the eggs and milk together"), after a
+        verb that acts on or moves things, or a generic one; else None.
+        """
+        if self._combining_class is None or not (
+                verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)
+                or self.cues.handles_things(verb)):
+            return None
+        for group in extraction.joined:
+            if sum(terms[-1] in self.cues.foods for terms in group) >= min(2, len(group)):
+                scores = np.zeros(len(self.labels))
+                scores[self._combining_class] = LISTED_OBJECT
+                return scores
+        return None
 
     def _answer(self, sims: np.ndarray) -> str:
         best = int(np.argmax(sims))
@@ -353,11 +397,13 @@ class AudioClassifier:
             sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing
         cue = None
         if verb not in self._listed and not other_work:
-            found, cue = self.object_similarities(None if generic else verb, extraction.objects,
+            found, cue = self.object_similarities(None if generic else verb,
+                                                  self._surfaces_first(extraction),
                                                   extraction.instruments, extraction.path)
-            covering = self.covering_similarities(extraction)
-            if covering is not None:
-                found = covering if found is None else np.maximum(found, covering)
+            for extra in (self.covering_similarities(extraction),
+                          self.combining_similarities(extraction, None if generic else verb)):
+                if extra is not None:
+                    found = extra if found is None else np.maximum(found, extra)
             if found is not None:  # a generic verb says nothing: its nouns alone decide
                 alone = None if verb is None or generic else sims
                 sims = found if alone is None else np.maximum(alone, found)

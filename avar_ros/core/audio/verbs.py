@@ -26,6 +26,10 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    then wipe the table" -> cut), and across sentences the first sentence with a content verb wins
    ("Okay. Now I am going to stir." -> stir). All candidates are returned for inspection.
 5. No verb at all ("hello there", "the kitchen is dirty") -> None: no evidence, not a guess.
+   A "please" root with a noun subject and no object is a verbless request ("the roller for
+   the pastry please"): no verb, its nouns are the tool / object nouns. Beside a verb, X of
+   "X needs doing", a tool asked for in a clause beside it ("where's the peeler, the spuds need
+   doing") and a noun phrase before it ("the bread knife, the loaf needs doing") count too.
 
 Beside the verb, the nouns that may name a tool or the thing worked on are returned (`objects`):
 in the sentence of the content verb its objects, prepositional objects and conjuncts ("mop the
@@ -41,8 +45,9 @@ Every word that may be a verb wherever it stands is returned too (`mentions`, in
 (no determiner, possessive, number or adjective before it), modifies no noun ("the sweeping
 brush", "cake mix") and is no predicate ("is the processor clean"). A speech transcript is noisy
 ("Alright, type a gun, dice, and miss in"): the classifier takes a class word among them when the
-content verb names no class. So are the words in no English lemma table (`unknown`): the
-classifier reads one a typing slip away from a class word as that word ("stirr", "wisk").
+content verb names no class. So are the words in no English lemma table and no verb form of
+one (`unknown`; "iced" is "ice", no slip of "diced"): the classifier reads one a typing slip
+away from a class word as that word ("stirr", "wisk").
 
 Text that is mostly not English (fewer than `min_english` of its words are in spaCy's English
 lemma tables or stop words: "Ich schneide die Zwiebeln") yields None as well, with reason
@@ -98,6 +103,8 @@ class VerbExtraction:
     out_of: Tuple[Tuple[str, ...], ...] = ()  # what a thing comes out of: "out of their jackets"
     kept_going: bool = False  # the verb is kept going: "keep the sauce moving"
     particles: Tuple[str, ...] = ()  # the content verb's particles and prepositions: "see to"
+    # things put together: X and Y of "work X into / through Y", or X of "throw X together"
+    joined: Tuple[Tuple[Tuple[str, ...], ...], ...] = ()
 
 
 class VerbExtractor:
@@ -147,7 +154,8 @@ class VerbExtractor:
                 first = first or sentence
         mentions = tuple((t.lower_, t.lemma_.lower()) for t in words if self._may_be_verb(t))
         unknown = tuple(t.lower_ for t in words if t.lower_ not in self._known_words
-                        and t.lemma_.lower() not in self._known_words)
+                        and t.lemma_.lower() not in self._known_words
+                        and self.verb_lemma(t.lower_) not in self._known_words)  # "iced"
         if not candidates:
             objects = tuple(o for sentence in doc.sents if not _says_where(sentence)
                             for o in _objects(sentence, False)[0])
@@ -166,7 +174,8 @@ class VerbExtractor:
                               path=_moves_along_a_path(first, candidates[0]),
                               taken_off=taken_off, taken_from=taken_from, out_of=out_of,
                               kept_going=_kept_going(first, candidates[0]),
-                              particles=_particles(first, candidates[0]))
+                              particles=_particles(first, candidates[0]),
+                              joined=_joined(first, candidates[0]))
 
     def _may_be_verb(self, token) -> bool:
         """Whether `token` may be a verb wherever it stands (module docstring)."""
@@ -181,6 +190,8 @@ class VerbExtractor:
     def _sentence_verb(self, sentence) -> Optional[str]:
         """Return the content verb of one sentence (module docstring, steps 1-3), or None."""
         token = sentence.root
+        if any(_request_noun(c) for c in token.children):
+            return None  # "the santoku on the cucumber please": a verbless request
         if self.resolve_light_verbs:
             token = self._resolve(token)
             if _worked_on(token) is not None:
@@ -269,10 +280,22 @@ _PATH = ('over', 'across', 'along', 'around', 'round', 'through', 'about')
 _HERE = ('here', 'there')
 
 
+def _request_noun(token) -> bool:
+    """Whether `token` is the noun of a verbless request ("the roller for the pastry please").
+
+    spaCy makes "please" the root and the noun its subject; "please" with an object is a verb.
+    """
+    root = token.head
+    return (token.pos_ in ('NOUN', 'PROPN') and token.dep_ in ('nsubj', 'npadvmod')
+            and root.dep_ == 'ROOT' and root.lower_ == 'please'
+            and not any(c.dep_ == 'dobj' for c in root.children))
+
+
 def _after_root_noun(token) -> bool:
     """Whether `token` is the object of a preposition on a noun root ("the grit on the floor")."""
     head = token.head.head
-    return token.dep_ == 'pobj' and head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
+    return token.dep_ == 'pobj' and (head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
+                                     or _request_noun(head))
 
 
 def _names_a_kind_of_thing(token) -> bool:
@@ -357,6 +380,25 @@ def _particles(sentence, verb: str) -> Tuple[str, ...]:
                  for c in t.children if c.dep_ in ('prt', 'prep'))
 
 
+def _joined(sentence, verb: str) -> Tuple[Tuple[Tuple[str, ...], ...], ...]:
+    """Return the groups of things `verb` puts together in `sentence`.
+
+    "work the butter into the flour" -> (butter, flour) and "fold the cream through the curd";
+    "chuck the eggs, milk and flour together" -> (egg, milk, flour), "throw together the slaw".
+    """
+    groups = []
+    for token in (t for t in sentence if t.lemma_.lower() == verb):
+        things = [c for c in token.children if c.dep_ == 'dobj']
+        things += [c for t in things for c in t.conjuncts]
+        into = [o for c in token.children if c.dep_ == 'prep' and c.lower_ in ('into', 'through')
+                for o in c.children if o.dep_ == 'pobj']
+        if things and into:
+            groups.append(_nouns(things) + _nouns(into[:1]))
+        if things and any(c.lower_ == 'together' for c in token.children):
+            groups.append(_nouns(things))
+    return tuple(groups)
+
+
 def _kept_going(sentence, verb: str) -> bool:
     """Whether `verb` is an -ing complement of "keep": "keep the sauce moving", "kept it going"."""
     return any(t.lemma_.lower() == verb and t.tag_ == 'VBG' and t.dep_ in _COMPLEMENTS + ('oprd',)
@@ -393,6 +435,24 @@ def _small_clause_subject(token) -> bool:
             and head.head.pos_ == 'VERB')
 
 
+def _needs_doing(token) -> bool:
+    """Whether `token` is X of "X needs doing": the thing the -ing complement works on."""
+    return (token.dep_ == 'nsubj' and token.head.lemma_.lower() in ('need', 'want')
+            and any(c.dep_ == 'xcomp' and c.tag_ == 'VBG' for c in token.head.children))
+
+
+def _asked_for(token) -> bool:
+    """Whether `token` is X of a clause "where's X" beside the main one: the tool asked for."""
+    head = token.head
+    return (token.dep_ == 'nsubj' and head.dep_ == 'advcl' and head.lemma_.lower() == 'be'
+            and any(c.lower_ == 'where' for c in head.children))
+
+
+def _fragment(token) -> bool:
+    """Whether `token` is a noun phrase standing before the main clause ("the knife, ...")."""
+    return token.dep_ == 'dep' and token.head.dep_ == 'ROOT' and token.i < token.head.i
+
+
 def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int]:
     """Return the terms of the tool / object nouns of `sentence` (module docstring), tools first.
 
@@ -403,11 +463,12 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int
     for token in sentence:
         if token.pos_ not in ('NOUN', 'PROPN') or token.dep_ == 'compound':
             continue
-        tool = token.dep_ == 'pobj' and token.head.lower_ in _INSTRUMENT
+        tool = token.dep_ == 'pobj' and token.head.lower_ in _INSTRUMENT or _asked_for(token)
         if has_verb:
-            if token.dep_ not in _OBJECT_DEPS and not _small_clause_subject(token):
+            if (token.dep_ not in _OBJECT_DEPS and not _small_clause_subject(token)
+                    and not _needs_doing(token) and not tool and not _fragment(token)):
                 continue
-        elif not (token.dep_ == 'ROOT' or tool or _after_root_noun(token)):
+        elif not (token.dep_ == 'ROOT' or _request_noun(token) or tool or _after_root_noun(token)):
             continue
         (tools if tool else out).append(_terms(token))
     return tuple(tools + out), len(tools)

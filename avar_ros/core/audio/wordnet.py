@@ -11,7 +11,9 @@ synonyms) this module builds one small table per class list:
   stir up), or a hypernym of it up to `VERB_DEPTH` steps up (a troponym is a manner
   of its hypernym), holds a class word (or one with a particle: wipe_up): score
   `VERB_BASE * SENSE_DECAY**rank * DEPTH_DECAY**depth`; or when the sense's gloss holds one
-  ("mop: to wash or wipe with a mop"), scored as in a noun's gloss.
+  ("mop: to wash or wipe with a mop") or a noun derived from one ("fold: incorporate ... into
+  a mixture"), scored as in a noun's gloss. Words after a negation (`_NEGATION`: "... without
+  stirring or beating") count in no gloss.
 - `nouns`: noun lemma (compounds joined by '_') -> score per class, from its first `NOUN_SENSES`
   senses and their direct hypernyms: a verb sense derived from it that is its use (its gloss
   names the noun, or the noun is its agent: peeler -> peel, broom -> the verb broom, a manner of
@@ -28,7 +30,8 @@ synonyms) this module builds one small table per class list:
   its first `NOUN_SENSES` senses ("ladle: a spoon-shaped vessel ..." -> spoon -> stir). Stop
   words take no part: as nouns ("a": vitamin A, "be": beryllium) they joined every gloss. A
   verb most of whose tagged uses (SemCor counts, `CONFIDENT_SHARE`) are its first sense takes
-  none: "roast", "bake", "toast" are what WordNet says, not cutting or rolling.
+  none: "roast", "bake", "toast" are what WordNet says, not cutting or rolling. Nor does a food
+  (a noun with a sense in `FOOD_LEXNAMES`): a lemon, a prawn is cut, peeled, squeezed or thawed.
 - listed nouns: the `tools` and `objects` of an activity (config/activities.yaml) score
   `LISTED_TOOL` / `LISTED_OBJECT` with it, and so do the nouns whose first `NOUN_SENSES` senses
   are kinds of a listed noun's first sense, up to `LISTED_DEPTH` hypernym steps (decayed by
@@ -49,7 +52,9 @@ synonyms) this module builds one small table per class list:
   only with such a verb (or none) does a tool or object decide the activity ("buy a knife",
   "love this whisk" do not; "pass me the knife" neither: its recipient says so).
   `handling_verbs`: those left out only by `PLACING`; after them only a tool ("with the ladle")
-  decides.
+  decides. `acting_sense_verbs`: the others with such a sense among their first
+  `ACTING_SENSES` ("shape": influence, make, give form to); with a food as object they act on
+  it ("shape the dough into a sausage").
 - `other_work_verbs`: verbs one of whose first `OTHER_WORK_SENSES` senses cooks or heats (below
   `OTHER_WORK`: fry, toast, roast, sear, reheat) and whose senses relate them to no class: other
   kitchen work, so the classifier gives them no class, by their association or their nouns.
@@ -97,6 +102,7 @@ CONFIDENT_SHARE, CONFIDENT_COUNT = 0.5, 3
 # bring, carry, fetch; pass, walk, move (travel.v.01); leave.
 PLACING = ('put.v.01', 'transport.v.02', 'bring.v.04', 'travel.v.01', 'leave.v.01')
 _PURPOSE_WORDS = ('for', 'to', 'in')  # "for sweeping", "used to roll", "used in paring"
+_NEGATION = ('without', 'not')  # "fold: ... turning it over without stirring": no stirring
 _PARTICLES = ('up', 'down', 'out', 'off', 'away', 'over')  # wipe_up, roll_out, peel_off
 _REMOVE, _USE = {'remove', 'removing', 'from', 'of', 'off'}, {'with', 'use', 'using'}
 LISTED_GLOSS_WINDOW = 3
@@ -193,7 +199,7 @@ def verb_scores(wn, verb: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
             continue
         found = {label: score * VERB_BASE
                  for label, score in synset_scores(sense, owner, verb).items()}
-        for label, score in _gloss_scores(wn, sense, owner, prefixes, verb).items():
+        for label, score in _gloss_scores(wn, sense, owner, prefixes, verb, True).items():
             found[label] = max(found.get(label, 0.0), score)
         for label, score in found.items():
             scores[label] = max(scores.get(label, 0.0), score * SENSE_DECAY ** rank)
@@ -201,13 +207,22 @@ def verb_scores(wn, verb: str, owner: Dict[str, str], prefixes) -> Dict[str, flo
 
 
 def _gloss_scores(wn, synset, owner: Dict[str, str], prefixes,
-                  skip: str = '') -> Dict[str, float]:
+                  skip: str = '', nouns: bool = False) -> Dict[str, float]:
+    """Return class -> score of the class words in `synset`'s gloss, up to a negation.
+
+    With `nouns`, a noun derived from a class verb counts as it ("into a mixture": mix).
+    """
     words = _WORD.findall(synset.definition().lower())
+    words = words[:next((i for i, w in enumerate(words) if w in _NEGATION), len(words))]
     scores: Dict[str, float] = {}
     for i, word in enumerate(words):
         if word[:3] not in prefixes:
             continue
         lemma = word if word in owner else wn.morphy(word, 'v')
+        if nouns and lemma not in owner:
+            lemma = next((r.name() for sense in wn.synsets(word, 'n')[:1]
+                          for base in sense.lemmas() for r in base.derivationally_related_forms()
+                          if r.synset().pos() == 'v' and r.name() in owner), lemma)
         if lemma in owner and lemma != skip:
             purpose = i > 0 and words[i - 1] in _PURPOSE_WORDS
             score = PURPOSE if purpose else GLOSS
@@ -324,6 +339,10 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
     associated = association_tables(owner, wn)
     associated['v'] = {verb: found for verb, found in associated['v'].items()
                        if not _confident_first_sense(wn, verb)}
+    foods = sorted(n for n in wn.all_lemma_names('n')
+                   if any(s.lexname() in FOOD_LEXNAMES for s in wn.synsets(n, 'n')[:NOUN_SENSES]))
+    associated['n'] = {noun: found for noun, found in associated['n'].items()
+                       if noun not in set(foods)}
     for table, extra in ((verbs, associated['v']), (nouns, associated['n'])):
         for word, found in extra.items():
             table.setdefault(word, found)
@@ -336,14 +355,16 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
                         if v not in related and _other_work(wn, v))
     activity = sorted(v for v in wn.all_lemma_names('v') if _acts_on_things(wn, v))
     handling = sorted(v for v in wn.all_lemma_names('v') if _handles_things(wn, v))
+    acting_sense = sorted(v for v in wn.all_lemma_names('v')
+                          if any(s.lexname() in ACTIVITY_LEXNAMES
+                                 for s in wn.synsets(v, 'v')[:ACTING_SENSES]))
     return {'classes': {k: list(v) for k, v in class_words.items()},
             'verbs': verbs, 'nouns': nouns, 'activity_verbs': activity,
             'handling_verbs': sorted(set(handling) - set(activity)),
+            'acting_sense_verbs': sorted(set(acting_sense) - set(handling)),
             'wordnet_verbs': sorted(wn.all_lemma_names('v')), 'other_work_verbs': other_work,
             'coverings': sorted(n for n in wn.all_lemma_names('n') if _is_a(wn, n, COVERINGS)),
-            'foods': sorted(n for n in wn.all_lemma_names('n')
-                            if any(s.lexname() in FOOD_LEXNAMES
-                                   for s in wn.synsets(n, 'n')[:NOUN_SENSES]))}
+            'foods': foods}
 
 
 def _other_work(wn, verb: str) -> bool:
@@ -477,6 +498,7 @@ class WordNetCues:
         self._wordnet_verbs = frozenset(str(v) for v in tables['wordnet_verbs'])
         self._handling_verbs = frozenset(str(v) for v in tables['handling_verbs'])
         self._other_work = frozenset(str(v) for v in tables['other_work_verbs'])
+        self._acting_sense = frozenset(str(v) for v in tables['acting_sense_verbs'])
         self.coverings = frozenset(str(v) for v in tables['coverings'])
         self.foods = frozenset(str(v) for v in tables['foods'])
 
@@ -548,6 +570,14 @@ class WordNetCues:
         """Whether `lemma` cooks or heats (`OTHER_WORK`) and WordNet relates it to no class."""
         return lemma in self._other_work
 
+    def acts_on_food(self, lemma: str) -> bool:
+        """Whether `lemma` has a sense that acts on things, though its first is no action.
+
+        With a food as its object that sense is the one meant ("shape the dough": not
+        "influence").
+        """
+        return lemma in self._acting_sense
+
     def acts_on_things(self, lemma: str) -> bool:
         """Whether `lemma` is a verb whose object or tool may name the activity."""
         return lemma in self._activity_verbs
@@ -559,7 +589,7 @@ def compact(tables: dict) -> dict:
     out = {'labels': np.array(labels), 'activity_verbs': np.array(tables['activity_verbs']),
            'wordnet_verbs': np.array(tables['wordnet_verbs']),
            'handling_verbs': np.array(tables['handling_verbs'])}
-    for kind in ('other_work_verbs', 'coverings', 'foods'):
+    for kind in ('other_work_verbs', 'coverings', 'foods', 'acting_sense_verbs'):
         out[kind] = np.array(tables[kind])
     for kind, table in (('verb', tables['verbs']), ('noun', tables['nouns'])):
         scores = np.zeros((len(table), len(labels)), np.float32)

@@ -54,12 +54,18 @@ def test_the_compound_is_looked_up_before_its_head(cues):
     assert cues.noun(['zqxv']) is None and cues.verb('zqxv') is None
 
 
-@pytest.mark.parametrize('noun, label', [('filth', 'wipe'), ('smoothie', 'mix')])
+@pytest.mark.parametrize('noun, label', [('filth', 'wipe'), ('grime', 'wipe')])
 def test_words_wordnet_does_not_link_score_by_dictionary_association(cues, noun, label):
     wn = open_wordnet(default_cache())
     owner = {w: a.label for a in ACTIVITIES for w in (a.verb, *a.synonyms)}
     assert not noun_scores(wn, noun, owner, {w[:3] for w in owner})  # no WordNet path
     assert best(cues.noun([noun])) == label
+
+
+def test_foods_take_no_dictionary_association(cues):
+    for noun in ('lemon', 'prawn', 'onion'):  # "squeeze the lemon", "thaw the prawns"
+        assert noun in cues.foods and cues.noun([noun]) is None, noun
+    assert best(cues.noun(['minestrone'])) == 'stir'  # a kind of a listed object still counts
 
 
 def test_association_with_a_class_stays_low_for_everyday_verbs(cues):
@@ -72,6 +78,12 @@ def test_a_verb_whose_tagged_uses_are_mostly_one_sense_takes_no_association(cues
     for verb in ('roast', 'bake', 'toast'):  # "toast" beside "slice" in the dictionaries
         scores = cues.verb(verb)
         assert scores is None or scores.max() < 0.5, (verb, scores)
+
+
+def test_a_gloss_names_no_class_after_a_negation_and_a_derived_noun_names_its_verb(cues):
+    # fold: "incorporate a food ingredient into a mixture by ... turning it over without
+    # stirring or beating": a mixture, no stirring
+    assert best(cues.verb('fold')) == 'mix' and cues.verb('fold')[LABELS.index('stir')] == 0
 
 
 def test_senses_of_feeling_or_thought_relate_a_verb_to_no_class(cues):
@@ -236,9 +248,43 @@ def test_a_covering_that_comes_off_a_food_names_the_class_listing_coverings(clas
     assert classifier.classify(text).prediction.label == 'peel'
 
 
-@pytest.mark.parametrize('text', ['take the lid off the jar', 'take the coat off the child'])
+@pytest.mark.parametrize('text', ['pull the hairy bits off the coconut',
+                                  'pull the wiry strings off the runner beans'])
+def test_a_thing_that_is_no_food_coming_off_a_food_is_a_covering_off(classifier, text):
+    assert classifier.covering_similarities(classifier.extractor.extract(text)) is not None
+
+
+@pytest.mark.parametrize('text', ['take the lid off the jar', 'take the coat off the child',
+                                  'take the beans off the heat', 'get the sardines off the tray',
+                                  'get the rice off the chicken'])
 def test_lids_and_coverings_off_things_not_food_are_no_peeling(classifier, text):
     assert classifier.covering_similarities(classifier.extractor.extract(text)) is None
+
+
+def test_a_verb_first_of_thought_acts_on_a_food_by_its_acting_sense(classifier):
+    assert classifier.cues.acts_on_food('shape') and not classifier.cues.acts_on_food('buy')
+    assert classifier.classify('shape the marzipan into a ball').prediction.label == 'roll'
+    for text in ('I forgot the dough', 'I love the pastry', 'I bought some dough'):
+        assert classifier.classify(text).prediction.label == UNKNOWN, text
+
+
+def test_the_surface_something_comes_off_counts_before_the_thing(classifier):
+    assert classifier.classify('get the rings off the worktop').prediction.label == 'wipe'
+
+
+@pytest.mark.parametrize('text', ['work the sugar into the yolks',
+                                  'fold the almonds through the meringue',
+                                  'throw the sprouts and bacon together'])
+def test_foods_put_together_name_the_class_of_combining(classifier, text):
+    assert classifier.classify(text).prediction.label == 'mix'
+
+
+@pytest.mark.parametrize('text', ['crack the eggs into the pan', 'tip the peas into the colander',
+                                  'buy the eggs and milk together'])
+def test_foods_put_into_things_or_not_worked_are_not_combined(classifier, text):
+    extraction = classifier.extractor.extract(text)
+    verb = extraction.verb
+    assert classifier.combining_similarities(extraction, verb) is None
 
 
 def test_cooking_and_heating_verbs_wordnet_relates_to_no_class_reject(classifier):
