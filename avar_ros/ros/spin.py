@@ -1,4 +1,5 @@
 """The main() of every node: init, build the node, spin, end quietly."""
+import faulthandler
 import sys
 from contextlib import contextmanager
 
@@ -14,8 +15,10 @@ def run_node(node_class, name: str, args=None, until=None, threads: int = 1) -> 
     service that takes a while) run beside the topic callbacks.
 
     A node that cannot start (ValueError or FileNotFoundError: a missing or corrupt model, an
-    unreadable recording) logs why, and the process exits with status 1.
+    unreadable recording) logs why, and the process exits with status 1. A crash in native code
+    (the middleware) prints the Python stack of every thread to stderr before the process dies.
     """
+    faulthandler.enable()
     rclpy.init(args=args)
     try:
         node = node_class()

@@ -3,7 +3,6 @@
 /left runs the four separate executables, /right the all-in-one; each replays its own
 recording (its own camera frame_id) and must answer only its own stream.
 """
-import numpy as np
 import pytest
 from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.srv import GetParameters
@@ -91,7 +90,8 @@ def test_two_namespaced_pipelines_on_one_domain_answer_only_their_own_stream(
     finally:
         for process in processes:
             process.stop()
-    assert np.all([p.process.returncode == 0 for p in processes])
+    assert all(p.process.returncode == 0 for p in processes), [
+        (p.process.returncode, p.output()[-2000:]) for p in processes if p.process.returncode]
 
 
 def _parameter(probe, node: str, name: str):
