@@ -329,9 +329,7 @@ class AudioClassifier:
                 and (not sources or off_food)
                 or off_food and taken and not any(t in self.cues.foods for t in taken)):
             return None
-        scores = np.zeros(len(self.labels))
-        scores[self._covering_class] = LISTED_OBJECT
-        return scores
+        return self._listed_object_of(self._covering_class)
 
     def combining_similarities(self, extraction, verb: Optional[str]) -> Optional[np.ndarray]:
         """Return `LISTED_OBJECT` for the class of `COMBINING` when foods are put together.
@@ -346,10 +344,14 @@ class AudioClassifier:
             return None
         for group in extraction.joined:
             if sum(terms[-1] in self.cues.foods for terms in group) >= min(2, len(group)):
-                scores = np.zeros(len(self.labels))
-                scores[self._combining_class] = LISTED_OBJECT
-                return scores
+                return self._listed_object_of(self._combining_class)
         return None
+
+    def _listed_object_of(self, index: int) -> np.ndarray:
+        """Return scores of `LISTED_OBJECT` for class `index` and 0 for the others."""
+        scores = np.zeros(len(self.labels))
+        scores[index] = LISTED_OBJECT
+        return scores
 
     def _answer(self, sims: np.ndarray) -> str:
         best = int(np.argmax(sims))
