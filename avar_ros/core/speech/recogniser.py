@@ -244,22 +244,22 @@ class WhisperRecogniser:
             return_no_speech_prob=True, suppress_blank=True, suppress_tokens=[-1])[0]
         return encoded, frames, prompt, result
 
-    def _heard_at_speed(self, x: np.ndarray) -> list:
+    def _heard_at_speed(self, x: np.ndarray) -> Optional[str]:
         """Return the first hypothesis naming an activity of `x` played `second_look_speed` fast.
 
         Resampling changes tempo and pitch together; Whisper hears some words right only so.
-        Empty when the speed is 0 or no hypothesis names an activity.
+        None when the speed is 0 or no hypothesis names an activity.
         """
         if self.second_look_speed <= 0:
-            return []
+            return None
         n = int(len(x) / self.second_look_speed)
         played = np.interp(np.arange(n) * self.second_look_speed, np.arange(len(x)), x)
         result = self._decode(played.astype(np.float32))[3]
         for tokens in result.sequences_ids:
             text = drop_repeats(self._tokenizer.decode(tokens).strip())
             if names_a_form(text, self.forms):
-                return [text]
-        return []
+                return text
+        return None
 
     def _naming_hypothesis(self, result, text: str, logprob: float) -> Tuple[str, float]:
         """Return the first other hypothesis naming an activity within `nbest_margin`, or `text`.
@@ -299,7 +299,9 @@ class WhisperRecogniser:
         text = result.text
         done = replace(result, pending=None)
         rewrites = candidates(text, self.forms, RESCORE_SIMILARITY, RESCORE_LIMIT)
-        rewrites += [t for t in self._heard_at_speed(x) if t not in rewrites and t != text]
+        slower = self._heard_at_speed(x)
+        if slower is not None and slower not in rewrites and slower != text:
+            rewrites.append(slower)
         if self.slot_candidates > 0:
             rewrites += self._likely_in_slots(
                 encoded, prompt, text, [r for r in slot_rewrites(text, self.forms)
