@@ -219,34 +219,26 @@ def _evaluate_unlisted(args, activities, splits, model):
         'report': unlisted_set(activities, args.seed + 3, args.unlisted_per_class, 'report'),
         'fresh': bank(line_banks.FRESH, line_banks.FRESH_NEUTRAL),
         'kitchen': bank(line_banks.KITCHEN, line_banks.KITCHEN_NEUTRAL),
-        'hold1': bank(line_banks.HOLD1, line_banks.HOLD1_NEUTRAL),
-        'hold2': bank(line_banks.HOLD2, line_banks.HOLD2_NEUTRAL),
-        'hold3': bank(line_banks.HOLD3, line_banks.HOLD3_NEUTRAL),
-        'hold4': bank(line_banks.HOLD4, line_banks.HOLD4_NEUTRAL),
-        'hold5': bank(line_banks.HOLD5, line_banks.HOLD5_NEUTRAL),
-        'hold6': bank(line_banks.HOLD6, line_banks.HOLD6_NEUTRAL),
-        'hold7': bank(line_banks.HOLD7, line_banks.HOLD7_NEUTRAL),
-        'hold8': bank(line_banks.HOLD8, line_banks.HOLD8_NEUTRAL),
     }
-    tuned = ('tune', 'dev', 'dev2', 'dev3', 'fresh', 'kitchen', 'hold1', 'hold2', 'hold3',
-             'hold4', 'hold5', 'hold6')
+    for i in range(1, 11):
+        banks[f'hold{i}'] = bank(getattr(line_banks, f'HOLD{i}'),
+                                 getattr(line_banks, f'HOLD{i}_NEUTRAL'))
+    held_back = ('report', 'hold9', 'hold10')
+    tuned = tuple(name for name in banks if name not in held_back)
     print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on; synthetic '
           "lines, not real speech). Tuned on: the generated 'tune' bank and the hand-written "
-          "DEV, DEV2, FRESH, KITCHEN and HOLD1 to HOLD6 lines, and the neutral DEV3 lines (other "
+          "DEV, DEV2, FRESH, KITCHEN and HOLD1 to HOLD8 lines, and the neutral DEV3 lines (other "
           "kitchen work: 'I'm frying the onions'); min_similarity is fitted on them + the train "
           "lines. Not tuned on: the generated 'report' bank (words and templates disjoint from "
-          "'tune') and the hand-written HOLD7 and HOLD8 lines (read only as totals). Listed and "
-          'neutral: the '
-          'test lines above; neutral rejection of the hand-written banks: their neutral lines. '
-          '[95 % Wilson interval]\n')
+          "'tune') and the hand-written HOLD9 and HOLD10 lines (read only as totals). Listed and "
+          'neutral: the test lines above; neutral rejection of the hand-written banks: their '
+          'neutral lines. [95 % Wilson interval]\n')
     hand_written = [name for name in banks if name not in ('tune', 'report')]
     activity = [name for name in banks if name != 'dev3']
-    print('| WordNet cues | min_similarity | tune (tuned on) | DEV (tuned on) | DEV2 (tuned on) '
-          '| report | FRESH (tuned on) | KITCHEN (tuned on) | HOLD1 (tuned on) '
-          '| HOLD2 (tuned on) | HOLD3 (tuned on) | HOLD4 (tuned on) | HOLD5 (tuned on) '
-          '| HOLD6 (tuned on) | HOLD7 | HOLD8 '
-          '| listed verbs and forms '
-          '| neutral rejection | '
+    print('| WordNet cues | min_similarity | '
+          + ' | '.join(name.upper() + ('' if name in held_back else ' (tuned on)')
+                       for name in activity)
+          + ' | listed verbs and forms | neutral rejection | '
           + ' | '.join(f'{name.upper()} neutral rejection' for name in hand_written)
           + ' |\n' + '|---' * (len(activity) + 4 + len(hand_written)) + '|')
     extractor, out = VerbExtractor(True), []
