@@ -27,6 +27,9 @@ Two banks beside the generated ones of `avar_ros.core.data.spoken_lines.unlisted
   helper session that read neither this repository (rules, word lists, older banks) nor its
   measurements, from a brief naming only the seven activities and the kinds of line wanted;
   committed before their first measurement; from then on `HOLD7` and `HOLD8` are tuning banks.
+  `HOLD11` (a cook narrating what they do) and `HOLD12` (plainer grammar, as a child or a
+  non-native speaker might say it) were written the same way by a second such helper, right
+  after, from the same brief with only these two styles changed.
 
 Each activity line names its activity by a manner or near-synonym verb, a tool, or only the thing
 worked on; `*_NEUTRAL` lines name tools and objects in talk that names no activity. Labels are
@@ -1384,4 +1387,223 @@ HOLD10_NEUTRAL = (
     'Good job today, robot.',
     'Turn around and face the door.',
     'Remind me to buy eggs tomorrow.',
+)
+
+HOLD11 = (
+    # sweep
+    ("Right, now I'm just going to get the brom out and do the floor.", 'sweep'),
+    ("Okay so there's crumbs everywhere, let me deal with the floor under the table.", 'sweep'),
+    ("Hmm, I'll quickly go over the kitchen floor with the broom before we start.", 'sweep'),
+    ('Could you hold the dustpan while I get all this dirt off the floor into it?', 'sweep'),
+    ('I just gave the tiles a good going-over with the broom, look at all that dust.', 'sweep'),
+    ("Once the flour's all over the floor like this, I have to get the broom out, ugh.", 'sweep'),
+    ("Right, um, now I'm pushing all the crumbs on the floor into "
+     'a little pile by the door.', 'sweep'),
+    ('Okay, so this bit is getting the dust out from under the cooker with the broom.', 'sweep'),
+    ('Earlier I got all the sand up off the hallway floor with the dustpan and brush.', 'sweep'),
+    ('Is the broom in the cupboard? I need to sort out these crumbs on the floor.', 'sweep'),
+    # wipe
+    ("Okay, now I'm going to give the counter a quick once-over with the cloth.", 'wipe'),
+    ("Right, um, there's juice all over the table, let me mop that up.", 'wipe'),
+    ('So this bit is just running the sponge over the worktop '
+     'before the flour goes down.', 'wipe'),
+    ("Hang on, I'll deal with the hob with a cloth, it's all greasy from last night.", 'wipe'),
+    ("Did you see where I put the damp clothe? The table's all sticky.", 'wipe'),
+    ("I just cleaned down the counters with a soapy sponge, they're gleaming now.", 'wipe'),
+    ("Once the spill dries it's harder, so I'm going to soak it "
+     'up off the counter now with the dishcloth.', 'wipe'),
+    ("Okay so now I'm running a wet cloth along the worktop to get the smears off.", 'wipe'),
+    ('Um, right, let me just sponge down the hob quickly.', 'wipe'),
+    ('I went over the whole table with a cloth after breakfast, so it should be clean.', 'wipe'),
+    # cut
+    ("Right, now I'm going to julienne these carrots into thin little sticks.", 'cut'),
+    ('Okay so this bit is, um, getting the onion into small pieces with the big knife.', 'cut'),
+    ("Now I'll just quarter the tomatoes on the board with the knife.", 'cut'),
+    ('Pass me the bread knfe, I want to do a few pieces off the loaf.', 'cut'),
+    ("Hmm, I'll halve the peppers with the knife first and then take the seeds out.", 'cut'),
+    ('Should I make the chunks of chicken smaller with the knife, do you think?', 'cut'),
+    ('I just carved the roast into thin pieces, have a look.', 'cut'),
+    ("Once the herbs are washed, I'm going to finely mince them with the knife.", 'cut'),
+    ('Okay, um, now the cucumber goes into rounds with the knife, nice and thin.', 'cut'),
+    ("Right, I'm trimming the fat off the steak with this little sharp knife.", 'cut'),
+    # stir
+    ("Okay, now I'm just going to give the soup a swirl with the wooden spoon.", 'stir'),
+    ("Right, um, I keep the spoon moving round the pan so the sauce doesn't catch.", 'stir'),
+    ('So this bit is just going round and round the porridge pot with the spoon.', 'stir'),
+    ('Can you keep the gravy moving in the pan with a spoon while I grab the plates?', 'stir'),
+    ('I gave my tea a quick go round with the teaspoon to get the sugar to dissolve.', 'stir'),
+    ("Once the rice has gone in, I'm gonna keep the risotto "
+     'moving around with the spatula.', 'stir'),
+    ("Hang on, the custard's thickening, let me just swirl it "
+     'about in the pan with the spoon.', 'stir'),
+    ("Okay so now I'm turning the spoon through the stew every minute or so.", 'stir'),
+    ("Where's the long wooden spoon? The chilli in the pot needs a good going round.", 'stir'),
+    ("I had to keep working the spoon through the sauce the whole time or it'd stick.", 'stir'),
+    # roll
+    ("Right, now I'm going to flatten the pastry out on the "
+     'floured worktop with the pin.', 'roll'),
+    ("Pass me the rolling pin, I've got the pizza dough ready.", 'roll'),
+    ('Okay, um, so this bit is getting the cookie dough nice and thin with the pin.', 'roll'),
+    ('Is the pastry thin enough now, or should I keep going with the pin?', 'roll'),
+    ('I spread the pie crust out into a big circle with the '
+     "wooden pin and it didn't crack.", 'roll'),
+    ("Once the dough's chilled, I'll stretch it out flat with the pin for the tart.", 'roll'),
+    ("Okay so I'm pushing the pin over the dough, turning it a quarter each time.", 'roll'),
+    ("Hmm, now I'll just thin out the pizza base with the pin so it fits the tray.", 'roll'),
+    ("Right, I'm going to flatten out the biscuit dough on the "
+     'counter using the pin, um, really thin.', 'roll'),
+    ('Earlier I flattened out the puff pasrty into a big rectangle with the pin.', 'roll'),
+    # mix
+    ("Right, now I'm going to beat the eggs and sugar together in the big bowl.", 'mix'),
+    ('Okay so this bit is combining the flour and the butter in '
+     "the bowl until it's all one.", 'mix'),
+    ("Um, now I'll fold the melted chocolate into the batter in the bowl.", 'mix'),
+    ('Can you hand me the big bowl and a fork, I need to get the batter together.', 'mix'),
+    ('I just combined all the dry stuff in the bowl, flour, sugar, baking powder.', 'mix'),
+    ("Once the butter's soft, I'll cream it with the sugar in the bowl.", 'mix'),
+    ('Should I add the milk to the batter in the bowl now and '
+     "keep beating till it's smooth?", 'mix'),
+    ("Okay, now I'm working the eggs into the flour in the bowl with a fork, bit by bit.", 'mix'),
+    ("Right, um, I'm going to do the cake batter in the big bowl "
+     'now, get everything together.', 'mix'),
+    ('I beat the batter for ages with the fork until there were no lumps left.', 'mix'),
+    # peel
+    ("Right, now I'm going to do the spuds, get all the brown outside off.", 'peel'),
+    ('Okay so this bit is taking the rind off the oranges.', 'peel'),
+    ("Um, I'll strip the papery outer layer off the garlic cloves first.", 'peel'),
+    ('Pass me the potato scraper thing, the little one with the '
+     'swivel blade, for the spuds.', 'peel'),
+    ('Can you take the papery bits off the outside of the onions for me?', 'peel'),
+    ("I already got the jackets off all the potatoes, they're in the water.", 'peel'),
+    ("Once the apples are washed, I'll take the outside off in one long curly strip.", 'peel'),
+    ("Okay, now I'm scraping the carrots so there's no rough outside left on them.", 'peel'),
+    ("Hmm, the banana's a bit hard to open, let me get the yellow "
+     'bit off from the bottom end.', 'peel'),
+    ("Right, I'm scraping the ginger with a teaspoon to get the brown outside off.", 'peel'),
+)
+
+HOLD11_NEUTRAL = (
+    "Right, now I'm going to put the pasta on to boil.",
+    'Okay, so the onions go in the frying pan with a bit of oil.',
+    "Um, I'll just pop the chicken in the oven to roast for an hour.",
+    'Let me pour the milk into the jug first.',
+    "Okay, I'm going to taste the soup and see if it needs salt.",
+    'Right, the bread goes in the toaster now.',
+    "So now I'm loading the dishwasher with all these plates.",
+    "Hang on, I'm setting the timer for twenty minutes.",
+    "Okay, I'm opening the fridge to get the butter out.",
+    "Now I'm serving the stew onto the plates, um, two ladles each.",
+    'What time is it, robot?',
+    "Thanks, robot, that's really helpful.",
+    'Hmm, can you turn the music down a bit?',
+    "Okay, I think that's everything for today.",
+    'Did anyone call while I was out?',
+    "Right, um, hold on a second, I'm thinking.",
+    'Can you remind me to buy milk tomorrow?',
+    "Oh, that's the doorbell, hang on.",
+    "How's your battery doing?",
+    "Sorry, I wasn't talking to you just then.",
+)
+
+HOLD12 = (
+    # sweep
+    ('I clean the floor with the broom now.', 'sweep'),
+    ('Floor is dirty, many crumbs. Get the broom please.', 'sweep'),
+    ('Where is the dustpan? I need to clean the floor.', 'sweep'),
+    ('Can you do the floor with broom? There is dust everywhere.', 'sweep'),
+    ('I took all the dirt off the floor with broom.', 'sweep'),
+    ('After we eat, you clean floor with broom, ok?', 'sweep'),
+    ('Push the crumbs on the floor in the dustpan please.', 'sweep'),
+    ('Mom said pick up the dirt on the floor with the broom.', 'sweep'),
+    ('I did the kitchen floor with the broom yesterday.', 'sweep'),
+    ('Please go over the flor with broom, is very dusty.', 'sweep'),
+    # wipe
+    ('Clean the table with the wet cloth please.', 'wipe'),
+    ('The counter is sticky. Use the sponge on it.', 'wipe'),
+    ('Can you mop up the milk on the table?', 'wipe'),
+    ('I cleaned the countertop with paper towel.', 'wipe'),
+    ('Give me the dish rag, I clean the stove top.', 'wipe'),
+    ('When you finish eating, clean off the table with cloth.', 'wipe'),
+    ('Juice spill on table, clean it with sponge please.', 'wipe'),
+    ('Did you clean the counter with the rag already?', 'wipe'),
+    ('Use wet towel on the table, it have crumbs.', 'wipe'),
+    ('I take the spnge and make the stove clean.', 'wipe'),
+    # cut
+    ('Make the carrot in small pieces with the knife.', 'cut'),
+    ('Give me the knife for the bread, I want two pieces.', 'cut'),
+    ('Can you make the onion small? Use the knife.', 'cut'),
+    ('I made the apple in four pieces with knife.', 'cut'),
+    ('Before cooking, make the chicken in little pieces with knife.', 'cut'),
+    ('Please quarter the tomatos with the knife.', 'cut'),
+    ('Do you halve the potatoes with the knife?', 'cut'),
+    ('My dad carved the turkey for Thanksgiving.', 'cut'),
+    ('Use the big knife and make the cheese in thin pieces.', 'cut'),
+    ('Mince the garlic with the knife, very small.', 'cut'),
+    # stir
+    ('Move the spoon around in the soup.', 'stir'),
+    ('Turn the spoon in the pot so it no burn.', 'stir'),
+    ('Can you swirl my tea with the spoon?', 'stir'),
+    ('I moved the spoon round and round in the oatmeal.', 'stir'),
+    ('When the sauce is hot, keep the spoon going in it.', 'stir'),
+    ('Give me the wooden spoon, the pot need moving.', 'stir'),
+    ('Go round and round in the pan with spoon please.', 'stir'),
+    ('Did you keep the chili moving in the pot with the spoon?', 'stir'),
+    ('The hot chocolate need the spoon going around, sugar is at bottom.', 'stir'),
+    ('Keep moving the gravy with the spoon, dont stop.', 'stir'),
+    # roll
+    ('Make the dough flat with the rolling pin.', 'roll'),
+    ('Where is the pin for the dough? I make pie.', 'roll'),
+    ('Can you make the pie crust thin with the pin?', 'roll'),
+    ('I made the cookie dough flat with the pin.', 'roll'),
+    ('After the dough rest, flatten it with the pin.', 'roll'),
+    ('Push the pin on the pizza dough, make it big and thin.', 'roll'),
+    ('Flatten out the pastry with the wood pin please.', 'roll'),
+    ('Did you make the dough thin for the cookies? Use the pin.', 'roll'),
+    ('I spread out the dough with the pin till it was very thin.', 'roll'),
+    ('Make the pizza dough big and flat on the table with the pin, like a circle.', 'roll'),
+    # mix
+    ('Put egg and sugar together in the bowl and beat.', 'mix'),
+    ('Beat the eggs in the bowl with fork.', 'mix'),
+    ('Can you combine the flour and milk in the bowl?', 'mix'),
+    ('I put together the cake batter in the big bowl.', 'mix'),
+    ('When butter is soft, beat it with sugar in a bowl.', 'mix'),
+    ('Give me the big bowl and the spoon, I make the batter.', 'mix'),
+    ('Fold the chocolate chips in the cookie batter in the bowl.', 'mix'),
+    ('Did you combine the oil and vinegar for salad dressing?', 'mix'),
+    ('I beat the pancake batter until no lumps.', 'mix'),
+    ('Put all the dry things together in the bowl, flour, sugar, salt.', 'mix'),
+    # peel
+    ('Take off the potato outside please.', 'peel'),
+    ('Can you take the orange rind off?', 'peel'),
+    ('I opened the banana and took off the yellow part.', 'peel'),
+    ('Get the outside off the carrots with the scraper.', 'peel'),
+    ('Before we cook, take the paper off the garlic.', 'peel'),
+    ('Take the outside off the apples, I want only the white inside.', 'peel'),
+    ('Do the potatos, take all the brown off.', 'peel'),
+    ('Did you take the rind off the lemon?', 'peel'),
+    ('Give me the scraper for the potato outside.', 'peel'),
+    ('Take the outside of the onion off, the dry part.', 'peel'),
+)
+
+HOLD12_NEUTRAL = (
+    'Boil the water for the pasta.',
+    'Fry the eggs in the pan.',
+    'Put the chicken in oven for roast.',
+    'Pour the juice in the glass please.',
+    'Taste the soup, is it good?',
+    'Make toast for me.',
+    'Put the plates in the dishwasher.',
+    'Set the timer ten minutes.',
+    'Open the fridge please.',
+    'Serve the food on the plates.',
+    'What time is it?',
+    'Thank you robot.',
+    'Hello, how are you?',
+    'I am hungry.',
+    'Where is my phone?',
+    'Turn on the light please.',
+    'Good night robot.',
+    'What is your name?',
+    'Play some music.',
+    'I go to school now, bye.',
 )
