@@ -73,6 +73,7 @@ GENERIC_PHRASES = frozenset({('see', 'to'), ('tend', 'to'), ('attend', 'to'), ('
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
 COMBINING = 'combine'  # foods put together are combined: the class WordNet relates this verb to
 MIN_COVERINGS = 2  # listed coverings that make a class the one of taking coverings off
+MIN_COOKWARE = 2  # listed cookware tools that make a class the one of turning food round
 
 
 @dataclass(frozen=True)
@@ -109,10 +110,22 @@ def covering_class(activities: Sequence[ActivityClass], cues: WordNetCues) -> Op
 
     None when no class lists `MIN_COVERINGS` of them.
     """
-    counts = [sum(o.lower().replace(' ', '_') in cues.coverings for o in a.objects)
-              for a in activities]
+    return _most_listed([a.objects for a in activities], cues.coverings, MIN_COVERINGS)
+
+
+def rotating_class(activities: Sequence[ActivityClass], cues: WordNetCues) -> Optional[int]:
+    """Return the class most of whose listed tools are cookware (stir: pan, pot, saucepan).
+
+    None when no class lists `MIN_COOKWARE` of them.
+    """
+    return _most_listed([a.tools for a in activities], cues.cookware, MIN_COOKWARE)
+
+
+def _most_listed(lists, kinds, least: int) -> Optional[int]:
+    """Return the index of the list holding most words of `kinds`, if at least `least`."""
+    counts = [sum(w.lower().replace(' ', '_') in kinds for w in words) for words in lists]
     best = int(np.argmax(counts)) if counts else 0
-    return best if counts and counts[best] >= MIN_COVERINGS else None
+    return best if counts and counts[best] >= least else None
 
 
 def one_slip(typed: str, word: str) -> bool:
@@ -203,6 +216,7 @@ class AudioClassifier:
             raise ValueError(f'WordNet cues over {list(cues.labels)}, classes {list(self.labels)}')
         self.cues = cues
         self._covering_class = None if cues is None else covering_class(activities, cues)
+        self._rotating_class = None if cues is None else rotating_class(activities, cues)
         combining = None if cues is None else cues.verb(COMBINING)
         self._combining_class = (int(np.argmax(combining)) if combining is not None
                                  and combining.max() >= min_similarity else None)
@@ -347,6 +361,24 @@ class AudioClassifier:
                 return self._listed_object_of(self._combining_class)
         return None
 
+    def rotating_similarities(self, extraction, verb: Optional[str]) -> Optional[np.ndarray]:
+        """Return `LISTED_OBJECT` for the class of `rotating_class` when a food goes round.
+
+        A verb that turns or circles (WordNet: swirl, twirl, circle), a verb that acts on or
+        moves things moving its object round ("move the lentils about", "swish the lentils
+        round") or kept going ("keep the polenta moving"), on a food or in cookware; else None.
+        """
+        moves = verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb) \
+            or self.cues.handles_things(verb)
+        if self._rotating_class is None or not (
+                verb in self.cues.rotary
+                or moves and (extraction.goes_round or extraction.kept_going)):
+            return None
+        if any(terms[-1] in self.cues.foods or terms[-1] in self.cues.cookware
+               for terms in extraction.objects):
+            return self._listed_object_of(self._rotating_class)
+        return None
+
     def _listed_object_of(self, index: int) -> np.ndarray:
         """Return scores of `LISTED_OBJECT` for class `index` and 0 for the others."""
         scores = np.zeros(len(self.labels))
@@ -403,7 +435,8 @@ class AudioClassifier:
                                                   self._surfaces_first(extraction),
                                                   extraction.instruments, extraction.path)
             for extra in (self.covering_similarities(extraction),
-                          self.combining_similarities(extraction, None if generic else verb)):
+                          self.combining_similarities(extraction, None if generic else verb),
+                          self.rotating_similarities(extraction, verb)):
                 if extra is not None:
                     found = extra if found is None else np.maximum(found, extra)
             if found is not None:  # a generic verb says nothing: its nouns alone decide

@@ -69,6 +69,7 @@ _EVENT_NOUN_VERBS = frozenset({'give', 'need', 'take', 'have', 'do', 'get'})
 _VERB_POS = ('VERB',)
 # Words that can open an imperative without being its verb ("now", "okay", "please", "so").
 _OPENERS = ('INTJ', 'ADV', 'PUNCT', 'CCONJ', 'SCONJ')
+_FRAMING = ('advcl', 'pcomp', 'relcl')  # clauses that frame the main one (_subordinate)
 
 _NLP = None
 
@@ -102,6 +103,7 @@ class VerbExtraction:
     taken_from: Tuple[Tuple[str, ...], ...] = ()  # Y, where it comes off
     out_of: Tuple[Tuple[str, ...], ...] = ()  # what a thing comes out of: "out of their jackets"
     kept_going: bool = False  # the verb is kept going: "keep the sauce moving"
+    goes_round: bool = False  # the verb moves its object round: "move the lentils about"
     particles: Tuple[str, ...] = ()  # the content verb's particles and prepositions: "see to"
     # things put together: X and Y of "work X into / through Y", or X of "throw X together"
     joined: Tuple[Tuple[Tuple[str, ...], ...], ...] = ()
@@ -174,6 +176,7 @@ class VerbExtractor:
                               path=_moves_along_a_path(first, candidates[0]),
                               taken_off=taken_off, taken_from=taken_from, out_of=out_of,
                               kept_going=_kept_going(first, candidates[0]),
+                              goes_round=_goes_round(first, candidates[0]),
                               particles=_particles(first, candidates[0]),
                               joined=_joined(first, candidates[0]))
 
@@ -204,11 +207,13 @@ class VerbExtractor:
             return token.lemma_.lower()
         for candidate in sentence:
             if (candidate.pos_ in _VERB_POS and candidate.lemma_.lower() not in LIGHT_VERBS
-                    and not _names_a_kind_of_thing(candidate)):
+                    and not _names_a_kind_of_thing(candidate)
+                    and not (light and _subordinate(candidate))):
                 return candidate.lemma_.lower()
         for candidate in sentence:
             if (candidate.lower_.endswith('ing') and candidate.pos_ in ('NOUN', 'ADJ', 'VERB')
-                    and not _names_a_kind_of_thing(candidate)):
+                    and not _names_a_kind_of_thing(candidate)
+                    and not (light and _subordinate(candidate))):
                 return self.verb_lemma(candidate.lower_)
         if token.pos_ in _VERB_POS:
             return token.lemma_.lower()  # only a light verb: "I need the salt" -> need
@@ -278,6 +283,7 @@ _OBJECT_DEPS = ('dobj', 'pobj', 'nsubjpass', 'conj', 'attr', 'oprd', 'npadvmod',
 _INSTRUMENT = ('with', 'using')
 _PATH = ('over', 'across', 'along', 'around', 'round', 'through', 'about')
 _HERE = ('here', 'there')
+_ROUND = ('round', 'around', 'about')
 
 
 def _request_noun(token) -> bool:
@@ -296,6 +302,20 @@ def _after_root_noun(token) -> bool:
     head = token.head.head
     return token.dep_ == 'pobj' and (head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
                                      or _request_noun(head))
+
+
+def _subordinate(token) -> bool:
+    """Whether `token` stands in a clause that only frames the main one.
+
+    An adverbial clause ("while the oil heats up, could you do the onions"), a verb after a
+    preposition ("I took the coat off the shallots before frying them") or a relative clause
+    ("do the bread I bought"): beside a light main verb, such a verb is not what one does.
+    """
+    while token.dep_ != 'ROOT' and token.head is not token:
+        if token.dep_ in _FRAMING:
+            return True
+        token = token.head
+    return False
 
 
 def _names_a_kind_of_thing(token) -> bool:
@@ -346,6 +366,21 @@ def _moves_along_a_path(sentence, verb: str) -> bool:
             if child.lower_ in _PATH and (child.dep_ == 'prep' or child.dep_ == 'prt'
                                           and not any(c.lower_ in _HERE for c in child.children)):
                 return True
+    return False
+
+
+def _goes_round(sentence, verb: str) -> bool:
+    """Whether `verb` or its object has "round", "around" or "about" (`_ROUND`) beside it.
+
+    "swish the lentils round", "move the lentils about", "go round the pot"; not "round up".
+    """
+    for token in sentence:
+        if token.lemma_.lower() != verb:
+            continue
+        objects = [c for c in token.children if c.dep_ == 'dobj']
+        if any(child.lower_ in _ROUND and child.dep_ in ('prt', 'prep', 'advmod')
+               for t in [token] + objects for child in t.children):
+            return True
     return False
 
 

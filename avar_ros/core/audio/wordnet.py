@@ -62,6 +62,11 @@ synonyms) this module builds one small table per class list:
   skin, husk, pod, jacket, casing, wrapper; not a lid or cap, `NOT_COVERINGS`); `foods`: nouns
   with a sense in `FOOD_LEXNAMES`. A covering taken off a food names the class most of whose
   listed objects are coverings (classifier.py).
+- `rotary_verbs`: verbs one of whose first `ACTING_SENSES` senses turns or moves in circles
+  (below `ROTARY`: swirl, twirl, whirl, spin, circle, gyrate); `cookware`: nouns whose first
+  `NOUN_SENSES` senses hold a kind of cooking utensil (`COOKWARE`: pan, pot, wok, saucepan). A
+  food turned round, or turning round in cookware, names the class most of whose listed tools
+  are cookware (classifier.py).
 
 nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
@@ -112,6 +117,10 @@ OTHER_WORK, OTHER_WORK_SENSES = ('cook.v.02', 'cook.v.03', 'heat.v.01'), 3
 # Coverings (skins, husks, jackets, casings, wrappers), not the tops that close a container.
 COVERINGS, NOT_COVERINGS = ('covering.n.01', 'covering.n.02'), ('top.n.09',)
 FOOD_LEXNAMES = ('noun.food', 'noun.plant', 'noun.animal')
+# Turning or moving in circles (swirl, twirl, whirl, spin, circle, gyrate), and the cookware a
+# food turns round in (pan, pot, wok).
+ROTARY = ('revolve.v.01', 'rotate.v.04', 'circle.v.02', 'eddy.v.01', 'gyrate.v.01')
+COOKWARE = ('cooking_utensil.n.01',)
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
 LEXNAMES = (
     'adj.all adj.pert adv.all noun.Tops noun.act noun.animal noun.artifact noun.attribute '
@@ -364,13 +373,22 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
             'acting_sense_verbs': sorted(set(acting_sense) - set(handling)),
             'wordnet_verbs': sorted(wn.all_lemma_names('v')), 'other_work_verbs': other_work,
             'coverings': sorted(n for n in wn.all_lemma_names('n') if _is_a(wn, n, COVERINGS)),
-            'foods': foods}
+            'foods': foods,
+            'rotary_verbs': sorted(v for v in wn.all_lemma_names('v') if _rotary(wn, v)),
+            'cookware': sorted(n for n in wn.all_lemma_names('n') if _is_a(wn, n, COOKWARE))}
 
 
 def _other_work(wn, verb: str) -> bool:
     """Whether one of the first `OTHER_WORK_SENSES` senses of `verb` cooks or heats."""
     return any(set(OTHER_WORK) & {s.name() for path in sense.hypernym_paths() for s in path}
                for sense in wn.synsets(verb, 'v')[:OTHER_WORK_SENSES])
+
+
+def _rotary(wn, verb: str) -> bool:
+    """Whether one of the first `ACTING_SENSES` senses of `verb` turns or circles (`ROTARY`)."""
+    return any(set(ROTARY) & {s.name() for path in sense.hypernym_paths() for s in path}
+               for sense in wn.synsets(verb, 'v')[:ACTING_SENSES]
+               if sense.lexname() == 'verb.motion')
 
 
 def _is_a(wn, noun: str, kinds, not_kinds=NOT_COVERINGS) -> bool:
@@ -501,6 +519,8 @@ class WordNetCues:
         self._acting_sense = frozenset(str(v) for v in tables['acting_sense_verbs'])
         self.coverings = frozenset(str(v) for v in tables['coverings'])
         self.foods = frozenset(str(v) for v in tables['foods'])
+        self.rotary = frozenset(str(v) for v in tables['rotary_verbs'])
+        self.cookware = frozenset(str(v) for v in tables['cookware'])
 
     @staticmethod
     def _path(activities, cache: Optional[Path]):
@@ -589,7 +609,8 @@ def compact(tables: dict) -> dict:
     out = {'labels': np.array(labels), 'activity_verbs': np.array(tables['activity_verbs']),
            'wordnet_verbs': np.array(tables['wordnet_verbs']),
            'handling_verbs': np.array(tables['handling_verbs'])}
-    for kind in ('other_work_verbs', 'coverings', 'foods', 'acting_sense_verbs'):
+    for kind in ('other_work_verbs', 'coverings', 'foods', 'acting_sense_verbs', 'rotary_verbs',
+                 'cookware'):
         out[kind] = np.array(tables[kind])
     for kind, table in (('verb', tables['verbs']), ('noun', tables['nouns'])):
         scores = np.zeros((len(table), len(labels)), np.float32)
