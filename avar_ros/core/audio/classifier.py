@@ -131,15 +131,18 @@ def _most_listed(lists, kinds, least: int) -> Optional[int]:
 def one_slip(typed: str, word: str) -> bool:
     """Whether `typed` is `word` with one letter added, dropped, changed or two swapped.
 
-    Neither word may be shorter than 3 letters, nor both shorter than 4 ("cit" is no "cut").
+    Neither word may be shorter than 3 letters, nor both shorter than 4 ("cit" is no "cut")
+    but for two letters swapped ("mxi" is "mix").
     """
-    if typed == word or min(len(typed), len(word)) < 3 or max(len(typed), len(word)) < 4:
+    if typed == word or min(len(typed), len(word)) < 3:
         return False
     if len(typed) == len(word):
         diff = [i for i, (a, b) in enumerate(zip(typed, word)) if a != b]
-        return len(diff) == 1 or (len(diff) == 2 and diff[1] == diff[0] + 1
-                                  and typed[diff[0]] == word[diff[1]]
-                                  and typed[diff[1]] == word[diff[0]])
+        swapped = (len(diff) == 2 and diff[1] == diff[0] + 1
+                   and typed[diff[0]] == word[diff[1]] and typed[diff[1]] == word[diff[0]])
+        return swapped or len(diff) == 1 and len(word) >= 4
+    if max(len(typed), len(word)) < 4:
+        return False
     short, long = sorted((typed, word), key=len)
     if len(long) - len(short) != 1:
         return False
@@ -368,10 +371,11 @@ class AudioClassifier:
         moves things moving its object round ("move the lentils about", "swish the lentils
         round") or kept going ("keep the polenta moving"), on a food or in cookware; else None.
         """
+        if self._rotating_class is None:
+            return None
         moves = verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb) \
             or self.cues.handles_things(verb)
-        if self._rotating_class is None or not (
-                verb in self.cues.rotary
+        if not (verb in self.cues.rotary
                 or moves and (extraction.goes_round or extraction.kept_going)):
             return None
         if any(terms[-1] in self.cues.foods or terms[-1] in self.cues.cookware

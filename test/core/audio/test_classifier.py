@@ -167,7 +167,8 @@ def test_a_listed_main_verb_is_kept_over_a_later_class_word(classifier):
 @pytest.mark.parametrize('typed,word,slip', [
     ('stirr', 'stir', True), ('wisk', 'whisk', True), ('wpie', 'wipe', True),
     ('sweap', 'sweep', True), ('pel', 'peel', True), ('stir', 'stir', False),
-    ('cit', 'cut', False), ('stirrr', 'stir', False), ('peal', 'peeler', False)])
+    ('cit', 'cut', False), ('stirrr', 'stir', False), ('peal', 'peeler', False),
+    ('mxi', 'mix', True), ('mox', 'mix', False), ('ct', 'cut', False)])
 def test_one_slip_is_one_letter_added_dropped_changed_or_swapped(typed, word, slip):
     assert one_slip(typed, word) is slip
 

@@ -133,3 +133,13 @@ def test_words_that_may_be_verbs_anywhere_are_mentioned(resolving):
     assert [form for form, _ in mentions] == ['type', 'dice', 'miss']
     assert resolving.extract('the sweeping brush is in the cupboard').mentions == ()
     assert resolving.extract('is the food processor clean').mentions == ()
+
+
+@pytest.mark.parametrize('text, verb', [
+    ('while the pasta boils, could you do the carrots', 'do'),
+    ('I took the skin off the onions before frying them', 'take'),
+    ('can you do the bread I baked', 'do'),
+    ('while the pasta boils, chop the carrots', 'chop')])
+def test_a_verb_of_a_framing_clause_is_not_the_content_verb_beside_a_light_one(
+        resolving, text, verb):
+    assert resolving.extract(text).verb == verb

@@ -316,3 +316,21 @@ def test_a_passive_clause_beside_the_verb_keeps_its_tools(classifier):
 def test_a_rare_past_form_finds_its_wordnet_verb(classifier):
     assert classifier.wordnet_lemma('butterflie') == 'butterfly'
     assert classifier.wordnet_lemma('julienne') == 'julienne'
+
+
+@pytest.mark.parametrize('text', ['swirl the warm milk', 'keep the rice moving',
+                                  'move the beans about in the pan',
+                                  'I kept the jam circling for ten minutes'])
+def test_a_food_turned_round_names_the_class_of_cookware_tools(classifier, text):
+    assert classifier.cues.rotary >= {'swirl', 'twirl', 'circle'}
+    assert {'pan', 'wok', 'saucepan'} <= classifier.cues.cookware
+    extraction = classifier.extractor.extract(text)
+    assert classifier.rotating_similarities(extraction, extraction.verb) is not None, text
+    assert classifier.classify(text).prediction.label == 'stir', text
+
+
+@pytest.mark.parametrize('text', ['move the chairs about', 'swirl the curtains',
+                                  'I kept the car moving'])
+def test_things_that_are_no_food_turned_round_are_no_stirring(classifier, text):
+    extraction = classifier.extractor.extract(text)
+    assert classifier.rotating_similarities(extraction, extraction.verb) is None, text
