@@ -36,7 +36,9 @@ covering (skin, jacket, casing, wrapper) taken off a food, or a food taken out o
 casings off the sausages", "slip the tomatoes out of their jackets"), names the class that lists
 coverings among its objects (`covering_class`); foods worked into each other or put together
 ("work the butter into the flour", "throw the slaw together") name the class WordNet relates
-"combine" to (`COMBINING`). Besides the generic verbs, a verb with a particle
+"combine" to (`COMBINING`); a food turned round ("swirl the hot milk", "move the lentils
+about", "keep the polenta moving") names the class most of whose listed tools are cookware
+(`rotating_class`: stir with pan, pot, saucepan). Besides the generic verbs, a verb with a particle
 that deals with a thing (`GENERIC_PHRASES`: "see to", "sort out") and a moving verb kept going
 ("keep the sauce moving") let their nouns decide. The recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with

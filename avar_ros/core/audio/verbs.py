@@ -18,10 +18,13 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    content verb. Otherwise the first other verb of the sentence that is not a light verb ("this
    needs a bit of mixing"), else the first "-ing" word ("time for some sweeping", lemmatised as a
    verb), neither of them modifying a noun ("the mixing bowl is in the cupboard": a kind of
-   bowl), else the light verb itself ("I need the salt" -> need), else a noun or proper noun
-   root or interjection root that opens the sentence or has an object and is a known verb lemma,
-   or such an adjective root with an object: an imperative spaCy mis-tagged ("Brush the floor",
-   "peel", "okay dice the onions", "zest the orange": a superlative to spaCy).
+   bowl) nor, beside a light root, in a clause that frames it (an adverbial or relative clause,
+   a verb after a preposition: "while the oil heats up, could you do the onions" -> do, "I
+   took the coat off the shallots before frying them" -> take), else the light verb itself ("I
+   need the salt" -> need), else a noun or proper noun root or interjection root that opens the
+   sentence or has an object and is a known verb lemma, or such an adjective root with an
+   object: an imperative spaCy mis-tagged ("Brush the floor", "peel", "okay dice the onions",
+   "zest the orange": a superlative to spaCy).
 4. Several verbs: the main clause wins over conjuncts and subordinate clauses ("I cut the bread and
    then wipe the table" -> cut), and across sentences the first sentence with a content verb wins
    ("Okay. Now I am going to stir." -> stir). All candidates are returned for inspection.
