@@ -371,7 +371,8 @@ class AudioClassifier:
 
         A verb that turns or circles (WordNet: swirl, twirl, circle), a verb that acts on or
         moves things moving its object round ("move the lentils about", "swish the lentils
-        round") or kept going ("keep the polenta moving"), on a food or in cookware; else None.
+        round") or kept going ("keep the polenta moving"), on a food ("move the pan around"
+        moves no food); else None.
         """
         if self._rotating_class is None:
             return None
@@ -380,8 +381,7 @@ class AudioClassifier:
         if not (verb in self.cues.rotary
                 or moves and (extraction.goes_round or extraction.kept_going)):
             return None
-        if any(terms[-1] in self.cues.foods or terms[-1] in self.cues.cookware
-               for terms in extraction.objects):
+        if any(terms[-1] in self.cues.foods for terms in extraction.objects):
             return self._listed_object_of(self._rotating_class)
         return None
 

@@ -65,8 +65,7 @@ synonyms) this module builds one small table per class list:
 - `rotary_verbs`: verbs one of whose first `ACTING_SENSES` senses turns or moves in circles
   (below `ROTARY`: swirl, twirl, whirl, spin, circle, gyrate); `cookware`: nouns whose first
   `NOUN_SENSES` senses hold a kind of cooking utensil (`COOKWARE`: pan, pot, wok, saucepan). A
-  food turned round, or turning round in cookware, names the class most of whose listed tools
-  are cookware (classifier.py).
+  food turned round names the class most of whose listed tools are cookware (classifier.py).
 
 nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
@@ -117,8 +116,8 @@ OTHER_WORK, OTHER_WORK_SENSES = ('cook.v.02', 'cook.v.03', 'heat.v.01'), 3
 # Coverings (skins, husks, jackets, casings, wrappers), not the tops that close a container.
 COVERINGS, NOT_COVERINGS = ('covering.n.01', 'covering.n.02'), ('top.n.09',)
 FOOD_LEXNAMES = ('noun.food', 'noun.plant', 'noun.animal')
-# Turning or moving in circles (swirl, twirl, whirl, spin, circle, gyrate), and the cookware a
-# food turns round in (pan, pot, wok).
+# Turning or moving in circles (swirl, twirl, whirl, spin, circle, gyrate), and the cookware
+# (pan, pot, wok) that the tools of the class of turning food round are.
 ROTARY = ('revolve.v.01', 'rotate.v.04', 'circle.v.02', 'eddy.v.01', 'gyrate.v.01')
 COOKWARE = ('cooking_utensil.n.01',)
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.

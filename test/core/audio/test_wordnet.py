@@ -330,7 +330,7 @@ def test_a_food_turned_round_names_the_class_of_cookware_tools(classifier, text)
 
 
 @pytest.mark.parametrize('text', ['move the chairs about', 'swirl the curtains',
-                                  'I kept the car moving'])
+                                  'I kept the car moving', 'I moved the pan around on the hob'])
 def test_things_that_are_no_food_turned_round_are_no_stirring(classifier, text):
     extraction = classifier.extractor.extract(text)
     assert classifier.rotating_similarities(extraction, extraction.verb) is None, text
