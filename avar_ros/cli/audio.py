@@ -291,8 +291,11 @@ def bench_audio(args) -> int:
     print(f'core (parse + vector + classify), {len(ms)} generated utterances: median '
           f'{np.median(ms):.2f} ms, p99 {np.percentile(ms, 99):.2f} ms, max {ms.max():.2f} ms '
           f'(model + spaCy load {load_s:.1f} s)')
-    node = _bench_node(args.model, [t for t, _ in items[:args.node_utterances]])
-    print(f"audio_node over Fast DDS, {node['sent']} transcripts: received {node['received']}, "
+    texts = [t for t, _ in items[:args.node_utterances]]
+    expected = sum(classifier.classify(t).prediction is not None for t in texts)
+    node = _bench_node(args.model, texts)
+    print(f"audio_node over Fast DDS, {node['sent']} transcripts: received {node['received']} "
+          f'answers ({expected} expected: a transcript that names no verb gets none), '
           f"send-to-receive median {node['median_ms']:.2f} ms, p99 {node['p99_ms']:.2f} ms; "
           f"resident memory (VmRSS) idle {node['rss_idle_mb']:.0f} MB, "
           f"after the run {node['rss_mb']:.0f} MB")
