@@ -29,7 +29,9 @@ Two banks beside the generated ones of `avar_ros.core.data.spoken_lines.unlisted
   committed before their first measurement; from then on `HOLD7` and `HOLD8` are tuning banks.
   `HOLD11` (a cook narrating what they do) and `HOLD12` (plainer grammar, as a child or a
   non-native speaker might say it) were written the same way by a second such helper, right
-  after, from the same brief with only these two styles changed.
+  after, from the same brief with only these two styles changed. `HOLD13` (terse commands) and
+  `HOLD14` (questions and indirect requests with context) came from a third such helper at the
+  end of that round, and were measured once, on its final rules only.
 
 Each activity line names its activity by a manner or near-synonym verb, a tool, or only the thing
 worked on; `*_NEUTRAL` lines name tools and objects in talk that names no activity. Labels are
@@ -1606,4 +1608,217 @@ HOLD12_NEUTRAL = (
     'What is your name?',
     'Play some music.',
     'I go to school now, bye.',
+)
+
+HOLD13 = (
+    # sweep
+    ('Get the crumbs off the floor.', 'sweep'),
+    ('Broom, now, under the table.', 'sweep'),
+    ('Dustpan the flour off the tiles.', 'sweep'),
+    ('Dusty floor, deal with it.', 'sweep'),
+    ('Hand brush on those crumbs.', 'sweep'),
+    ('Floor crumbs gone yet?', 'sweep'),
+    ('After lunch, broom the floor.', 'sweep'),
+    ('Gather the dirt into a pile.', 'sweep'),
+    ("Floor's done, crumbs binned.", 'sweep'),
+    ("Get the brrom, floor's a mess.", 'sweep'),
+    # wipe
+    ('Damp cloth over the worktop.', 'wipe'),
+    ('Soak up that spill.', 'wipe'),
+    ('Rag over the table, quick.', 'wipe'),
+    ("Table's sticky, sort it.", 'wipe'),
+    ("Hob's greasy, clean it off.", 'wipe'),
+    ('Worktop cleaned yet?', 'wipe'),
+    ('Done the counters, all spotless.', 'wipe'),
+    ('Before plating, clean down the bench.', 'wipe'),
+    ('Dab up the spilt milk.', 'wipe'),
+    ('Sponge donw the hob.', 'wipe'),
+    # cut
+    ('Matchstick the carrots.', 'cut'),
+    ('Knife to the onions, small.', 'cut'),
+    ('Halve the tomatoes.', 'cut'),
+    ('Quarter those potatoes.', 'cut'),
+    ('Do the bread, thin pieces.', 'cut'),
+    ('Mince the shallots.', 'cut'),
+    ('Wedge the lemons.', 'cut'),
+    ('Onions in rings yet?', 'cut'),
+    ("I've cubed the beef.", 'cut'),
+    ('Once it rests, carve the lamb.', 'cut'),
+    # stir
+    ('Keep the soup moving.', 'stir'),
+    ('Wooden spoon, the risotto, go.', 'stir'),
+    ('Spoon round and round the sauce.', 'stir'),
+    ('Keep the gravy from catching.', 'stir'),
+    ('Tea needs a spoon twirl.', 'stir'),
+    ('Did the stew get a turn?', 'stir'),
+    ('Gave the curry a good turn.', 'stir'),
+    ('Milk warming, keep it circling.', 'stir'),
+    ('Work the spoon round the pan.', 'stir'),
+    ('Move that white sauce round constantly.', 'stir'),
+    # roll
+    ('Flatten the pastry out.', 'roll'),
+    ('Pin the dough thin.', 'roll'),
+    ('Grab the rolling pin, pastry.', 'roll'),
+    ('Shortcrust to a thin sheet.', 'roll'),
+    ('Get the cookie dough flat.', 'roll'),
+    ('Pizza base thin enough yet?', 'roll'),
+    ('Pinned out the pie crust already.', 'roll'),
+    ('Once chilled, flatten the shortbread dough.', 'roll'),
+    ('Sheet out the pasta dough.', 'roll'),
+    ('Even out the tart base thinly.', 'roll'),
+    # mix
+    ('Combine the flour and sugar.', 'mix'),
+    ('Beat the eggs and suagr.', 'mix'),
+    ('Electric beater on the batter.', 'mix'),
+    ('Fold the egg whites in.', 'mix'),
+    ('Bring the dressing together.', 'mix'),
+    ('Cake batter smooth yet?', 'mix'),
+    ("I've creamed the butter and sugar.", 'mix'),
+    ('Toss the salad with dressing.', 'mix'),
+    ('After sifting, work it all together.', 'mix'),
+    ("Do the batter, bowl's ready.", 'mix'),
+    # peel
+    ('Take the jackets off the spuds.', 'peel'),
+    ('Rind off the oranges.', 'peel'),
+    ('Carrots, outer layer off.', 'peel'),
+    ('Shell the boiled eggs.', 'peel'),
+    ('Garlic cloves, papery bits off.', 'peel'),
+    ('Are the apples bare yet?', 'peel'),
+    ('Stripped the potatoes already.', 'peel'),
+    ('Before boiling, pare the turnips.', 'peel'),
+    ('Swivel blade, strip the parsnips.', 'peel'),
+    ('Onions: get the brown layer off.', 'peel'),
+)
+
+HOLD13_NEUTRAL = (
+    'Boil the kettle.',
+    'Fry the eggs, sunny side.',
+    'Roast the chicken at two hundred.',
+    'Toast the bread.',
+    'Pour me some water.',
+    'Taste the soup.',
+    'Serve the starters.',
+    'Load the dishwasher.',
+    'Set a timer, ten minutes.',
+    'Preheat the oven.',
+    'What time is it?',
+    'Turn the lights on.',
+    'Play some music.',
+    "Thanks, that's all.",
+    'Hold on a second.',
+    'Where are my glasses?',
+    'Good morning, robot.',
+    'Stop, wait there.',
+    'Volume down a bit.',
+    'Remind me to call Mum.',
+)
+
+HOLD14 = (
+    # sweep
+    ('Would you mind getting the broom out and doing the floor by the back door?', 'sweep'),
+    ("Any chance you could clear up all the crumbs under the kids' chairs?", 'sweep'),
+    ("The floor's a state after the flour bag burst, could you deal with it?", 'sweep'),
+    ('Could you get the dustpan and gather up the dirt by the bin?', 'sweep'),
+    ('I spilled rice all over the tiles, can you get it into the dustpan?', 'sweep'),
+    ('Did you manage to get the dust out from under the fridge earlier?', 'sweep'),
+    ('I already did the hallway with the broom, so just the kitchen floor is left.', 'sweep'),
+    ("Once everyone's finished eating, could you clear the floor "
+     'of all the bits they dropped?', 'sweep'),
+    ('There is sand tracked in all over the floor, could you get '
+     'it up with the hand brush?', 'sweep'),
+    ("Would you mind doing the floor with the broom, there's crumbs evrywhere?", 'sweep'),
+    # wipe
+    ('Would you mind giving the table a once-over with a damp cloth before dinner?', 'wipe'),
+    ("The counter's a state after the baking, could you clean it down for me?", 'wipe'),
+    ('Any chance you could sponge off the hob, the milk boiled over?', 'wipe'),
+    ("Could you soak up the juice that's dripped all over the worktop?", 'wipe'),
+    ('Did you get around to the sticky rings on the kitchen table?', 'wipe'),
+    ("I cleaned the counters this morning but someone's spilt jam on them again.", 'wipe'),
+    ("When you're done with the dishes, could you run a cloth over the worktops?", 'wipe'),
+    ('Can you grab the sponge and get the coffee splashes off the side?', 'wipe'),
+    ('Could you dab up that wine on the table before it stains?', 'wipe'),
+    ('Would you mind getting the grease of the hob with a damp cloth?', 'wipe'),
+    # cut
+    ('Would you mind doing the onions into small pieces for the sauce?', 'cut'),
+    ('Any chance you could halve the cherry tomatoes for the salad?', 'cut'),
+    ('Could you carve the chicken while I finish off the gravy?', 'cut'),
+    ('The bread knife is on the side, could you do a few pieces off the loaf?', 'cut'),
+    ('Did you manage to cube the beef for the stew yet?', 'cut'),
+    ("I've already done the peppers into strips, so could you do "
+     'the courgettes the same way?', 'cut'),
+    ('Once the roast has rested, would you mind taking the knife to it for everyone?', 'cut'),
+    ('Can you finely mince the garlic and the ginger for the curry?', 'cut'),
+    ('Could you split the baguette lengthways and then into four?', 'cut'),
+    ('Would you quater the potatoes for roasting, please, they are too big?', 'cut'),
+    # stir
+    ('Would you mind keeping the porridge moving so it does not stick to the pan?', 'stir'),
+    ('Any chance you could give the soup a few turns with the '
+     'ladle while I answer the door?', 'stir'),
+    ('The sauce keeps catching on the bottom, could you keep a spoon going in it?', 'stir'),
+    ('Could you take the wooden spoon and work it round the risotto every minute or so?', 'stir'),
+    ('Did you go round the curry pot with the spoon like I asked?', 'stir'),
+    ('I put sugar in your tea but forgot to give it a twirl, sorry.', 'stir'),
+    ('When the custard starts to thicken, would you mind working '
+     'the spoon through it non-stop?', 'stir'),
+    ('Could you swish the spoon round the hot chocolate so the powder dissolves?', 'stir'),
+    ("Would you keep the gravy going round in the pan so it doesn't go lumpy?", 'stir'),
+    ('Can you give the stew in the pot a good turn, its starting to stick?', 'stir'),
+    # roll
+    ("Would you mind flattening the pastry out until it's about as thick as a coin?", 'roll'),
+    ('Any chance you could pin out the pizza dough into a nice big round?', 'roll'),
+    ('The rolling pin is in the drawer, could you use it on the cookie dough?', 'roll'),
+    ('Could you get the shortcrust thin enough to line the pie dish?', 'roll'),
+    ('Did you manage to get the pasta dough into thin sheets yet?', 'roll'),
+    ('I pinned out half the puff pastry already, could you do the rest of it?', 'roll'),
+    ('Once the dough has chilled, would you mind pressing it flat with the pin?', 'roll'),
+    ('Can you dust the counter with flour and thin out the '
+     'gingerbread dough for the shapes?', 'roll'),
+    ('Could you even out the tart dough into a flat sheet on the floured board?', 'roll'),
+    ('Would you mind flatening the dough for the flatbreads with the pin?', 'roll'),
+    # mix
+    ('Would you mind beating the eggs and milk together for the pancakes?', 'mix'),
+    ('Any chance you could fold the egg whites into the chocolate gently?', 'mix'),
+    ('Could you grab the electric beater and cream the butter and sugar?', 'mix'),
+    ("The batter's still lumpy, could you work it a bit more until smooth?", 'mix'),
+    ('Did you combine the dry ingredients with the wet ones yet?', 'mix'),
+    ('I already sifted the flour, so could you just bring the '
+     'whole lot together in the bowl?', 'mix'),
+    ('Once the butter has melted, could you get it incorporated into the cake batter?', 'mix'),
+    ('Could you shake the oil and vinegar together for the salad dressing?', 'mix'),
+    ("Would you toss the pasta with the pesto so it's all coated?", 'mix'),
+    ('Can you beat the eggs into the batter untill there are no streaks?', 'mix'),
+    # peel
+    ('Would you mind taking the jackets off the potatoes before they go in the pot?', 'peel'),
+    ('Any chance you could get the rind off these oranges for the kids?', 'peel'),
+    ('Could you use the swivel blade to strip the carrots for the stew?', 'peel'),
+    ('Did you manage to shell the hard-boiled eggs for the salad yet?', 'peel'),
+    ('The garlic needs its papery layers taken off, could you do that?', 'peel'),
+    ('I pared the apples for the pie already, could you do the pears too?', 'peel'),
+    ('Before you mash the sweet potatoes, could you get the outsides off them?', 'peel'),
+    ('Could you strip the brown outer layers off the onions for me?', 'peel'),
+    ('Would you take the tough outside off the mango so the kids can eat it?', 'peel'),
+    ("Any chance you could take the jakets off the spuds, I'm running late?", 'peel'),
+)
+
+HOLD14_NEUTRAL = (
+    'Could you bring the pasta water to the boil while I set the table?',
+    "Would you mind frying the bacon until it's nice and crispy?",
+    'Any chance you could put the chicken in the oven to roast for an hour?',
+    "Could you toast a couple of pieces of bread for the kids' breakfast?",
+    'Would you pour everyone a glass of water before we sit down?',
+    'Can you have a taste of the soup and tell me if it needs salt?',
+    "Could you serve the lasagne onto the plates while it's still hot?",
+    'When you get a moment, would you load the dishwasher with the breakfast things?',
+    'Would you mind setting a timer for twenty minutes for the cake?',
+    'Could you open the fridge and check whether we still have any milk?',
+    'Would you mind telling me what the weather is going to be like tomorrow?',
+    'Any chance you could remind me to ring the dentist this afternoon?',
+    'Could you put some quiet music on while we eat dinner tonight?',
+    "I'm just popping out for a bit, so keep an eye on things.",
+    'Do you know what time my sister said she would be arriving?',
+    "Could you turn the kitchen light down a bit, it's very bright?",
+    'Would you mind reading out the shopping list we made yesterday?',
+    "Sorry, I didn't catch that, could you say it again a bit slower?",
+    'How long have you been charging, and are you nearly full?',
+    'Thanks so much for the help today, you can have a rest now.',
 )
