@@ -5,9 +5,10 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
 
 1. Start at the parse root.
 2. With light-verb resolution on: while the token is a light verb (`LIGHT_VERBS`: go, want, need,
-   let, start, try, have to, would like, be about to, keep, I think I will, ...) and has a verbal
-   clausal complement (xcomp / ccomp / csubj, also through "about" in "be about to", or an -ing
-   acomp: "needs sweeping"), move to that complement. Else an event noun names the activity: an
+   let, start, try, have to, would like, be about to, keep, I think I will, would you mind, I
+   wonder if you could, ...) and has a verbal clausal complement (xcomp / ccomp / csubj, also
+   through "about" in "be about to", or an -ing acomp: "needs sweeping"), move to that
+   complement. Else an event noun names the activity: an
    -ing noun ("now comes the peeling", "I did the cutting") or, under give / need / take / have /
    do / get, an object noun that is a verb lemma with "a" or a recipient ("give the sauce a
    stir"). "give X a Y" with Y no verb ("a once-over", "a go round with the spoon") is "do X": the
@@ -65,6 +66,7 @@ LIGHT_VERBS = frozenset({
     'continue', 'plan', 'be', 'get', 'decide', 'wish', 'hope', 'intend', 'prepare', 'help',
     'would', 'will', 'can', 'must', 'should', 'could', 'may', 'might', 'attempt', 'mean',
     'give', 'do', 'take', 'come', 'think', 'guess', 'believe', 'suppose',
+    'mind', 'wonder',  # requests: "would you mind X-ing", "I wonder if you could X"
 })
 _COMPLEMENTS = ('xcomp', 'ccomp', 'csubj')
 # Light verbs that name an activity by an event noun: "give the sauce a stir", "needs a wipe".

@@ -143,3 +143,11 @@ def test_words_that_may_be_verbs_anywhere_are_mentioned(resolving):
 def test_a_verb_of_a_framing_clause_is_not_the_content_verb_beside_a_light_one(
         resolving, text, verb):
     assert resolving.extract(text).verb == verb
+
+
+@pytest.mark.parametrize('text, verb', [
+    ('would you mind julienning the carrots for me', 'julienne'),
+    ('I was wondering if you could mop up the spill', 'mop'),
+    ('do you mind scrubbing the hob', 'scrub')])
+def test_polite_request_frames_resolve_to_the_requested_verb(resolving, text, verb):
+    assert resolving.extract(text).verb == verb
