@@ -357,21 +357,24 @@ def _says_where(sentence) -> bool:
     return any(c.dep_ == 'case' and c.lower_ in ("'s", "’s") for c in sentence.root.children)
 
 
+def _beside_the_verb(sentence, verb: str):
+    """Yield, per token of `verb` in `sentence`, its direct objects and the children of both."""
+    for token in sentence:
+        if token.lemma_.lower() == verb:
+            objects = [c for c in token.children if c.dep_ == 'dobj']
+            yield objects, [c for t in [token] + objects for c in t.children]
+
+
 def _moves_along_a_path(sentence, verb: str) -> bool:
     """Whether `verb` has an object and a path (`_PATH`) in `sentence`: "move it around the pan".
 
     The path word may hang on the object ("run the pin over the dough"). Not "put the knife in
     the drawer", "bring the bowl over here".
     """
-    for token in sentence:
-        objects = [c for c in token.children if c.dep_ == 'dobj']
-        if token.lemma_.lower() != verb or not objects:
-            continue
-        for child in [c for t in [token] + objects for c in t.children]:
-            if child.lower_ in _PATH and (child.dep_ == 'prep' or child.dep_ == 'prt'
-                                          and not any(c.lower_ in _HERE for c in child.children)):
-                return True
-    return False
+    return any(objects and child.lower_ in _PATH
+               and (child.dep_ == 'prep' or child.dep_ == 'prt'
+                    and not any(c.lower_ in _HERE for c in child.children))
+               for objects, children in _beside_the_verb(sentence, verb) for child in children)
 
 
 def _goes_round(sentence, verb: str) -> bool:
@@ -379,14 +382,8 @@ def _goes_round(sentence, verb: str) -> bool:
 
     "swish the lentils round", "move the lentils about", "go round the pot"; not "round up".
     """
-    for token in sentence:
-        if token.lemma_.lower() != verb:
-            continue
-        objects = [c for c in token.children if c.dep_ == 'dobj']
-        if any(child.lower_ in _ROUND and child.dep_ in ('prt', 'prep', 'advmod')
-               for t in [token] + objects for child in t.children):
-            return True
-    return False
+    return any(child.lower_ in _ROUND and child.dep_ in ('prt', 'prep', 'advmod')
+               for _, children in _beside_the_verb(sentence, verb) for child in children)
 
 
 def _nouns(tokens) -> Tuple[Tuple[str, ...], ...]:

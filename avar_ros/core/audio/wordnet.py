@@ -116,8 +116,8 @@ OTHER_WORK, OTHER_WORK_SENSES = ('cook.v.02', 'cook.v.03', 'heat.v.01'), 3
 # Coverings (skins, husks, jackets, casings, wrappers), not the tops that close a container.
 COVERINGS, NOT_COVERINGS = ('covering.n.01', 'covering.n.02'), ('top.n.09',)
 FOOD_LEXNAMES = ('noun.food', 'noun.plant', 'noun.animal')
-# Turning or moving in circles (swirl, twirl, whirl, spin, circle, gyrate), and the cookware
-# (pan, pot, wok) that the tools of the class of turning food round are.
+# Turning or moving in circles (swirl, twirl, whirl, spin, circle, gyrate); cookware (pan, pot,
+# wok): the class whose listed tools are most often cookware is the one that turns food round.
 ROTARY = ('revolve.v.01', 'rotate.v.04', 'circle.v.02', 'eddy.v.01', 'gyrate.v.01')
 COOKWARE = ('cooking_utensil.n.01',)
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
