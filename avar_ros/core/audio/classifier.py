@@ -357,9 +357,7 @@ class AudioClassifier:
         cream through the curd"), or put together ("chuck the eggs and milk together"), after a
         verb that acts on or moves things, or a generic one; else None.
         """
-        if self._combining_class is None or not (
-                verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)
-                or self.cues.handles_things(verb)):
+        if self._combining_class is None or not self._works_or_moves(verb):
             return None
         for group in extraction.joined:
             if sum(terms[-1] in self.cues.foods for terms in group) >= min(2, len(group)):
@@ -376,14 +374,17 @@ class AudioClassifier:
         """
         if self._rotating_class is None:
             return None
-        moves = verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb) \
-            or self.cues.handles_things(verb)
-        if not (verb in self.cues.rotary
-                or moves and (extraction.goes_round or extraction.kept_going)):
+        if not (verb in self.cues.rotary or self._works_or_moves(verb)
+                and (extraction.goes_round or extraction.kept_going)):
             return None
         if any(terms[-1] in self.cues.foods for terms in extraction.objects):
             return self._listed_object_of(self._rotating_class)
         return None
+
+    def _works_or_moves(self, verb: Optional[str]) -> bool:
+        """Whether `verb` acts on or moves things, is generic, or is missing (nouns alone)."""
+        return (verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)
+                or self.cues.handles_things(verb))
 
     def _listed_object_of(self, index: int) -> np.ndarray:
         """Return scores of `LISTED_OBJECT` for class `index` and 0 for the others."""
