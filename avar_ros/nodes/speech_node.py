@@ -24,6 +24,8 @@ NODE_NAME = 'speech_recognizer'
 SLOW_S = 0.6  # median decode time per utterance above which diagnostics warn, s
 ENDPOINT = ('start_db', 'stop_db', 'min_level_db', 'end_silence', 'speculate_silence', 'pre_roll',
             'min_speech', 'max_utterance')
+DECODER = ('beam_size', 'context_pad', 'denoise', 'rescore_margin', 'hypotheses', 'nbest_margin',
+           'slot_candidates', 'rewrite_min_confidence', 'second_look_speed')  # run-time settable
 PARAMETERS = (
     Param('device', '', "sound card (sounddevice name or index); '' = subscribe to /audio",
           read_only=True),
@@ -87,11 +89,9 @@ class SpeechNode(GuardedNode):
         pinned = None if p['model_path'] else MODEL_SHA256
         words = [(a.verb, a.synonyms) for a in activities]
         recogniser = WhisperRecogniser(
-            p['model_path'] or None, p['model_sha256'] or pinned,
-            p['beam_size'], p['threads'], p['prompt'] or build_prompt(words),
-            p['context_pad'], p['denoise'], words, p['rescore_margin'], p['hypotheses'],
-            p['nbest_margin'], p['slot_candidates'], p['rewrite_min_confidence'],
-            p['second_look_speed'])
+            p['model_path'] or None, p['model_sha256'] or pinned, threads=p['threads'],
+            prompt=p['prompt'] or build_prompt(words), words=words,
+            **{name: p[name] for name in DECODER})
         self.transcriber = StreamingTranscriber(
             recogniser, self.transcript_ready,
             EndpointConfig(**{k: p[k] for k in ENDPOINT}), p['max_chunk_seconds'])
@@ -110,9 +110,7 @@ class SpeechNode(GuardedNode):
     def parameters_changed(self, changed) -> None:
         """Apply run-time changes of the decoder settings."""
         recogniser = self.transcriber.recogniser
-        for name in ('beam_size', 'context_pad', 'denoise', 'rescore_margin', 'hypotheses',
-                     'nbest_margin', 'slot_candidates', 'rewrite_min_confidence',
-                     'second_look_speed'):
+        for name in DECODER:
             setattr(recogniser, name, changed.get(name, getattr(recogniser, name)))
 
     def open_device(self):

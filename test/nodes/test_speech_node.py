@@ -192,3 +192,15 @@ def test_pipeline_with_speech_audio_hears_and_classifies_the_lines(
     assert 'roll' in run.heard[1].lower()
     assert run.audio >= 1 and len(run.activities) >= 8
     assert any(m.used_audio and m.audio.label == 'roll' for _, m in run.activities)
+
+
+def test_every_run_time_decoder_setting_is_a_settable_parameter_of_the_recogniser():
+    import inspect
+    from avar_ros.core.speech.recogniser import WhisperRecogniser
+    from avar_ros.nodes.speech_node import DECODER, PARAMETERS
+    settable = {p.name for p in PARAMETERS if not p.read_only}
+    arguments = inspect.signature(WhisperRecogniser).parameters
+    assert set(DECODER) <= settable and set(DECODER) <= set(arguments), \
+        set(DECODER) - (settable & set(arguments))
+    recogniser = WhisperRecogniser(beam_size=1)
+    assert all(hasattr(recogniser, name) for name in DECODER)
