@@ -216,23 +216,25 @@ def _evaluate_unlisted(args, activities, splits, model):
         'dev': bank(line_banks.DEV, line_banks.DEV_NEUTRAL),
         'dev2': bank(line_banks.DEV2, line_banks.DEV2_NEUTRAL),
         'dev3': bank((), line_banks.DEV3_NEUTRAL),
+        'dev4': bank(line_banks.DEV4, line_banks.DEV4_NEUTRAL),
+        'dev5': bank(line_banks.DEV5, line_banks.DEV5_NEUTRAL),
         'report': unlisted_set(activities, args.seed + 3, args.unlisted_per_class, 'report'),
         'fresh': bank(line_banks.FRESH, line_banks.FRESH_NEUTRAL),
         'kitchen': bank(line_banks.KITCHEN, line_banks.KITCHEN_NEUTRAL),
     }
-    for i in range(1, 15):
+    for i in range(1, 17):
         banks[f'hold{i}'] = bank(getattr(line_banks, f'HOLD{i}'),
                                  getattr(line_banks, f'HOLD{i}_NEUTRAL'))
-    held_back = ('report',) + tuple(f'hold{i}' for i in range(9, 15))
+    held_back = ('report',) + tuple(f'hold{i}' for i in range(9, 17))
     tuned = tuple(name for name in banks if name not in held_back)
     print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on; synthetic '
           "lines, not real speech). Tuned on: the generated 'tune' bank and the hand-written "
-          "DEV, DEV2, FRESH, KITCHEN and HOLD1 to HOLD8 lines, and the neutral DEV3 lines (other "
-          "kitchen work: 'I'm frying the onions'); min_similarity is fitted on them + the train "
-          "lines. Not tuned on: the generated 'report' bank (words and templates disjoint from "
-          "'tune') and the hand-written HOLD9 to HOLD14 lines (read only as totals). Listed and "
-          'neutral: the test lines above; neutral rejection of the hand-written banks: their '
-          'neutral lines. [95 % Wilson interval]\n')
+          "DEV, DEV2, DEV4, DEV5, FRESH, KITCHEN and HOLD1 to HOLD8 lines, and the neutral DEV3 "
+          "lines (other kitchen work: 'I'm frying the onions'); min_similarity is fitted on them "
+          "+ the train lines. Not tuned on: the generated 'report' bank (words and templates "
+          "disjoint from 'tune') and the hand-written HOLD9 to HOLD16 lines (read only as "
+          'totals). Listed and neutral: the test lines above; neutral rejection of the '
+          'hand-written banks: their neutral lines. [95 % Wilson interval]\n')
     hand_written = [name for name in banks if name not in ('tune', 'report')]
     activity = [name for name in banks if name != 'dev3']
     print('| WordNet cues | min_similarity | '

@@ -32,6 +32,12 @@ Two banks beside the generated ones of `avar_ros.core.data.spoken_lines.unlisted
   after, from the same brief with only these two styles changed. `HOLD13` (terse commands) and
   `HOLD14` (questions and indirect requests with context) came from a third such helper at the
   end of that round, and were measured once, on its final rules only.
+- `DEV4` (questions and indirect requests with context) and `DEV5` (everyday home talk: what one
+  is about to do or just did, and short requests) were written at the start of the ninth round by
+  a helper session from the same kind of brief, to tune on: read line by line. `HOLD15` (questions
+  and indirect requests) and `HOLD16` (any mix of styles) were written at the same time by another
+  such helper, committed before their first measurement, and measured once, on the round's final
+  rules only.
 
 Each activity line names its activity by a manner or near-synonym verb, a tool, or only the thing
 worked on; `*_NEUTRAL` lines name tools and objects in talk that names no activity. Labels are
@@ -1821,4 +1827,490 @@ HOLD14_NEUTRAL = (
     "Sorry, I didn't catch that, could you say it again a bit slower?",
     'How long have you been charging, and are you nearly full?',
     'Thanks so much for the help today, you can have a rest now.',
+)
+
+DEV4 = (
+    # sweep
+    ('Could you get the broom out and go over the kitchen floor before the '
+     'guests arrive?', 'sweep'),
+    ('There are crumbs all under the table, would you mind getting them up with the '
+     'dustpan?', 'sweep'),
+    ('Would you deal with the floor by the back door, it is covered in mud and grit?', 'sweep'),
+    ('I dropped a bag of flour earlier and only got half of it up off the tiles, can you '
+     'finish?', 'sweep'),
+    ('Once the kids have finished breakfast, could you clear the cereal bits off the '
+     'floor with the broom?', 'sweep'),
+    ('Is it possible for you to gather all the dust in the corners of the kitchen floor '
+     'into one pile?', 'sweep'),
+    ("Can you do the floor quickly? The dog's been shedding and there's hair and dirt "
+     'everywhere.', 'sweep'),
+    ("Please grab the dustpan and brush, there's broken glass near the sink and I don't "
+     'want anyone stepping on it.', 'sweep'),
+    ('Would you mind running the broom under the cupboards, there is sand and grit all '
+     'along the edges?', 'sweep'),
+    ("The floor's a state since the cat knocked the plant pot over, could you get the "
+     'soil up?', 'sweep'),
+    # wipe
+    ("Could you take a damp cloth to the counter, there's jam smeared all over it?", 'wipe'),
+    ('Would you mind mopping up the milk I spiled on the table before it goes sticky?', 'wipe'),
+    ("Can you grab the sponge and go over the hob, it's got splatters on it from last "
+     'night?', 'wipe'),
+    ("Do the worktop for me please, it's covered in flour and sticky fingerprints.", 'wipe'),
+    ('I knocked coffee over the table and only dabbed at it, could you clean it up '
+     'properly with a cloth?', 'wipe'),
+    ("When you've cleared the plates away, could you give the table a quick going over "
+     'with a cloth?', 'wipe'),
+    ('Is there any chance you could scrub the greasy marks off the stovetop with a '
+     'sponge?', 'wipe'),
+    ("Could you sponge down the high chair tray, the baby's smeared yoghurt all over it?", 'wipe'),
+    ('Would you wet a dishcloth and clear the sauce drips off the counter next to the '
+     'cooker?', 'wipe'),
+    ('Can you get those sticky rings off the dining table with a wet cloth before we set '
+     'it?', 'wipe'),
+    # cut
+    ('Could you grab the big knife and get these onions into small pieces for the sauce?', 'cut'),
+    ('Would you mind halving the tomatoes and quartering the peppers for the salad?', 'cut'),
+    ('Can you mince the garlic really finely? I want it almost like a paste.', 'cut'),
+    ('Could you do the carrots into thin matchsticks, about as long as my finger?', 'cut'),
+    ("I've only carved half the roast so far, can you finish taking the rest off the "
+     'bone?', 'cut'),
+    ("After you've washed the leeks, would you mind trimming the ends and cubing them?", 'cut'),
+    ('Is it too much to ask for you to break down this chicken into thighs, breasts and '
+     'wings?', 'cut'),
+    ("Can you take the knife to this loaf? I'd like thick pieces for toast.", 'cut'),
+    ('Would you hack this pumpkin into chunks small enough to fit in the roasting tray?', 'cut'),
+    ('Could you get the parsley and chives really fine on the board with the big knife?', 'cut'),
+    # stir
+    ("Could you give the soup a swirl with the wooden spoon so it doesn't catch on the "
+     'bottom?', 'stir'),
+    ('Would you keep the risotto moving in the pan while I answer the door?', 'stir'),
+    ('Can you grab the ladle and go round the pot of chili every few minutes?', 'stir'),
+    ('Could you keep a spoon going through the porridge, it turns lumpy if nobody touches '
+     'it?', 'stir'),
+    ('I dropped two sugars in your tea but forgot to swirl them in, could you do that '
+     'with the teaspoon?', 'stir'),
+    ('While the custard thickens, would you move the spoon round the saucepan constantly '
+     "so it doesn't burn?", 'stir'),
+    ("Is it okay if you gently agitate the gravy in the pan so a film doesn't form on "
+     'top?', 'stir'),
+    ("Can you churn the sauce around in the pot slowly, it's starting to stick at the "
+     'edges?', 'stir'),
+    ('Would you mind taking over the spoon on the stew, just keep it turning gently over '
+     'low heat?', 'stir'),
+    ('Could you run a spatula round the bottom of the pan of hot chocolate now '
+     'and again?', 'stir'),
+    # roll
+    ("Could you flaten the pastry out with the pin until it's about as thick as a coin?", 'roll'),
+    ('Would you mind thinning out the pizza dough into a big circle on the floured '
+     'counter?', 'roll'),
+    ('Can you pass me the wooden pin so I can get this dough thin for the cookies?', 'roll'),
+    ('Could you do the pastry for the pie lid, flat and wide enough to cover the whole '
+     'dish?', 'roll'),
+    ('I only got the dough half as thin as it should be, could you take over with the '
+     'pin?', 'roll'),
+    ('Once the dough has chilled, would you spread it out flat and even for '
+     'the biscuits?', 'roll'),
+    ('Can you pin out the shortcrust to about three millimetres on the worktop for me?', 'roll'),
+    ('Is the dough rested enough for you to press it out into a thin sheet with the pin '
+     'now?', 'roll'),
+    ('Would you work the pin back and forth over the dough until it fills the baking '
+     'tray?', 'roll'),
+    ('Could you stretch the dough for the flatbreads out with the pin, nice and thin '
+     'please?', 'roll'),
+    # mix
+    ("Could you combine the flour, sugar and eggs in the big bowl until it's smooth?", 'mix'),
+    ('Would you mind beating the eggs in a bowl with a fork for the omelette?', 'mix'),
+    ('Can you fold the melted chocolate into the batter gently so it stays airy?', 'mix'),
+    ('Please do the cake batter for me, all the dry stuff and the wet stuff together in '
+     'the bowl.', 'mix'),
+    ("I tipped the oil and vinegar into the jar but they've separated, can you shake them "
+     'together again?', 'mix'),
+    ('When the butter has warmed up, could you cream it with the sugar in the bowl?', 'mix'),
+    ('Is it possible to toss the salad with the dressing so every leaf gets coated?', 'mix'),
+    ('Could you throw the dry ingredients together in a bowl and get the lumps out of the '
+     'flour?', 'mix'),
+    ("Would you beat the butter and icing sugar together for the frosting until it's "
+     'fluffy?', 'mix'),
+    ('Can you take the wooden spoon and work the chocolate chips through the cookie '
+     'batter evenly?', 'mix'),
+    # peel
+    ('Could you get the jackets off these potatoes before I put them on to boil?', 'peel'),
+    ("Would you mind taking the outside off the carrots, they're a bit muddy?", 'peel'),
+    ('Would you sort out the potatoes for the mash, just get the outsides off them?', 'peel'),
+    ('Can you take the rind off a couple of oranges for the kids, they struggle with it?', 'peel'),
+    ("I've taken the outsides off half the apples for the crumble, could you do "
+     'the rest?', 'peel'),
+    ('Before you grate the ginger, would you scrape the brown outer layer off with a '
+     'spoon?', 'peel'),
+    ('Is there a quick way for you to get the papery bits off all this garlic?', 'peel'),
+    ("Could you pare the apples thinly so we don't waste too much of the fruit?", 'peel'),
+    ('Would you take the pith and rind off the grapefruit before serving it?', 'peel'),
+    ('Can you get the tough outer bit off the butternut squash with the swivel tool?', 'peel'),
+)
+
+DEV4_NEUTRAL = (
+    'Could you put a pan of water on to boil for the pasta, please?',
+    'Would you mind frying a couple of eggs for my breakfast?',
+    'Can you pop the chicken in the oven to roast for an hour?',
+    'Could you toast some bread for me, nice and golden?',
+    'Pour me a glass of orange juice, would you?',
+    'Can you taste the soup and tell me if it needs more salt?',
+    'Would you load the dishwasher and start it on the eco setting?',
+    'Could you set a timer for twenty minutes for the cake in the oven?',
+    'Can you get the butter out of the fridge so it softens a bit?',
+    'Would you serve the lasagne onto four plates and bring them to the table?',
+    'What time did you say the plumber was coming tomorrow?',
+    'Could you remind me to call my sister after dinner?',
+    'Is it going to rain this afternoon, do you think?',
+    "Can you turn the music down a little, I can't hear myself think?",
+    "Thanks, that's really helpful, you're doing great today.",
+    'How many people are we expecting for Sunday lunch?',
+    "Would you mind telling me what's on the shopping list so far?",
+    'Hang on a moment, I need to answer the phone.',
+    "Can you switch the kitchen light on, it's getting dark in here?",
+    'Do you know where I left my reading glasses this morning?',
+)
+
+DEV5 = (
+    # sweep
+    ('Just going to run the broom round the kitchen.', 'sweep'),
+    ('I got all the crumbs up off the floor.', 'sweep'),
+    ('Broom the porch, would you?', 'sweep'),
+    ("Dustpan and brush, quick, there's glass on the floor.", 'sweep'),
+    ('Could you get the grit off the kitchen tiles with the broom?', 'sweep'),
+    ("Once the kids are in bed I'll do the floor with the broom.", 'sweep'),
+    ('Deal with the crumbs on the floor under the table, please.', 'sweep'),
+    ('I broomed the whole downstairs this morning.', 'sweep'),
+    ('Gathering the dirt on the floor into a pile by the door now.', 'sweep'),
+    ("Can you get the flour up off the floor, tehre's loads.", 'sweep'),
+    # wipe
+    ('Just giving the counter a once-over with the cloth.', 'wipe'),
+    ('I mopped up the juice on the table.', 'wipe'),
+    ('Sponge down the hob for me?', 'wipe'),
+    ("Damp cloth on the worktop, please, it's sticky.", 'wipe'),
+    ('Can you get the ketchup smears off the table?', 'wipe'),
+    ("After we eat I'll scrub down the table.", 'wipe'),
+    ("Do the counters with the dishcloth, would you, they're grubby.", 'wipe'),
+    ('I cleaned the grease off the stovetop with a sponge.', 'wipe'),
+    ('Going to dab up that spilt wine before it stains.', 'wipe'),
+    ('Mop up the milk by the kettle, thanks.', 'wipe'),
+    # cut
+    ('Just halving the cherry tomatoes for the salad.', 'cut'),
+    ('I minced the garlic already.', 'cut'),
+    ('Quarter the apples with the knife, please.', 'cut'),
+    ('Grab the big knife and do the onions, small bits.', 'cut'),
+    ('Can you carve the chicken?', 'cut'),
+    ("Once it's cooled I'll carve the ham into thin pieces.", 'cut'),
+    ('I cubed the butternut squash for roasting.', 'cut'),
+    ('Get the celery into sticks for me?', 'cut'),
+    ('Going to trim the fat off the steaks now.', 'cut'),
+    ('Can you do the carrots into matchstiks?', 'cut'),
+    # stir
+    ('Just swirling the spoon through the soup.', 'stir'),
+    ("I kept the sauce moving so it wouldn't catch.", 'stir'),
+    ('Keep the spoon going in the custard, please.', 'stir'),
+    ('Spatula round the saucepan every so often, please.', 'stir'),
+    ("Can you do my tea with the teaspoon? Sugar's at the bottom.", 'stir'),
+    ("While it simmers I'll keep going round the pot.", 'stir'),
+    ('I gave the gravy a good going-round with the wooden spoon.', 'stir'),
+    ('Going to swish the sugar round in my coffee.', 'stir'),
+    ('Move the spoon round the porridge now and then, will you.', 'stir'),
+    ('Can you give the beans on the hob a swirl?', 'stir'),
+    # roll
+    ('Just flattening the pastry out with the pin.', 'roll'),
+    ('I got the pizza base nice and thin.', 'roll'),
+    ('Pin out the dough for me, please.', 'roll'),
+    ("Hand over the pin, the biscuit dough's ready.", 'roll'),
+    ('Can you get this pastry thin enough for the tart?', 'roll'),
+    ("Once it's chilled I'll spread the dough out flat.", 'roll'),
+    ('I thinned out the shortcrust to a few millimetres.', 'roll'),
+    ("Work the pin over the dough till it's even, please.", 'roll'),
+    ('Flatten the pizza dough into a circle, would you?', 'roll'),
+    ("I've pressed the dough out into a big sheet for the lasagne.", 'roll'),
+    # mix
+    ('Just combining the flour and the cocoa.', 'mix'),
+    ('I beat the eggs and sugar together in the bowl.', 'mix'),
+    ('Fold the blueberries into the batter, please.', 'mix'),
+    ('Can you toss the salad in the dressing?', 'mix'),
+    ('Cream the butter and sugar for me?', 'mix'),
+    ("While the oven heats I'll get the batter together in the bowl.", 'mix'),
+    ("I've folded the egg whites into the chocolate.", 'mix'),
+    ('Going to bring all the dry stuff together in a bowl.', 'mix'),
+    ("Do the pancake batter, would you? Everything's in the bowl.", 'mix'),
+    ('Beat the eggs with a fork for me, pleasse.', 'mix'),
+    # peel
+    ('Just taking the jackets off the potatoes.', 'peel'),
+    ('I got the rind off all the oranges.', 'peel'),
+    ('Can you take the outsides off the carrots?', 'peel'),
+    ('Pare the apples for the pie, please.', 'peel'),
+    ('Get the papery bits off the garlic for me?', 'peel'),
+    ("Before I boil them I'll get the brown outsides off the spuds.", 'peel'),
+    ("I've scraped the new potatoes already.", 'peel'),
+    ('Going to get the pith off this grapefruit.', 'peel'),
+    ('Take the outer layer off the onions, please.', 'peel'),
+    ('Can you get the tough outside of the squash off?', 'peel'),
+)
+
+DEV5_NEUTRAL = (
+    'Just putting the kettle on to boil.',
+    'I fried some bacon for the sandwiches.',
+    'Can you pour me some water?',
+    'Roasting the potatoes for an hour.',
+    "Taste this and tell me if it's too salty.",
+    'Load the dishwasher when you get a sec.',
+    'Set a timer for ten minutes, please.',
+    "I've put the bread in the toaster.",
+    'Open the fridge and grab the milk.',
+    'Serving up now, everyone to the table!',
+    "What's the weather doing tomorrow?",
+    'Remind me to buy stamps.',
+    "Thanks, that's lovely.",
+    'Is it my turn to pick the film tonight?',
+    'Turn the radio up a bit.',
+    'Did anyone feed the cat this morning?',
+    "I'm so tired today.",
+    'Call Grandma on speaker for me.',
+    'What day is the bin collection?',
+    "Hold on, someone's at the door.",
+)
+
+HOLD15 = (
+    # sweep
+    ('Could you grab the broom and get these crumbs off the kitchen floor, please?', 'sweep'),
+    ('Would you mind going over the tiles with the broom before my guests arrive?', 'sweep'),
+    ('I knocked a bag of flour over, could you get it up off the floor with the '
+     'dustpan?', 'sweep'),
+    ('Is there any chance you could clear the dust out from under the table with the '
+     'brush?', 'sweep'),
+    ("The floor is gritty again from the kids' shoes, can you sort it out with the "
+     'broom?', 'sweep'),
+    ('Did you already take the broom to the kitchen floor, or is that still on your '
+     'list?', 'sweep'),
+    ('Can you push all that spilled rice on the floor into a pile and scoop it into '
+     'the dustpan?', 'sweep'),
+    ('When you have a minute, could you see to the crumbs under the high chair with '
+     'the dustpan and brush?', 'sweep'),
+    ('There is sand all over the floor by the back door, could you get the broom on it?', 'sweep'),
+    ('Would you give the kitchen flor a quick going-over with the broom? It is covered '
+     'in cat hair.', 'sweep'),
+    # wipe
+    ('Would you mind running a damp cloth over the table before we sit down to eat?', 'wipe'),
+    ('I spilled milk next to the kettle, could you soak it up with a sponge for me?', 'wipe'),
+    ('Can you get the greasy smears off the hob with a cloth once it has cooled down?', 'wipe'),
+    ('Could you pass the dishcloth over the worktop? It is still covered in flour from '
+     'earlier.', 'wipe'),
+    ('Is the table clean yet, or did nobody take a cloth to it after breakfast?', 'wipe'),
+    ('Before you set the plates down, could you give the placemats a once-over with a '
+     'wet sponge?', 'wipe'),
+    ('Would you be able to clean up the coffee rings on the counter with the cloth, '
+     'please?', 'wipe'),
+    ('Could you sort out the sticky patch on the table where the juice went over, with '
+     'a cloth?', 'wipe'),
+    ('Did you already go over the worktops with the spray and a cloth, or shall I?', 'wipe'),
+    ('Can you take a sponge to the stovetop? There is sauce splattered all over it.', 'wipe'),
+    # cut
+    ('Could you take the big knife and get this loaf into thick pieces for toast?', 'cut'),
+    ('Would you mind halving these tomatoes and then quartering the onion for me, please?', 'cut'),
+    ('Can you carve the chicken while I finish the gravy, please?', 'cut'),
+    ('I need the carrots in thin matchsticks for the salad, could you do that with the '
+     'knife?', 'cut'),
+    ('Could you mince the garlic and the ginger really fine with the sharp knife?', 'cut'),
+    ('Could you get this pumpkin into chunks for me? The knife should be sharp enough '
+     'now.', 'cut'),
+    ('Did you already trim the fat off the steaks, or do I still need to do it?', 'cut'),
+    ('Once the cake has cooled a bit, could you divide it into squares with a knife?', 'cut'),
+    ("Could you cube the cheese for the kids' lunchboxes, into small bite-size bits "
+     'please?', 'cut'),
+    ('Coud you hack this butternut squash into chunks with the cleaver, please?', 'cut'),
+    # stir
+    ('Could you keep the risotto moving with the wooden spoon so it does not catch?', 'stir'),
+    ('Would you mind giving the soup a few turns with the spoon while I set the table?', 'stir'),
+    ('Can you dissolve the sugar in my tea with a teaspoon? My hands are full.', 'stir'),
+    ('The porridge keeps sticking to the bottom, could you keep the spoon going round '
+     'in it?', 'stir'),
+    ('Is anyone watching the custard? It needs a spoon moving through it constantly or '
+     'it goes lumpy.', 'stir'),
+    ('Did you remember to go round the stew pot with the spoon, or has it burned again?', 'stir'),
+    ('When the sauce starts bubbling, could you keep it turning over gently with the '
+     'spatula?', 'stir'),
+    ('Could you give the gravy a good going round with the spoon so lumps do not form?', 'stir'),
+    ('Could you stick a spoon in the hot chocolate and swirl it round until the powder '
+     'dissolves?', 'stir'),
+    ('Would you keep an eye on the jam and give it a turn with the spoon every few '
+     'minutes?', 'stir'),
+    # roll
+    ('Could you flatten the pastry out to about half a centimetre so it fits the tart '
+     'tin?', 'roll'),
+    ('Would you mind spreading this pizza dough out into a big thin circle with the pin?', 'roll'),
+    ('Can you get the rolling pin out and work the cookie dough until it is nice and '
+     'thin?', 'roll'),
+    ('I need the pie lid about the size of the dish, could you thin the pastry out to '
+     'that?', 'roll'),
+    ('Could you take the pin to the shortbread dough before it gets too warm?', 'roll'),
+    ('Did you already get the pastry out flat for the pasties, or is it still a ball '
+     'in the fridge?', 'roll'),
+    ('Once the dough has rested for twenty minutes, can you press it out flat with the '
+     'rolling pin?', 'roll'),
+    ('Could you dust the worktop with flour and flatten the dough into a sheet for the '
+     'biscuits?', 'roll'),
+    ('Is the pastry thin enough yet, or could you give it a few more passes with the '
+     'pin?', 'roll'),
+    ('Can you spread out the fondant really thin with the pin so it covers the hole '
+     'cake?', 'roll'),
+    # mix
+    ('Could you beat the eggs and sugar together in the big bowl until it goes pale?', 'mix'),
+    ('Would you mind folding the flour into the batter gently so it stays nice and airy?', 'mix'),
+    ('Can you shake the oil and vinegar together in a jar for the salad dressing?', 'mix'),
+    ('Could you toss the salad with the dressing in the big bowl before people sit down?', 'mix'),
+    ('I have put flour, butter and sugar in the bowl, could you bring it all together '
+     'with a spoon?', 'mix'),
+    ('Could you cream the butter and sugar together in the bowl while I grease the tin?', 'mix'),
+    ('Did you already combine the dry ingredients, or are the flour and cocoa still '
+     'separate?', 'mix'),
+    ('Is the pancake batter smooth yet, or does it need another go with the fork in '
+     'the bowl?', 'mix'),
+    ('Once the chocolate has melted, could you combine it with the cream in the bowl?', 'mix'),
+    ('Could you beat together the eggs and milk in a bowl for the scrambeld eggs?', 'mix'),
+    # peel
+    ('Could you take the outsides off these potatoes before they go in the pot?', 'peel'),
+    ('Would you mind getting the rind off the oranges for the fruit salad?', 'peel'),
+    ('Can you strip the papery layers off the garlic cloves for me, please?', 'peel'),
+    ('I need the carrots bare before they go in the soup, could you scrape them for me?', 'peel'),
+    ('Could you pare the apples for the crumble, nice and thin so we do not waste any?', 'peel'),
+    ('Did you take the jackets off the potatoes yet, or are they still sitting in the '
+     'sink?', 'peel'),
+    ('Once the tomatoes have been in the hot water, could you pull the thin outer '
+     'layer off them?', 'peel'),
+    ('Is there any chance you could strip the tough outside off the mango? I always '
+     'make a mess.', 'peel'),
+    ('Could you open up the bananas and get the fuzzy brown coats off the kiwis for '
+     'the kids?', 'peel'),
+    ('Would you mind taking the outer layer off the onions before I start on them?', 'peel'),
+)
+
+HOLD15_NEUTRAL = (
+    'Could you put the kettle on and boil some water for the pasta, please?',
+    'Would you mind frying a couple of eggs for me while I get dressed?',
+    'Can you pop the chicken in the oven to roast for about an hour?',
+    'Could you pour me a glass of orange juice from the fridge, please?',
+    'Would you load the dishwasher with the breakfast plates before you go out?',
+    'Can you set a timer for twelve minutes so the rice does not overcook?',
+    'Could you taste the soup and tell me if it needs more salt?',
+    'Would you mind toasting some bread for the kids before they leave for school?',
+    'Could you do the washing up? The pots are piling up in the sink again.',
+    'Could you serve the pasta onto four plates and bring them to the table?',
+    'What time do you think the delivery will arrive this afternoon, roughly?',
+    'Could you tell me what the weather is meant to be like tomorrow?',
+    'Would you mind turning the radio down a bit, I am on the phone?',
+    'Can you remind me to call my sister after dinner tonight, please?',
+    'How many eggs do we have left in the fridge, do you know?',
+    'Could you add milk and bread to the shopping list for Saturday?',
+    'Hey, do you have enough battery left to help me out this evening?',
+    'Would you mind keeping the cat out of the kitchen for a bit?',
+    'Sorry, could you say that again? I did not quite catch it.',
+    'Can you tell me hwo long it is until the kids get back from school?',
+)
+
+HOLD16 = (
+    # sweep
+    ('Broom the kitchen floor.', 'sweep'),
+    ('Get those crumbs up off the floor with the brush.', 'sweep'),
+    ('Dustpan and brush, please, the floor is a state.', 'sweep'),
+    ('The floor is covered in crumbs and dog hair, sort it out with the broom.', 'sweep'),
+    ('Did you get the broom round the kitchen yet?', 'sweep'),
+    ('I went over the whole floor with the broom this morning and it is already filthy.', 'sweep'),
+    ('After you have cleared the table, push the crumbs on the floor into the dustpan.', 'sweep'),
+    ('Whoever dropped the cereal all over the floor, grab the broom.', 'sweep'),
+    ('Give the floor by the back door a quick broom, there are leaves everywhere.', 'sweep'),
+    ('Can yuo clear the dust off the floor with the big broom?', 'sweep'),
+    # wipe
+    ('Sponge down the worktop.', 'wipe'),
+    ('Clean up that spill on the counter with a cloth.', 'wipe'),
+    ('Damp cloth on the table, now please.', 'wipe'),
+    ('The hob is filthy, sort it out with a cloth.', 'wipe'),
+    ('Have you gone over the counters with a cloth yet?', 'wipe'),
+    ('I cleaned the table down with a wet cloth but it is still sticky.', 'wipe'),
+    ('Before the pizza arrives, run a cloth over the dining table.', 'wipe'),
+    ('Why is there still jam smeared all over the counter? Get a cloth on it.', 'wipe'),
+    ('Wash down the table with a sponge.', 'wipe'),
+    ('Give the tabel a going-over with the damp sponge.', 'wipe'),
+    # cut
+    ('Halve the lemons.', 'cut'),
+    ('Carve the roast into thin pieces, please.', 'cut'),
+    ('Grab the bread knife, this loaf needs doing.', 'cut'),
+    ('Do something about the carrots for the salad, thin rounds with the knife.', 'cut'),
+    ('Could you mince the garlic?', 'cut'),
+    ('I trimmed the beans and quartered the mushrooms already.', 'cut'),
+    ('When the lamb has rested, take the knife to it and serve thin pieces.', 'cut'),
+    ('Why are the potato chunks all different sizes? Use the knife properly.', 'cut'),
+    ('Cube the butternut squash.', 'cut'),
+    ('Finley shred the cabbage with the knife.', 'cut'),
+    # stir
+    ('Swirl the spoon round my coffee.', 'stir'),
+    ('Keep the sauce moving in the pan or it will catch.', 'stir'),
+    ('Wooden spoon in the risotto, and do not let up.', 'stir'),
+    ('Give the porridge some attention with the spoon, it is sticking to the bottom.', 'stir'),
+    ('Has anyone turned the chilli over with a spoon in the last ten minutes?', 'stir'),
+    ('I kept the custard going round with the spoon for ages and it still went lumpy.', 'stir'),
+    ('Once the sugar is in, turn the spoon through the tea until it dissolves.', 'stir'),
+    ('The gravy is burnt because nobody moved a spoon through it!', 'stir'),
+    ('Give the soup a turn with the ladle.', 'stir'),
+    ('Keep the jam moving in the pan so it does not scorch.', 'stir'),
+    # roll
+    ('Flatten the pastry.', 'roll'),
+    ('Spread the pizza base out thin with the pin.', 'roll'),
+    ('Rolling pin, quick, the dough is getting warm.', 'roll'),
+    ('Get the cookie dough thin enough to press the star shapes out.', 'roll'),
+    ('Have you got the pie crust thin and flat yet?', 'roll'),
+    ('I pressed the dough out with the pin until I could almost see the board through '
+     'it.', 'roll'),
+    ('After it chills for an hour, take the pin to the shortcrust.', 'roll'),
+    ('This pastry is twice too thick, get the pin on it again.', 'roll'),
+    ('Work the dumpling dough out into a thin sheet with the pin.', 'roll'),
+    ('Get the marzipan out flat for the top of the cake.', 'roll'),
+    # mix
+    ('Fold the egg whites in gently.', 'mix'),
+    ('Beat the eggs into the cake batter one at a time.', 'mix'),
+    ('Fork and bowl, the pancake batter is lumpy.', 'mix'),
+    ('Bring the dry and wet ingredients together in the big bowl.', 'mix'),
+    ('Did you toss the pasta salad with the pesto yet?', 'mix'),
+    ('I combined the flour, cocoa and baking powder in a bowl.', 'mix'),
+    ('Once the yeast is frothy, tip it into the flour and bring it all together.', 'mix'),
+    ('Why is there still dry flour at the bottom of the bowl? Keep combining.', 'mix'),
+    ('Shake up the oil, lemon and mustard for the dressing.', 'mix'),
+    ('Cream together the butter and icing sugar for the frosting.', 'mix'),
+    # peel
+    ('Pare the apples.', 'peel'),
+    ('Take the rind off the lemons, in one long strip if you can.', 'peel'),
+    ('Paring knife, please, these apples need their jackets off.', 'peel'),
+    ('Sort out the garlic, get all the papery bits off.', 'peel'),
+    ('Did you get the jackets off the potatoes?', 'peel'),
+    ('I took the outer layers off the onions and now I am crying.', 'peel'),
+    ('After they have been blanched, pull the thin outer layer off the tomatoes.', 'peel'),
+    ('Why are there still bits of orange rind on these segments?', 'peel'),
+    ('Strip the fuzzy brown coat off the kiwis for the fruit salad.', 'peel'),
+    ('Scrape the new potatoes, do not bother with the big ones.', 'peel'),
+)
+
+HOLD16_NEUTRAL = (
+    'Boil the kettle.',
+    'Fry the bacon till crispy.',
+    'Put the roast in at two hundred.',
+    'Pour the milk into the jug.',
+    'Toast two pieces of bread.',
+    'Load the dishwasher after dinner.',
+    'Set a timer for ten minutes.',
+    'Taste the curry and tell me if it is too hot.',
+    'Serve up the lasagne, everyone is starving.',
+    'Open the fridge and get the butter out.',
+    'Good morning, how are you today?',
+    'What is on the calendar today?',
+    'I am so tired tonight.',
+    'Turn the lights up a bit.',
+    'Did the parcel come while I was out?',
+    'Thanks, that is all for now.',
+    'Play something relaxing, would you?',
+    'Where did I leave my glasses?',
+    'Tell me a joke.',
+    'Remind me to ring the vet tomorow.',
 )
