@@ -3,7 +3,9 @@
 The thesis takes the lemma of the parse root. That fails for light verbs: in "I am going to sweep
 the kitchen" the root is *go*. The rule implemented here, per sentence:
 
-1. Start at the parse root.
+1. Start at the parse root, or at a request spliced before a root that only describes (a
+   passive, a "be", the "will you" of a tag question): spaCy makes "it's covered in mud" the root
+   of "could you deal with the floor, it's covered in mud" (`_spliced_request`).
 2. With light-verb resolution on: while the token is a light verb (`LIGHT_VERBS`: go, want, need,
    let, start, try, have to, would like, be about to, keep, I think I will, would you mind, I
    wonder if you could, ...) and has a verbal clausal complement (xcomp / ccomp / csubj, also
@@ -14,7 +16,9 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    stir"). "give X a Y" with Y no verb ("a once-over", "a go round with the spoon") is "do X": the
    content verb is the generic "do", its nouns X and the tools "with" Z, not Y ("give me a
    knife" hands a knife over: X must be a noun, "it" or "them"). A light verb left without any
-   of these but with a verbal conjunct ("going to go and sweep") moves to the conjunct.
+   of these but with a verbal conjunct ("going to go and sweep") moves to the conjunct. Under
+   "be", "ask" or "mind", a clause marked "for", "if" or "whether" is the one asked for ("is it
+   okay if you scrub the hob", "is there a way for you to dice these").
 3. A verb (not an auxiliary, not a light verb) or event noun found this way is the sentence's
    content verb. Otherwise the first other verb of the sentence that is not a light verb ("this
    needs a bit of mixing"), else the first "-ing" word ("time for some sweeping", lemmatised as a
@@ -66,7 +70,7 @@ LIGHT_VERBS = frozenset({
     'continue', 'plan', 'be', 'get', 'decide', 'wish', 'hope', 'intend', 'prepare', 'help',
     'would', 'will', 'can', 'must', 'should', 'could', 'may', 'might', 'attempt', 'mean',
     'give', 'do', 'take', 'come', 'think', 'guess', 'believe', 'suppose',
-    'mind', 'wonder',  # requests: "would you mind X-ing", "I wonder if you could X"
+    'mind', 'wonder', 'ask',  # requests: "would you mind X-ing", "is it too much to ask..."
 })
 _COMPLEMENTS = ('xcomp', 'ccomp', 'csubj')
 # Light verbs that name an activity by an event noun: "give the sauce a stir", "needs a wipe".
@@ -75,6 +79,9 @@ _VERB_POS = ('VERB',)
 # Words that can open an imperative without being its verb ("now", "okay", "please", "so").
 _OPENERS = ('INTJ', 'ADV', 'PUNCT', 'CCONJ', 'SCONJ')
 _FRAMING = ('advcl', 'pcomp', 'relcl')  # clauses that frame the main one (_subordinate)
+_ASKING = ('for', 'if', 'whether')  # marks of an asked-for clause: "is it okay if you X"
+_ASKING_VERBS = ('be', 'ask', 'mind')  # the verbs it hangs on ("if you're out, take ..." frames)
+_BESIDE = ('ccomp', 'advcl', 'dep', 'parataxis')  # a clause spaCy hangs below a spliced one
 
 _NLP = None
 
@@ -200,7 +207,11 @@ class VerbExtractor:
         token = sentence.root
         if any(_request_noun(c) for c in token.children):
             return None  # "the santoku on the cucumber please": a verbless request
+        scope = sentence
         if self.resolve_light_verbs:
+            token = _request_before(token)
+            if token is not sentence.root:  # "could you deal with the floor, it's covered in mud"
+                scope = list(token.subtree)
             token = self._resolve(token)
             if _worked_on(token) is not None:
                 return 'do'  # "give the counter a once-over": do the counter
@@ -210,17 +221,17 @@ class VerbExtractor:
         light = token.lemma_.lower() in LIGHT_VERBS and self.resolve_light_verbs
         if token.pos_ in _VERB_POS and not light:
             return token.lemma_.lower()
-        for candidate in sentence:
+        for candidate in scope:
             if (candidate.pos_ in _VERB_POS and candidate.lemma_.lower() not in LIGHT_VERBS
                     and not _names_a_kind_of_thing(candidate)
                     and not (light and _subordinate(candidate))):
                 return candidate.lemma_.lower()
-        for candidate in sentence:
+        for candidate in scope:
             if (candidate.lower_.endswith('ing') and candidate.pos_ in ('NOUN', 'ADJ', 'VERB')
                     and not _names_a_kind_of_thing(candidate)
                     and not (light and _subordinate(candidate))):
                 return self.verb_lemma(candidate.lower_)
-        if token.pos_ in _VERB_POS:
+        if token.pos_ in _VERB_POS or _does_something(token):
             return token.lemma_.lower()  # only a light verb: "I need the salt" -> need
         root = sentence.root
         opener = next((t for t in sentence if t.pos_ not in _OPENERS), None)
@@ -267,6 +278,12 @@ class VerbExtractor:
                         and (any(c.lower_ in ('a', 'an') for c in child.children)
                              or any(c.dep_ == 'dative' for c in children))):
                     return child
+        asked = children + [c for a in children if a.dep_ == 'attr' for c in a.children]
+        for child in asked:  # "is it possible for you to X", "is there a way for you to X"
+            if (child.dep_ in ('advcl', 'relcl') and child.pos_ in _VERB_POS
+                    and token.lemma_.lower() in _ASKING_VERBS
+                    and any(c.dep_ == 'mark' and c.lower_ in _ASKING for c in child.children)):
+                return child
         for child in children:
             if child.dep_ == 'conj' and child.pos_ in _VERB_POS:
                 return child
@@ -309,6 +326,39 @@ def _after_root_noun(token) -> bool:
                                      or _request_noun(head))
 
 
+def _describes(root) -> bool:
+    """Whether a sentence root only says how things are or asks back.
+
+    A passive ("it's covered in mud"), a "be" ("there's sand everywhere", "the dough's ready") or
+    a bare auxiliary of a tag question ("..., will you").
+    """
+    return (root.lemma_.lower() == 'be' or root.pos_ == 'AUX'
+            or any(c.dep_ == 'auxpass' for c in root.children))
+
+
+def _spliced_request(token) -> bool:
+    """Whether `token` heads a clause spliced before a root that only describes (`_describes`).
+
+    spaCy hangs "could you deal with the floor" below "it's covered in mud" in "could you deal
+    with the floor, it's covered in mud"; a clause with a mark ("while", "once") frames instead.
+    """
+    root = token.head
+    return (token.dep_ in _BESIDE and root.dep_ == 'ROOT' and token.i < root.i
+            and _describes(root) and (token.pos_ in _VERB_POS or _does_something(token))
+            and not any(c.dep_ == 'mark' or c.tag_ == 'WRB' for c in token.children))
+
+
+def _request_before(root):
+    """Return the clause spliced before `root` (`_spliced_request`), else `root`."""
+    return next((c for c in root.children if _spliced_request(c)), root)
+
+
+def _does_something(token) -> bool:
+    """Whether `token` is "do" tagged as an auxiliary but with an object ("Do the worktop")."""
+    return (token.pos_ == 'AUX' and token.lemma_.lower() == 'do'
+            and any(c.dep_ == 'dobj' for c in token.children))
+
+
 def _subordinate(token) -> bool:
     """Whether `token` stands in a clause that only frames the main one.
 
@@ -333,7 +383,9 @@ def _worked_on(token):
 
     X is a noun or "it" / "them": the thing worked on; "give me a knife" hands a knife over.
     """
-    if token.lemma_.lower() != 'give' or not any(c.dep_ == 'dobj' for c in token.children):
+    if token.lemma_.lower() != 'give' or not any(
+            c.dep_ == 'dobj' or c.tag_ == 'VBG' and any(d.lower_ in ('a', 'an') for d in c.subtree)
+            for c in token.children):  # "a quick going over": spaCy may make Y a clause
         return None
     return next((c for c in token.children if c.dep_ == 'dative'
                  and (c.pos_ in ('NOUN', 'PROPN') or c.lower_ in ('it', 'them'))), None)
@@ -373,7 +425,8 @@ def _moves_along_a_path(sentence, verb: str) -> bool:
     """
     return any(objects and child.lower_ in _PATH
                and (child.dep_ == 'prep' or child.dep_ == 'prt'
-                    and not any(c.lower_ in _HERE for c in child.children))
+                    and not any(c.lower_ in _HERE for c in child.children)
+                    or child.dep_ == 'advmod' and child.lower_ in _ROUND)  # spaCy: "round" a noun
                for objects, children in _beside_the_verb(sentence, verb) for child in children)
 
 
@@ -438,8 +491,11 @@ def _joined(sentence, verb: str) -> Tuple[Tuple[Tuple[str, ...], ...], ...]:
 
 def _kept_going(sentence, verb: str) -> bool:
     """Whether `verb` is an -ing complement of "keep": "keep the sauce moving", "kept it going"."""
-    return any(t.lemma_.lower() == verb and t.tag_ == 'VBG' and t.dep_ in _COMPLEMENTS + ('oprd',)
-               and t.head.lemma_.lower() == 'keep' for t in sentence)
+    return any(t.lemma_.lower() == verb and t.tag_ == 'VBG'
+               and (t.dep_ in _COMPLEMENTS + ('oprd',) and t.head.lemma_.lower() == 'keep'
+                    or t.dep_ == 'acl' and t.head.dep_ == 'dobj'  # spaCy: "the risotto moving"
+                    and t.head.head.lemma_.lower() == 'keep')
+               for t in sentence)
 
 
 def _hands_over_or_asks(sentence, verb: str) -> bool:
@@ -449,7 +505,7 @@ def _hands_over_or_asks(sentence, verb: str) -> bool:
     cornflakes, could you see to them": the passive is a clause below "see").
     """
     tokens = [t for t in sentence if t.lemma_.lower() == verb][:1] or [sentence.root]
-    while tokens[-1].head.i != tokens[-1].i:
+    while tokens[-1].head.i != tokens[-1].i and not _spliced_request(tokens[-1]):
         tokens.append(tokens[-1].head)
     return any(t.dep_ in ('dative', 'auxpass', 'nsubjpass')
                or t.tag_ in ('WP', 'WP$', 'WRB', 'WDT')

@@ -151,3 +151,44 @@ def test_a_verb_of_a_framing_clause_is_not_the_content_verb_beside_a_light_one(
     ('do you mind scrubbing the hob', 'scrub')])
 def test_polite_request_frames_resolve_to_the_requested_verb(resolving, text, verb):
     assert resolving.extract(text).verb == verb
+
+
+@pytest.mark.parametrize('text, verb, objects', [
+    ('could you see to the hallway, it is full of sand', 'see', (('hallway',), ('sand',))),
+    ('Do the counter for me, it is covered in jam', 'do', (('counter',), ('jam',))),
+    ('chop the leeks for me, will you', 'chop', (('leek',),)),
+    ('Move the spoon round the soup now and then, will you.', 'move',
+     (('spoon',), ('soup',)))])
+def test_a_request_spliced_before_a_clause_that_only_describes_is_the_content(
+        resolving, text, verb, objects):
+    found = resolving.extract(text)  # spaCy makes "it is covered" or "will you" the root
+    assert (found.verb, found.objects) == (verb, objects)
+
+
+@pytest.mark.parametrize('text, verb', [
+    ('is it okay if you scrub the hob', 'scrub'),
+    ('is it possible for you to scrub the hob', 'scrub'),
+    ('is there a way for you to dice these', 'dice'),
+    ('is it too much to ask for you to mop the floor', 'mop'),
+    ('if you are heading out, take the bins', 'take')])  # a condition, not a request
+def test_a_clause_asked_for_by_be_or_ask_is_the_requested_verb(resolving, text, verb):
+    assert resolving.extract(text).verb == verb
+
+
+def test_a_spliced_description_does_not_make_the_request_passive(resolving):
+    assert resolving.extract('Do the counter for me, it is covered in jam').objects
+    assert resolving.extract('the pasta machine is broken').objects == ()
+
+
+def test_a_quick_going_over_is_doing_the_thing_with_the_tool(resolving):
+    found = resolving.extract('give the worktop a quick going over with the sponge')
+    assert (found.verb, found.objects, found.instruments) == (
+        'do', (('sponge',), ('worktop',)), 1)
+
+
+def test_keeping_a_food_moving_and_moving_a_tool_round_are_seen(resolving):
+    assert resolving.extract('keep the sauce moving in the pan').kept_going
+    assert not resolving.extract('the sauce in the pan is moving').kept_going
+    found = resolving.extract('would you move the spoon round the saucepan constantly')
+    assert found.path and found.goes_round
+    assert not resolving.extract('put the knife in the drawer').path
