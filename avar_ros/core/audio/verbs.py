@@ -42,7 +42,9 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
 Beside the verb, the nouns that may name a tool or the thing worked on are returned (`objects`):
 in the sentence of the content verb its objects, prepositional objects and conjuncts ("mop the
 floor with the sponge"); without any verb only a noun that is the sentence root ("now the rolling
-pin") or follows "with" / "using", unless the root takes an "'s" ("the broom's behind the door":
+pin"), stands before it ("damp cloth on the worktop, it's sticky", with the nouns of its
+prepositions) or follows "with" / "using", in a sentence that asks nothing ("the whisk, where is
+it") and unless the root takes an "'s" ("the broom's behind the door":
 spaCy's possessive is the speaker's "is"); none in a sentence that names a recipient ("pass me the
 knife"), asks with a wh-word ("who used my knife", "where did you put the whisk") or is passive
 ("the pasta machine is broken"). Tools ("with" / "using") come first; each is given as its
@@ -306,6 +308,7 @@ _INSTRUMENT = ('with', 'using')
 _PATH = ('over', 'across', 'along', 'around', 'round', 'through', 'about')
 _HERE = ('here', 'there')
 _ROUND = ('round', 'around', 'about')
+_WH = ('WP', 'WP$', 'WRB', 'WDT')  # "who used my knife", "where is the whisk"
 
 
 def _request_noun(token) -> bool:
@@ -320,10 +323,13 @@ def _request_noun(token) -> bool:
 
 
 def _after_root_noun(token) -> bool:
-    """Whether `token` is the object of a preposition on a noun root ("the grit on the floor")."""
+    """Whether `token` is the object of a preposition on a noun root ("the grit on the floor").
+
+    Or on a noun standing before the root (`_fragment`: "damp cloth on the worktop, it's sticky").
+    """
     head = token.head.head
     return token.dep_ == 'pobj' and (head.dep_ == 'ROOT' and head.pos_ in ('NOUN', 'PROPN')
-                                     or _request_noun(head))
+                                     or _request_noun(head) or _fragment(head))
 
 
 def _describes(root) -> bool:
@@ -508,7 +514,7 @@ def _hands_over_or_asks(sentence, verb: str) -> bool:
     while tokens[-1].head.i != tokens[-1].i and not _spliced_request(tokens[-1]):
         tokens.append(tokens[-1].head)
     return any(t.dep_ in ('dative', 'auxpass', 'nsubjpass')
-               or t.tag_ in ('WP', 'WP$', 'WRB', 'WDT')
+               or t.tag_ in _WH
                for token in tokens for t in [token, *token.children])
 
 
@@ -561,7 +567,9 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int
             if (token.dep_ not in _OBJECT_DEPS and not _small_clause_subject(token)
                     and not _needs_doing(token) and not tool and not _fragment(token)):
                 continue
-        elif not (token.dep_ == 'ROOT' or _request_noun(token) or tool or _after_root_noun(token)):
+        elif any(t.tag_ in _WH for t in sentence) or not (
+                token.dep_ == 'ROOT' or _request_noun(token) or tool or _after_root_noun(token)
+                or _fragment(token)):
             continue
         (tools if tool else out).append(_terms(token))
     return tuple(tools + out), len(tools)

@@ -119,6 +119,8 @@ OBJECTS = [
     ('the hob needs doing', 'do', (('hob',),)),  # X of "X needs doing" is worked on
     ("where's the cleaver, the ribs need doing", 'do', (('cleaver',), ('rib',))),
     ('the grater, the cheese needs doing', 'do', (('grater',), ('cheese',))),
+    ('a cloth for the table, it is filthy', None, (('cloth',), ('table',))),  # before the root
+    ('my keys, where are they', None, ()),  # asks: no tool or object
 ]
 
 
