@@ -68,7 +68,7 @@ REPLACEMENT_CHARACTER = '\ufffd'  # what ROS's UTF-8 decoder puts for invalid by
 # Verbs that say one works on something without saying how: their tool or object may decide.
 GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'finish', 'continue',
                            'start', 'get', 'go', 'prepare', 'take care', 'be', 'time', 'make',
-                           'keep', 'take'})
+                           'keep', 'take', 'run'})
 # Verbs with a particle that say one deals with something: "see to the floor", "sort it out".
 GENERIC_PHRASES = frozenset({('see', 'to'), ('tend', 'to'), ('attend', 'to'), ('sort', 'out'),
                              ('look', 'after')})

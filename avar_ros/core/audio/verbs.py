@@ -355,8 +355,17 @@ def _spliced_request(token) -> bool:
 
 
 def _request_before(root):
-    """Return the clause spliced before `root` (`_spliced_request`), else `root`."""
-    return next((c for c in root.children if _spliced_request(c)), root)
+    """Return the clause spliced before `root` (`_spliced_request`), else `root`.
+
+    Or, below a passive root, a clause asked for ("is the dough rested enough for you to press it
+    out": `_ASKING`).
+    """
+    spliced = next((c for c in root.children if _spliced_request(c)), None)
+    if spliced is None and any(c.dep_ == 'auxpass' for c in root.children):
+        spliced = next((c for c in root.children if c.dep_ == 'advcl' and c.pos_ in _VERB_POS
+                        and any(m.dep_ == 'mark' and m.lower_ in _ASKING
+                                for m in c.children)), None)
+    return root if spliced is None else spliced
 
 
 def _does_something(token) -> bool:

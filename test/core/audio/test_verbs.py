@@ -172,8 +172,9 @@ def test_a_request_spliced_before_a_clause_that_only_describes_is_the_content(
     ('is it possible for you to scrub the hob', 'scrub'),
     ('is there a way for you to dice these', 'dice'),
     ('is it too much to ask for you to mop the floor', 'mop'),
+    ('Is the butter softened enough for you to work it into the sugar?', 'work'),  # passive
     ('if you are heading out, take the bins', 'take')])  # a condition, not a request
-def test_a_clause_asked_for_by_be_or_ask_is_the_requested_verb(resolving, text, verb):
+def test_a_clause_asked_for_by_be_ask_or_a_passive_is_the_requested_verb(resolving, text, verb):
     assert resolving.extract(text).verb == verb
 
 

@@ -240,6 +240,12 @@ def test_a_generic_verb_without_tool_or_object_says_nothing(classifier):
     assert set(result.similarities.values()) == {0.0}
 
 
+def test_running_a_tool_uses_it_and_running_a_machine_names_no_activity(classifier):
+    assert classifier.classify('going to run the broom round the kitchen').prediction.label == \
+        'sweep'
+    assert classifier.classify('run the dishwasher tonight').prediction.label == UNKNOWN
+
+
 @pytest.mark.parametrize('text', ['get the casing off the salami',
                                   'squeeze the peas out of their coats',
                                   'the baked potatoes need their jackets taking off'])
