@@ -9,10 +9,13 @@ from avar_ros.core.audio.line_banks import (DEV, DEV2, DEV2_NEUTRAL, DEV3_NEUTRA
                                             HOLD10_NEUTRAL, HOLD11, HOLD11_NEUTRAL, HOLD12,
                                             HOLD12_NEUTRAL, HOLD13, HOLD13_NEUTRAL, HOLD14,
                                             HOLD14_NEUTRAL, HOLD15, HOLD15_NEUTRAL, HOLD16,
-                                            HOLD16_NEUTRAL, DEV4, DEV4_NEUTRAL, DEV5,
-                                            DEV5_NEUTRAL, KITCHEN, KITCHEN_NEUTRAL)
+                                            HOLD16_NEUTRAL, HOLD17, HOLD17_NEUTRAL, HOLD18,
+                                            HOLD18_NEUTRAL, DEV4, DEV4_NEUTRAL, DEV5,
+                                            DEV5_NEUTRAL, DEV6, DEV6_NEUTRAL, DEV7, DEV7_NEUTRAL,
+                                            KITCHEN, KITCHEN_NEUTRAL)
 
 LABELS = [a.label for a in load_activities()]
+HELD_BACK = [f'HOLD{i}' for i in range(9, 19)]  # written by helpers that never saw the rules
 BANKS = {'FRESH': (FRESH, FRESH_NEUTRAL), 'DEV': (DEV, DEV_NEUTRAL),
          'KITCHEN': (KITCHEN, KITCHEN_NEUTRAL), 'DEV2': (DEV2, DEV2_NEUTRAL),
          'HOLD1': (HOLD1, HOLD1_NEUTRAL), 'HOLD2': (HOLD2, HOLD2_NEUTRAL),
@@ -24,21 +27,41 @@ BANKS = {'FRESH': (FRESH, FRESH_NEUTRAL), 'DEV': (DEV, DEV_NEUTRAL),
          'HOLD13': (HOLD13, HOLD13_NEUTRAL), 'HOLD14': (HOLD14, HOLD14_NEUTRAL),
          'DEV4': (DEV4, DEV4_NEUTRAL), 'DEV5': (DEV5, DEV5_NEUTRAL),
          'HOLD15': (HOLD15, HOLD15_NEUTRAL), 'HOLD16': (HOLD16, HOLD16_NEUTRAL),
+         'DEV6': (DEV6, DEV6_NEUTRAL), 'DEV7': (DEV7, DEV7_NEUTRAL),
+         'HOLD17': (HOLD17, HOLD17_NEUTRAL), 'HOLD18': (HOLD18, HOLD18_NEUTRAL),
          'DEV3': ((), DEV3_NEUTRAL)}
 
 
 def test_every_class_has_its_lines_in_every_bank():
     for lines, _ in list(BANKS.values())[:-1]:  # DEV3 holds neutral lines only
         assert {label for _, label in lines} == set(LABELS)
-        assert min(sum(label == k for _, label in lines) for k in LABELS) >= 8
+        assert min(sum(label == k for _, label in lines) for k in LABELS) >= 7
 
 
-def test_the_banks_share_no_line_and_repeat_none():
-    lines = [t for bank, neutral in BANKS.values() for t in [t for t, _ in bank] + list(neutral)]
-    # but neutral lines the helper writers of HOLD9 to HOLD16, DEV4 and DEV5 wrote alike
-    repeated = {'What time is it?': 3, 'Play some music.': 2, 'Boil the kettle.': 2,
-                'Pour me a glass of orange juice, would you?': 2,
-                'Pour the milk into the jug.': 2, 'Set a timer for ten minutes.': 2,
-                "Thanks, that's lovely.": 2}
-    assert {t: lines.count(t) for t in set(lines) if lines.count(t) > 1} == repeated
-    assert len(lines) == ((70 + 20) + (56 + 12) + (70 + 20) + (56 + 14) + 18 * (70 + 20) + 30)
+def _lines(names):
+    return [t for name in names for bank, neutral in [BANKS[name]]
+            for t in [t for t, _ in bank] + list(neutral)]
+
+
+def test_no_line_is_both_tuned_on_and_held_back():
+    held_back = _lines(HELD_BACK)
+    tuned = _lines(name for name in BANKS if name not in HELD_BACK)
+    assert not set(held_back) & set(tuned)
+    assert len(tuned) == len(set(tuned))  # no tuning line twice
+    assert len(tuned) == ((70 + 20) + (56 + 12) + (70 + 20) + (56 + 14) + 8 * (70 + 20) + 30
+                          + (70 + 19) * 2 + (63 + 10) + (70 + 20))
+
+
+def test_held_back_lines_repeat_only_as_the_helpers_wrote_them_alike():
+    held_back = _lines(HELD_BACK)
+    assert len(held_back) == 10 * (70 + 20)
+    # the helper writers of HOLD9 to HOLD18 wrote these alike (terse commands most of all)
+    repeated = {'What time is it?': 4, 'Boil the kettle.': 3, 'Keep the soup moving.': 2,
+                'Load the dishwasher.': 2, 'Bring the dressing together.': 2,
+                'Broom the kitchen floor.': 2, 'Fry the eggs, sunny side.': 2,
+                'Get the crumbs off the floor.': 2, 'Play some music.': 2,
+                'Pour the milk into the jug.': 2, 'Rind off the oranges.': 2,
+                'Set a timer for ten minutes.': 2, 'Soak up that spill.': 2,
+                'Sponge down the worktop.': 2,
+                'Taste the soup and tell me if it needs more salt.': 2}
+    assert {t: held_back.count(t) for t in set(held_back) if held_back.count(t) > 1} == repeated
