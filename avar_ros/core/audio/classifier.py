@@ -40,7 +40,9 @@ coverings among its objects (`covering_class`); foods worked into each other or 
 about", "keep the polenta moving") names the class most of whose listed tools are cookware
 (`rotating_class`: stir with pan, pot, saucepan). Besides the generic verbs, a verb with a particle
 that deals with a thing (`GENERIC_PHRASES`: "see to", "sort out") and a moving verb kept going
-("keep the sauce moving") let their nouns decide. The recogniser's
+("keep the sauce moving") let their nouns decide. When the content verb names nothing, the nouns
+of the utterance's sentences without a verb may ("You left the counter smeary. Cloth."). The
+recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
 probability 1 - c the transcript was misheard and says nothing (`weigh_by_confidence`).
 
@@ -451,6 +453,11 @@ class AudioClassifier:
                 sims = found if alone is None else np.maximum(alone, found)
                 if alone is not None and self._answer(alone) == self._answer(sims):
                     cue = None  # the verb alone gives the same answer
+        if (sims is not None and not other_work and extraction.loose
+                and self._answer(sims) == UNKNOWN):  # "You left the counter smeary. Cloth."
+            found, loose_cue = self.object_similarities(None, extraction.loose)
+            if found is not None and self._answer(np.maximum(sims, found)) != UNKNOWN:
+                sims, cue = np.maximum(sims, found), loose_cue
         if sims is None:
             return AudioResult(None, reason=extraction.reason, notes=tuple(notes))
         return AudioResult(self.predict(sims, confidence), verb,

@@ -8,9 +8,9 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    of "could you deal with the floor, it's covered in mud" (`_spliced_request`).
 2. With light-verb resolution on: while the token is a light verb (`LIGHT_VERBS`: go, want, need,
    let, start, try, have to, would like, be about to, keep, I think I will, would you mind, I
-   wonder if you could, ...) and has a verbal clausal complement (xcomp / ccomp / csubj, also
-   through "about" in "be about to", or an -ing acomp: "needs sweeping"), move to that
-   complement. Else an event noun names the activity: an
+   wonder if you could, spent an hour X-ing, ...) and has a verbal clausal complement (xcomp /
+   ccomp / csubj, also through "about" in "be about to", or an -ing acomp: "needs sweeping"),
+   move to that complement. Else an event noun names the activity: an
    -ing noun ("now comes the peeling", "I did the cutting") or, under give / need / take / have /
    do / get, an object noun that is a verb lemma with "a" or a recipient ("give the sauce a
    stir"). "give X a Y" with Y no verb ("a once-over", "a go round with the spoon") is "do X": the
@@ -18,7 +18,9 @@ the kitchen" the root is *go*. The rule implemented here, per sentence:
    knife" hands a knife over: X must be a noun, "it" or "them"). A light verb left without any
    of these but with a verbal conjunct ("going to go and sweep") moves to the conjunct. Under
    "be", "ask" or "mind", a clause marked "for", "if" or "whether" is the one asked for ("is it
-   okay if you scrub the hob", "is there a way for you to dice these").
+   okay if you scrub the hob", "is there a way for you to dice these"); an infinitive is what
+   time is spent or a thing is needed for ("it took me ages to carve the turkey", "I need the
+   knife to cut the bread"); "that's X done" does X.
 3. A verb (not an auxiliary, not a light verb) or event noun found this way is the sentence's
    content verb. Otherwise the first other verb of the sentence that is not a light verb ("this
    needs a bit of mixing"), else the first "-ing" word ("time for some sweeping", lemmatised as a
@@ -44,11 +46,12 @@ in the sentence of the content verb its objects, prepositional objects and conju
 floor with the sponge"); without any verb only a noun that is the sentence root ("now the rolling
 pin"), stands before it ("damp cloth on the worktop, it's sticky", with the nouns of its
 prepositions) or follows "with" / "using", in a sentence that asks nothing ("the whisk, where is
-it") and unless the root takes an "'s" ("the broom's behind the door":
-spaCy's possessive is the speaker's "is"); none in a sentence that names a recipient ("pass me the
-knife"), asks with a wh-word ("who used my knife", "where did you put the whisk") or is passive
-("the pasta machine is broken"). Tools ("with" / "using") come first; each is given as its
-terms, compound first ("rolling_pin", "pin"), for the classifier's WordNet cues.
+it") and unless the root takes an "'s" ("the broom's behind the door": spaCy's possessive is the
+speaker's "is"); none in a sentence that names a recipient ("pass me the knife"), asks with a
+wh-word ("who used my knife", "where did you put the whisk") or is passive ("the pasta machine
+is broken"). The nouns of the sentences without a verb come apart (`loose`: "You left the
+counter smeary. Cloth."). Tools ("with" / "using") come first; each is given as its terms,
+compound first ("rolling_pin", "pin"), for the classifier's WordNet cues.
 
 Every word that may be a verb wherever it stands is returned too (`mentions`, in text order, as
 (form, lemma)): a word tagged as a verb, or a noun / interjection that does not head a noun phrase
@@ -73,6 +76,7 @@ LIGHT_VERBS = frozenset({
     'would', 'will', 'can', 'must', 'should', 'could', 'may', 'might', 'attempt', 'mean',
     'give', 'do', 'take', 'come', 'think', 'guess', 'believe', 'suppose',
     'mind', 'wonder', 'ask',  # requests: "would you mind X-ing", "is it too much to ask..."
+    'spend',  # "spent ten minutes chasing the cereal round the floor"
 })
 _COMPLEMENTS = ('xcomp', 'ccomp', 'csubj')
 # Light verbs that name an activity by an event noun: "give the sauce a stir", "needs a wipe".
@@ -121,6 +125,7 @@ class VerbExtraction:
     particles: Tuple[str, ...] = ()  # the content verb's particles and prepositions: "see to"
     # things put together: X and Y of "work X into / through Y", or X of "throw X together"
     joined: Tuple[Tuple[Tuple[str, ...], ...], ...] = ()
+    loose: Tuple[Tuple[str, ...], ...] = ()  # nouns of the sentences without a verb: "Cloth."
 
 
 class VerbExtractor:
@@ -162,19 +167,21 @@ class VerbExtractor:
                     for t in words)
         if known < self.min_english * len(words):
             return VerbExtraction(None, reason='not_english')
-        candidates, first = [], None
+        candidates, first, verbless = [], None, []
         for sentence in doc.sents:
             verb = self._sentence_verb(sentence)
             if verb:
                 candidates.append(verb)
                 first = first or sentence
+            elif not _says_where(sentence):
+                verbless.append(sentence)
         mentions = tuple((t.lower_, t.lemma_.lower()) for t in words if self._may_be_verb(t))
         unknown = tuple(t.lower_ for t in words if t.lower_ not in self._known_words
                         and t.lemma_.lower() not in self._known_words
                         and self.verb_lemma(t.lower_) not in self._known_words)  # "iced"
+        loose = tuple(o for sentence in verbless for o in _objects(sentence, False)[0])
         if not candidates:
-            objects = tuple(o for sentence in doc.sents if not _says_where(sentence)
-                            for o in _objects(sentence, False)[0])
+            objects = loose
             return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions,
                                   unknown=unknown)
         given = next((t for t in first if _worked_on(t) is not None), None)
@@ -192,7 +199,7 @@ class VerbExtractor:
                               kept_going=_kept_going(first, candidates[0]),
                               goes_round=_goes_round(first, candidates[0]),
                               particles=_particles(first, candidates[0]),
-                              joined=_joined(first, candidates[0]))
+                              joined=_joined(first, candidates[0]), loose=loose)
 
     def _may_be_verb(self, token) -> bool:
         """Whether `token` may be a verb wherever it stands (module docstring)."""
@@ -271,6 +278,15 @@ class VerbExtractor:
                           if c.dep_ in _COMPLEMENTS and c.pos_ in _VERB_POS]
                 if nested:
                     return nested[0]
+        for child in children:  # "it took me ages to carve the turkey"
+            if (child.dep_ == 'advcl' and child.pos_ in _VERB_POS
+                    and any(c.dep_ == 'aux' and c.lower_ == 'to' for c in child.children)):
+                return child
+        for child in children:  # "that's the onions done"
+            if child.dep_ == 'attr' and token.lemma_.lower() == 'be':
+                done = [c for c in child.children if c.dep_ == 'acl' and _done(c)]
+                if done:
+                    return done[0]
         for child in children:
             if child.dep_ in ('dobj', 'nsubj', 'attr') and child.pos_ in ('NOUN', 'ADJ'):
                 if child.lower_.endswith('ing'):
@@ -544,9 +560,16 @@ def _small_clause_subject(token) -> bool:
 
 
 def _needs_doing(token) -> bool:
-    """Whether `token` is X of "X needs doing": the thing the -ing complement works on."""
-    return (token.dep_ == 'nsubj' and token.head.lemma_.lower() in ('need', 'want')
-            and any(c.dep_ == 'xcomp' and c.tag_ == 'VBG' for c in token.head.children))
+    """Whether `token` is X of "X needs doing" or "that's X done": the thing worked on."""
+    return (token.dep_ == 'nsubj' and (
+        token.head.lemma_.lower() in ('need', 'want')
+        and any(c.dep_ == 'xcomp' and c.tag_ == 'VBG' for c in token.head.children)
+        or _done(token.head)))
+
+
+def _done(token) -> bool:
+    """Whether `token` is the participle "done" or "finished" ("that's the floor done")."""
+    return token.tag_ == 'VBN' and token.lemma_.lower() in ('do', 'finish')
 
 
 def _asked_for(token) -> bool:

@@ -195,3 +195,22 @@ def test_keeping_a_food_moving_and_moving_a_tool_round_are_seen(resolving):
     found = resolving.extract('would you move the spoon round the saucepan constantly')
     assert found.path and found.goes_round
     assert not resolving.extract('put the knife in the drawer').path
+
+
+@pytest.mark.parametrize('text, verb', [
+    ('I spent an hour scrubbing the hob', 'scrub'),
+    ('it took me ages to dice the onions', 'dice'),
+    ('I need the knife to cut the bread', 'cut')])
+def test_time_spent_and_things_needed_resolve_to_what_they_are_for(resolving, text, verb):
+    assert resolving.extract(text).verb == verb
+
+
+def test_that_is_the_thing_done_does_it(resolving):
+    found = resolving.extract("that's the hallway done")
+    assert (found.verb, found.objects) == ('do', (('hallway',),))
+
+
+def test_the_nouns_of_sentences_without_a_verb_are_kept_apart(resolving):
+    found = resolving.extract('You left the hob greasy. Cloth.')
+    assert found.verb == 'leave' and found.loose == (('cloth',),)
+    assert resolving.extract('You left the hob greasy.').loose == ()

@@ -240,6 +240,12 @@ def test_a_generic_verb_without_tool_or_object_says_nothing(classifier):
     assert set(result.similarities.values()) == {0.0}
 
 
+def test_a_tool_said_alone_decides_when_the_verb_beside_it_names_nothing(classifier):
+    result = classifier.classify('You left the hob greasy. Cloth.')
+    assert result.prediction.label == 'wipe' and result.cue == 'cloth'
+    assert classifier.classify('I chopped the onions. Cloth.').prediction.label == 'cut'
+
+
 def test_running_a_tool_uses_it_and_running_a_machine_names_no_activity(classifier):
     assert classifier.classify('going to run the broom round the kitchen').prediction.label == \
         'sweep'
