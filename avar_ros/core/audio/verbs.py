@@ -45,7 +45,8 @@ Beside the verb, the nouns that may name a tool or the thing worked on are retur
 in the sentence of the content verb its objects, prepositional objects and conjuncts ("mop the
 floor with the sponge"); without any verb only a noun that is the sentence root ("now the rolling
 pin"), stands before it ("damp cloth on the worktop, it's sticky", with the nouns of its
-prepositions) or follows "with" / "using", in a sentence that asks nothing ("the whisk, where is
+prepositions), is said beside a root that is no verb ("Paring knife, the pears, quick") or
+follows "with" / "using", in a sentence that asks nothing ("the whisk, where is
 it") and unless the root takes an "'s" ("the broom's behind the door": spaCy's possessive is the
 speaker's "is"); none in a sentence that names a recipient ("pass me the knife"), asks with a
 wh-word ("who used my knife", "where did you put the whisk") or is passive ("the pasta machine
@@ -579,6 +580,19 @@ def _asked_for(token) -> bool:
             and any(c.lower_ == 'where' for c in head.children))
 
 
+def _named_alone(token) -> bool:
+    """Whether `token` is a noun said beside a root that is no verb ("Paring knife, quick").
+
+    A subject or loose noun of an adjective or adverb root, or a noun in apposition to such a noun
+    or to a noun root ("Big bowl, wooden spoon: the batter").
+    """
+    head = token.head
+    if token.dep_ in ('appos', 'conj') and head.pos_ in ('NOUN', 'PROPN'):
+        return head.dep_ == 'ROOT' or _named_alone(head)
+    return (token.dep_ in ('nsubj', 'npadvmod', 'dep') and head.dep_ == 'ROOT'
+            and head.pos_ in ('ADJ', 'ADV', 'INTJ'))
+
+
 def _fragment(token) -> bool:
     """Whether `token` is a noun phrase standing before the main clause ("the knife, ...")."""
     return token.dep_ == 'dep' and token.head.dep_ == 'ROOT' and token.i < token.head.i
@@ -601,7 +615,7 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int
                 continue
         elif any(t.tag_ in _WH for t in sentence) or not (
                 token.dep_ == 'ROOT' or _request_noun(token) or tool or _after_root_noun(token)
-                or _fragment(token)):
+                or _fragment(token) or _named_alone(token)):
             continue
         (tools if tool else out).append(_terms(token))
     return tuple(tools + out), len(tools)

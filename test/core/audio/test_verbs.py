@@ -121,6 +121,8 @@ OBJECTS = [
     ('the grater, the cheese needs doing', 'do', (('grater',), ('cheese',))),
     ('a cloth for the table, it is filthy', None, (('cloth',), ('table',))),  # before the root
     ('my keys, where are they', None, ()),  # asks: no tool or object
+    ('Dustpan, under the table, quick.', None, (('dustpan',),)),  # an adjective root
+    ('Big bowl, wooden spoon: the batter.', None, (('bowl',), ('spoon',), ('batter',))),
 ]
 
 
