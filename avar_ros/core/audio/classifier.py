@@ -14,7 +14,8 @@ roll", "is it clean") do not count. One-word class words only. A class word that
 noun of a tool ("the peeling knife", "a wiping cloth") names its class as a tool noun does, as in
 a WordNet compound (`COMPOUND`), also where WordNet lacks the compound. Failing that, a word in
 no English lemma table one typing slip (`one_slip`) away from a form of a class word is read as
-it ("stirr the soup", "wisk the eggs"; written lines have typos; "peal" is a word and stays).
+it ("stirr the soup", "wisk the eggs"; written lines have typos; "peal" is a word and stays). So
+is a noun in no such table one slip from a listed tool or object ("do the flor": the floor).
 
 Verbs no class lists (with `cues`, WordNet's tables of wordnet.py): an unlisted verb's similarity
 with a class is its WordNet score (julienne is a manner of cutting), or for a verb WordNet does
@@ -271,6 +272,16 @@ class AudioClassifier:
                     return word
         return None
 
+    def spelt_right(self, objects, unknown):
+        """Return `objects` with a noun in no English table read as the listed tool or object
+        one typing slip away ("do the flor": the floor), if there is one."""
+        def right(terms):
+            if terms[-1] not in unknown:
+                return terms
+            return next(((noun,) for noun in self._listed_nouns if one_slip(terms[-1], noun)),
+                        terms)
+        return tuple(right(terms) for terms in objects)
+
     def _compound_class(self, term: str) -> Optional[np.ndarray]:
         """Return COMPOUND for the class whose word is part of a compound ("peeling_knife").
 
@@ -440,9 +451,10 @@ class AudioClassifier:
             sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing
         cue = None
         if verb not in self._listed and not other_work:
-            found, cue = self.object_similarities(None if generic else verb,
-                                                  self._surfaces_first(extraction),
-                                                  extraction.instruments, extraction.path)
+            found, cue = self.object_similarities(
+                None if generic else verb,
+                self.spelt_right(self._surfaces_first(extraction), extraction.unknown),
+                extraction.instruments, extraction.path)
             for extra in (self.covering_similarities(extraction),
                           self.combining_similarities(extraction, None if generic else verb),
                           self.rotating_similarities(extraction, verb)):

@@ -246,6 +246,12 @@ def test_a_tool_said_alone_decides_when_the_verb_beside_it_names_nothing(classif
     assert classifier.classify('I chopped the onions. Cloth.').prediction.label == 'cut'
 
 
+def test_a_listed_noun_typed_with_one_slip_is_read_as_it(classifier):
+    result = classifier.classify('Do the flor, it is filthy.')
+    assert result.prediction.label == 'sweep' and result.cue == 'floor'
+    assert classifier.classify('Do the flxxr, it is filthy.').cue is None
+
+
 def test_running_a_tool_uses_it_and_running_a_machine_names_no_activity(classifier):
     assert classifier.classify('going to run the broom round the kitchen').prediction.label == \
         'sweep'
