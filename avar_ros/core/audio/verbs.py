@@ -419,8 +419,14 @@ def _worked_on(token):
             c.dep_ == 'dobj' or c.tag_ == 'VBG' and any(d.lower_ in ('a', 'an') for d in c.subtree)
             for c in token.children):  # "a quick going over": spaCy may make Y a clause
         return None
-    return next((c for c in token.children if c.dep_ == 'dative'
-                 and (c.pos_ in ('NOUN', 'PROPN') or c.lower_ in ('it', 'them'))), None)
+    return next((c for c in token.children if c.dep_ == 'dative' and _thing(c)), None)
+
+
+def _thing(token) -> bool:
+    """Whether `token` is a noun, "it" / "them", or has a determiner ("the cheese sauce": spaCy
+    may tag the noun a verb)."""
+    return (token.pos_ in ('NOUN', 'PROPN') or token.lower_ in ('it', 'them')
+            or any(c.dep_ == 'det' for c in token.children))
 
 
 def _given_objects(give) -> Tuple[Tuple[Tuple[str, ...], ...], int]:
@@ -432,7 +438,7 @@ def _given_objects(give) -> Tuple[Tuple[Tuple[str, ...], ...], int]:
     tools = [_terms(t) for t in give.subtree if t.dep_ == 'pobj' and t.head.lower_ in _INSTRUMENT
              and t.pos_ in ('NOUN', 'PROPN')]
     worked_on = [_worked_on(give)]
-    nouns = tools + [_terms(t) for t in worked_on if t.pos_ in ('NOUN', 'PROPN')]
+    nouns = tools + [_terms(t) for t in worked_on if t.lower_ not in ('it', 'them')]
     return tuple(nouns), len(tools)
 
 

@@ -59,9 +59,9 @@ synonyms) this module builds one small table per class list:
   `OTHER_WORK`: fry, toast, roast, sear, reheat) and whose senses relate them to no class: other
   kitchen work, so the classifier gives them no class, by their association or their nouns.
 - `coverings`: nouns whose first `NOUN_SENSES` senses hold a kind of covering (`COVERINGS`:
-  skin, husk, pod, jacket, casing, wrapper; not a lid or cap, `NOT_COVERINGS`); `foods`: nouns
-  with a sense in `FOOD_LEXNAMES`. A covering taken off a food names the class most of whose
-  listed objects are coverings (classifier.py).
+  skin, husk, pod, jacket, casing, wrapper, outside; not a lid or cap, `NOT_COVERINGS`);
+  `foods`: nouns with a sense in `FOOD_LEXNAMES`. A covering taken off a food names the class
+  most of whose listed objects are coverings (classifier.py).
 - `rotary_verbs`: verbs one of whose first `ACTING_SENSES` senses turns or moves in circles
   (below `ROTARY`: swirl, twirl, whirl, spin, circle, gyrate); `cookware`: nouns whose first
   `NOUN_SENSES` senses hold a kind of cooking utensil (`COOKWARE`: pan, pot, wok, saucepan). A
@@ -113,8 +113,9 @@ LISTED_GLOSS_WINDOW = 3
 # Other kitchen work: a verb one of whose first OTHER_WORK_SENSES senses lies below these (cook,
 # heat: fry, toast, roast, sear, reheat) and whose senses relate it to no class.
 OTHER_WORK, OTHER_WORK_SENSES = ('cook.v.02', 'cook.v.03', 'heat.v.01'), 3
-# Coverings (skins, husks, jackets, casings, wrappers), not the tops that close a container.
-COVERINGS, NOT_COVERINGS = ('covering.n.01', 'covering.n.02'), ('top.n.09',)
+# Coverings (skins, husks, jackets, casings, wrappers, and an outside: "get the fuzzy outside
+# off the kiwis"), not the tops that close a container.
+COVERINGS, NOT_COVERINGS = ('covering.n.01', 'covering.n.02', 'outside.n.02'), ('top.n.09',)
 FOOD_LEXNAMES = ('noun.food', 'noun.plant', 'noun.animal')
 # Turning or moving in circles (swirl, twirl, whirl, spin, circle, gyrate); cookware (pan, pot,
 # wok): the class whose listed tools are most often cookware is the one that turns food round.

@@ -185,6 +185,11 @@ def test_a_spliced_description_does_not_make_the_request_passive(resolving):
     assert resolving.extract('the pasta machine is broken').objects == ()
 
 
+def test_what_a_go_is_given_to_counts_where_spacy_tags_it_a_verb(resolving):
+    found = resolving.extract('give the tomato sauce a quick go with the ladle')
+    assert found.objects == (('ladle',), ('tomato_sauce', 'sauce'))  # spaCy: "sauce" a verb
+
+
 def test_a_quick_going_over_is_doing_the_thing_with_the_tool(resolving):
     found = resolving.extract('give the worktop a quick going over with the sponge')
     assert (found.verb, found.objects, found.instruments) == (

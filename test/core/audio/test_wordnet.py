@@ -260,7 +260,8 @@ def test_running_a_tool_uses_it_and_running_a_machine_names_no_activity(classifi
 
 @pytest.mark.parametrize('text', ['get the casing off the salami',
                                   'squeeze the peas out of their coats',
-                                  'the baked potatoes need their jackets taking off'])
+                                  'the baked potatoes need their jackets taking off',
+                                  'the peaches need their outsides off'])
 def test_a_covering_that_comes_off_a_food_names_the_class_listing_coverings(classifier, text):
     assert classifier.covering_similarities(classifier.extractor.extract(text)) is not None
     assert classifier.classify(text).prediction.label == 'peel'
