@@ -221,3 +221,9 @@ def test_the_nouns_of_sentences_without_a_verb_are_kept_apart(resolving):
     found = resolving.extract('You left the hob greasy. Cloth.')
     assert found.verb == 'leave' and found.loose == (('cloth',),)
     assert resolving.extract('You left the hob greasy.').loose == ()
+
+
+def test_foods_are_put_together_into_one_thing_not_into_many(resolving):
+    assert resolving.extract('work the butter into the flour').joined == (
+        (('butter',), ('flour',)),)
+    assert resolving.extract('do the carrots into sticks').joined == ()
