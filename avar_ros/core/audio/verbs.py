@@ -473,8 +473,14 @@ def _goes_round(sentence, verb: str) -> bool:
 
     "swish the lentils round", "move the lentils about", "go round the pot"; not "round up".
     """
-    return any(child.lower_ in _ROUND and child.dep_ in ('prt', 'prep', 'advmod')
+    return any(child.lower_ in _ROUND and (child.dep_ in ('prt', 'prep', 'advmod')
+                                           or child.dep_ == 'dobj' and _named_round(child))
                for _, children in _beside_the_verb(sentence, verb) for child in children)
+
+
+def _named_round(token) -> bool:
+    """Whether spaCy made "tea round" of "swish the tea round" a noun: "round" with a compound."""
+    return any(c.dep_ == 'compound' for c in token.children)
 
 
 def _nouns(tokens) -> Tuple[Tuple[str, ...], ...]:
@@ -557,6 +563,8 @@ def _terms(token) -> Tuple[str, ...]:
              and (c.dep_ == 'compound'
                   or (c.dep_ == 'amod' and (c.tag_ == 'VBG' or c.lower_.endswith('ing'))))]
     head = token.lemma_.lower()
+    if head in _ROUND and parts:  # spaCy: "swish the tea round" makes "tea round" a noun
+        return ('_'.join(parts), parts[-1]) if len(parts) > 1 else (parts[0],)
     return ('_'.join(parts + [head]), head) if parts else (head,)
 
 
