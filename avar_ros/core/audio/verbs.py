@@ -518,7 +518,6 @@ def _joined(sentence, verb: str) -> Tuple[Tuple[Tuple[str, ...], ...], ...]:
     """Return the groups of things `verb` puts together in `sentence`.
 
     "work the butter into the flour" -> (butter, flour) and "fold the cream through the curd";
-    not into a plural ("do the carrots into sticks" divides them);
     "chuck the eggs, milk and flour together" -> (egg, milk, flour), "throw together the slaw".
     """
     groups = []
@@ -526,7 +525,7 @@ def _joined(sentence, verb: str) -> Tuple[Tuple[Tuple[str, ...], ...], ...]:
         things = [c for c in token.children if c.dep_ == 'dobj']
         things += [c for t in things for c in t.conjuncts]
         into = [o for c in token.children if c.dep_ == 'prep' and c.lower_ in ('into', 'through')
-                for o in c.children if o.dep_ == 'pobj' and o.tag_ != 'NNS']  # not "into sticks"
+                for o in c.children if o.dep_ == 'pobj']
         if things and into:
             groups.append(_nouns(things) + _nouns(into[:1]))
         if things and any(c.lower_ == 'together' for c in token.children):

@@ -223,12 +223,6 @@ def test_the_nouns_of_sentences_without_a_verb_are_kept_apart(resolving):
     assert resolving.extract('You left the hob greasy.').loose == ()
 
 
-def test_foods_are_put_together_into_one_thing_not_into_many(resolving):
-    assert resolving.extract('work the butter into the flour').joined == (
-        (('butter',), ('flour',)),)
-    assert resolving.extract('do the carrots into sticks').joined == ()
-
-
 def test_a_food_with_round_after_it_goes_round_where_spacy_makes_one_noun(resolving):
     found = resolving.extract('swirl the tea round')  # spaCy: the noun "tea round"
     assert found.objects == (('tea',),) and found.goes_round
