@@ -41,7 +41,8 @@ coverings among its objects (`covering_class`); foods worked into each other or 
 about", "keep the polenta moving") names the class most of whose listed tools are cookware
 (`rotating_class`: stir with pan, pot, saucepan). Besides the generic verbs, a verb with a particle
 that deals with a thing (`GENERIC_PHRASES`: "see to", "sort out") and a moving verb kept going
-("keep the sauce moving") let their nouns decide. When the content verb names nothing, the nouns
+("keep the sauce moving") let their nouns decide, and so does a mess looked at ("look at the
+state of this floor, where's the dustpan"). When the content verb names nothing, the nouns
 of the utterance's sentences without a verb may ("You left the counter smeary. Cloth."). The
 recogniser's
 confidence c in the transcript weighs the answer: p = c * softmax(s / T) + (1 - c) / C, i.e. with
@@ -75,6 +76,7 @@ GENERIC_VERBS = frozenset({'use', 'work', 'do', 'handle', 'deal', 'tackle', 'fin
 # Verbs with a particle that say one deals with something: "see to the floor", "sort it out".
 GENERIC_PHRASES = frozenset({('see', 'to'), ('tend', 'to'), ('attend', 'to'), ('sort', 'out'),
                              ('look', 'after')})
+MESS = 'state'  # "look at the state of the floor": its nouns say what needs doing
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
 COMBINING = 'combine'  # foods put together are combined: the class WordNet relates this verb to
 MIN_COVERINGS = 2  # listed coverings that make a class the one of taking coverings off
@@ -441,7 +443,8 @@ class AudioClassifier:
             verb = (self.class_word(extraction.mentions)
                     or self.misspelt_class_word(extraction.unknown) or self.wordnet_lemma(verb))
         sims = None if verb is None else self.similarities(verb)
-        generic = (verb in GENERIC_VERBS
+        mess = verb == 'look' and any(terms[0] == MESS for terms in extraction.objects)
+        generic = (verb in GENERIC_VERBS or mess
                    or any((verb, p) in GENERIC_PHRASES for p in extraction.particles)
                    or (extraction.kept_going and self.cues is not None
                        and self.cues.handles_things(verb)))
@@ -451,9 +454,10 @@ class AudioClassifier:
             sims = np.zeros(len(self.labels))  # "it is getting late": its cosine says nothing
         cue = None
         if verb not in self._listed and not other_work:
+            objects = self.spelt_right(self._surfaces_first(extraction), extraction.unknown)
             found, cue = self.object_similarities(
                 None if generic else verb,
-                self.spelt_right(self._surfaces_first(extraction), extraction.unknown),
+                tuple(terms for terms in objects if not (mess and terms[0] == MESS)),
                 extraction.instruments, extraction.path)
             for extra in (self.covering_similarities(extraction),
                           self.combining_similarities(extraction, None if generic else verb),

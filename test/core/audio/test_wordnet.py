@@ -252,6 +252,12 @@ def test_a_listed_noun_typed_with_one_slip_is_read_as_it(classifier):
     assert classifier.classify('Do the flxxr, it is filthy.').cue is None
 
 
+def test_a_mess_looked_at_is_decided_by_its_nouns_but_a_thing_looked_at_is_not(classifier):
+    assert classifier.classify('look at the state of the hob').prediction.label == 'wipe'
+    assert classifier.classify('look at the state of the weather').prediction.label == UNKNOWN
+    assert classifier.classify('look at the knife').prediction.label == UNKNOWN
+
+
 def test_running_a_tool_uses_it_and_running_a_machine_names_no_activity(classifier):
     assert classifier.classify('going to run the broom round the kitchen').prediction.label == \
         'sweep'
