@@ -275,8 +275,10 @@ class AudioClassifier:
         return None
 
     def spelt_right(self, objects, unknown):
-        """Return `objects` with a noun in no English table read as the listed tool or object
-        one typing slip away ("do the flor": the floor), if there is one."""
+        """Return `objects` with each noun in no English table read as a listed one a slip away.
+
+        "do the flor": the floor; a noun no listed tool or object is one slip from stays.
+        """
         def right(terms):
             if terms[-1] not in unknown:
                 return terms

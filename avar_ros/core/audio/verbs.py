@@ -423,8 +423,10 @@ def _worked_on(token):
 
 
 def _thing(token) -> bool:
-    """Whether `token` is a noun, "it" / "them", or has a determiner ("the cheese sauce": spaCy
-    may tag the noun a verb)."""
+    """Whether `token` is a noun, "it" / "them", or has a determiner.
+
+    spaCy may tag the noun of "give the cheese sauce a go" a verb.
+    """
     return (token.pos_ in ('NOUN', 'PROPN') or token.lower_ in ('it', 'them')
             or any(c.dep_ == 'det' for c in token.children))
 
