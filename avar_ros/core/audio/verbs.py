@@ -299,9 +299,7 @@ class VerbExtractor:
                     return child
         asked = children + [c for a in children if a.dep_ == 'attr' for c in a.children]
         for child in asked:  # "is it possible for you to X", "is there a way for you to X"
-            if (child.dep_ in ('advcl', 'relcl') and child.pos_ in _VERB_POS
-                    and token.lemma_.lower() in _ASKING_VERBS
-                    and any(c.dep_ == 'mark' and c.lower_ in _ASKING for c in child.children)):
+            if token.lemma_.lower() in _ASKING_VERBS and _asked(child):
                 return child
         for child in children:
             if child.dep_ == 'conj' and child.pos_ in _VERB_POS:
@@ -355,8 +353,18 @@ def _describes(root) -> bool:
     A passive ("it's covered in mud"), a "be" ("there's sand everywhere", "the dough's ready") or
     a bare auxiliary of a tag question ("..., will you").
     """
-    return (root.lemma_.lower() == 'be' or root.pos_ == 'AUX'
-            or any(c.dep_ == 'auxpass' for c in root.children))
+    return root.lemma_.lower() == 'be' or root.pos_ == 'AUX' or _passive(root)
+
+
+def _passive(token) -> bool:
+    """Whether `token` is a passive verb ("it's covered", "is the dough rested")."""
+    return any(c.dep_ == 'auxpass' for c in token.children)
+
+
+def _asked(token) -> bool:
+    """Whether `token` heads a verbal clause marked "for", "if" or "whether" (`_ASKING`)."""
+    return (token.dep_ in ('advcl', 'relcl') and token.pos_ in _VERB_POS
+            and any(c.dep_ == 'mark' and c.lower_ in _ASKING for c in token.children))
 
 
 def _spliced_request(token) -> bool:
@@ -378,10 +386,8 @@ def _request_before(root):
     out": `_ASKING`).
     """
     spliced = next((c for c in root.children if _spliced_request(c)), None)
-    if spliced is None and any(c.dep_ == 'auxpass' for c in root.children):
-        spliced = next((c for c in root.children if c.dep_ == 'advcl' and c.pos_ in _VERB_POS
-                        and any(m.dep_ == 'mark' and m.lower_ in _ASKING
-                                for m in c.children)), None)
+    if spliced is None and _passive(root):
+        spliced = next((c for c in root.children if _asked(c)), None)
     return root if spliced is None else spliced
 
 
