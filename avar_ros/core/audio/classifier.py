@@ -474,8 +474,9 @@ class AudioClassifier:
         if (sims is not None and not other_work and extraction.loose
                 and self._answer(sims) == UNKNOWN):  # "You left the counter smeary. Cloth."
             found, loose_cue = self.object_similarities(None, extraction.loose)
-            if found is not None and self._answer(np.maximum(sims, found)) != UNKNOWN:
-                sims, cue = np.maximum(sims, found), loose_cue
+            merged = None if found is None else np.maximum(sims, found)
+            if merged is not None and self._answer(merged) != UNKNOWN:
+                sims, cue = merged, loose_cue
         if sims is None:
             return AudioResult(None, reason=extraction.reason, notes=tuple(notes))
         return AudioResult(self.predict(sims, confidence), verb,
