@@ -220,6 +220,7 @@ def _evaluate_unlisted(args, activities, splits, model):
         'dev5': bank(line_banks.DEV5, line_banks.DEV5_NEUTRAL),
         'dev6': bank(line_banks.DEV6, line_banks.DEV6_NEUTRAL),
         'dev7': bank(line_banks.DEV7, line_banks.DEV7_NEUTRAL),
+        'dev8': bank((), line_banks.DEV8_NEUTRAL),
         'report': unlisted_set(activities, args.seed + 3, args.unlisted_per_class, 'report'),
         'fresh': bank(line_banks.FRESH, line_banks.FRESH_NEUTRAL),
         'kitchen': bank(line_banks.KITCHEN, line_banks.KITCHEN_NEUTRAL),
@@ -227,18 +228,20 @@ def _evaluate_unlisted(args, activities, splits, model):
     for i in range(1, 19):
         banks[f'hold{i}'] = bank(getattr(line_banks, f'HOLD{i}'),
                                  getattr(line_banks, f'HOLD{i}_NEUTRAL'))
-    held_back = ('report',) + tuple(f'hold{i}' for i in range(9, 19))
+    banks['hold19'] = bank((), line_banks.HOLD19_NEUTRAL)
+    held_back = ('report',) + tuple(f'hold{i}' for i in range(9, 20))
     tuned = tuple(name for name in banks if name not in held_back)
     print(f'\nVerbs no list names ({Path(model).name}, light verbs and synonyms on; synthetic '
           "lines, not real speech). Tuned on: the generated 'tune' bank and the hand-written "
           "DEV, DEV2, DEV4 to DEV7, FRESH, KITCHEN and HOLD1 to HOLD8 lines, and the neutral "
-          "DEV3 lines (other kitchen work: 'I'm frying the onions'); min_similarity is fitted "
-          "on them + the train lines. Not tuned on: the generated 'report' bank (words and "
-          "templates disjoint from 'tune') and the hand-written HOLD9 to HOLD18 lines (read only "
-          'as totals). Listed and neutral: the test lines above; neutral rejection of the '
-          'hand-written banks: their neutral lines. [95 % Wilson interval]\n')
+          "DEV3 (other kitchen work: 'I'm frying the onions') and DEV8 lines; min_similarity "
+          "is fitted on them + the train lines. Not tuned on: the generated 'report' bank "
+          "(words and templates disjoint from 'tune'), the hand-written HOLD9 to HOLD18 lines "
+          'and the neutral HOLD19 lines (read only as totals). Listed and neutral: the test '
+          'lines above; neutral rejection of the hand-written banks: their neutral lines. '
+          '[95 % Wilson interval]\n')
     hand_written = [name for name in banks if name not in ('tune', 'report')]
-    activity = [name for name in banks if name != 'dev3']
+    activity = [name for name in banks if name not in ('dev3', 'dev8', 'hold19')]
     print('| WordNet cues | min_similarity | '
           + ' | '.join(name.upper() + ('' if name in held_back else ' (tuned on)')
                        for name in activity)

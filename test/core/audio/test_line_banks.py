@@ -12,10 +12,11 @@ from avar_ros.core.audio.line_banks import (DEV, DEV2, DEV2_NEUTRAL, DEV3_NEUTRA
                                             HOLD16_NEUTRAL, HOLD17, HOLD17_NEUTRAL, HOLD18,
                                             HOLD18_NEUTRAL, DEV4, DEV4_NEUTRAL, DEV5,
                                             DEV5_NEUTRAL, DEV6, DEV6_NEUTRAL, DEV7, DEV7_NEUTRAL,
-                                            KITCHEN, KITCHEN_NEUTRAL)
+                                            DEV8_NEUTRAL, HOLD19_NEUTRAL, KITCHEN,
+                                            KITCHEN_NEUTRAL)
 
 LABELS = [a.label for a in load_activities()]
-HELD_BACK = [f'HOLD{i}' for i in range(9, 19)]  # written by helpers that never saw the rules
+HELD_BACK = [f'HOLD{i}' for i in range(9, 20)]  # written by helpers that never saw the rules
 BANKS = {'FRESH': (FRESH, FRESH_NEUTRAL), 'DEV': (DEV, DEV_NEUTRAL),
          'KITCHEN': (KITCHEN, KITCHEN_NEUTRAL), 'DEV2': (DEV2, DEV2_NEUTRAL),
          'HOLD1': (HOLD1, HOLD1_NEUTRAL), 'HOLD2': (HOLD2, HOLD2_NEUTRAL),
@@ -29,11 +30,13 @@ BANKS = {'FRESH': (FRESH, FRESH_NEUTRAL), 'DEV': (DEV, DEV_NEUTRAL),
          'HOLD15': (HOLD15, HOLD15_NEUTRAL), 'HOLD16': (HOLD16, HOLD16_NEUTRAL),
          'DEV6': (DEV6, DEV6_NEUTRAL), 'DEV7': (DEV7, DEV7_NEUTRAL),
          'HOLD17': (HOLD17, HOLD17_NEUTRAL), 'HOLD18': (HOLD18, HOLD18_NEUTRAL),
-         'DEV3': ((), DEV3_NEUTRAL)}
+         'DEV3': ((), DEV3_NEUTRAL), 'DEV8': ((), DEV8_NEUTRAL),
+         'HOLD19': ((), HOLD19_NEUTRAL)}
+NEUTRAL_ONLY = ('DEV3', 'DEV8', 'HOLD19')
 
 
 def test_every_class_has_its_lines_in_every_bank():
-    for lines, _ in list(BANKS.values())[:-1]:  # DEV3 holds neutral lines only
+    for lines, _ in [BANKS[name] for name in BANKS if name not in NEUTRAL_ONLY]:
         assert {label for _, label in lines} == set(LABELS)
         assert min(sum(label == k for _, label in lines) for k in LABELS) >= 7
 
@@ -49,13 +52,13 @@ def test_no_line_is_both_tuned_on_and_held_back():
     assert not set(held_back) & set(tuned)
     assert len(tuned) == len(set(tuned))  # no tuning line twice
     assert len(tuned) == ((70 + 20) + (56 + 12) + (70 + 20) + (56 + 14) + 8 * (70 + 20) + 30
-                          + (70 + 19) * 2 + (63 + 10) + (70 + 20))
+                          + (70 + 19) * 2 + (63 + 10) + (70 + 20) + 99)
 
 
 def test_held_back_lines_repeat_only_as_the_helpers_wrote_them_alike():
     held_back = _lines(HELD_BACK)
-    assert len(held_back) == 10 * (70 + 20)
-    # the helper writers of HOLD9 to HOLD18 wrote these alike (terse commands most of all)
+    assert len(held_back) == 10 * (70 + 20) + 116
+    # the helper writers of HOLD9 to HOLD19 wrote these alike (terse commands most of all)
     repeated = {'What time is it?': 4, 'Boil the kettle.': 3, 'Keep the soup moving.': 2,
                 'Load the dishwasher.': 2, 'Bring the dressing together.': 2,
                 'Broom the kitchen floor.': 2, 'Fry the eggs, sunny side.': 2,
