@@ -615,6 +615,12 @@ def _named_alone(token) -> bool:
             and head.pos_ in ('ADJ', 'ADV', 'INTJ'))
 
 
+def _measure(token) -> bool:
+    """Whether `token` says how much or how long, not what: "turn it down a bit", "two minutes"."""
+    return token.dep_ == 'npadvmod' and any(
+        c.dep_ == 'nummod' or c.dep_ == 'det' and c.lower_ in ('a', 'an') for c in token.children)
+
+
 def _fragment(token) -> bool:
     """Whether `token` is a noun phrase standing before the main clause ("the knife, ...")."""
     return token.dep_ == 'dep' and token.head.dep_ == 'ROOT' and token.i < token.head.i
@@ -628,7 +634,7 @@ def _objects(sentence, has_verb: bool) -> Tuple[Tuple[Tuple[str, ...], ...], int
     """
     tools, out = [], []
     for token in sentence:
-        if token.pos_ not in ('NOUN', 'PROPN') or token.dep_ == 'compound':
+        if token.pos_ not in ('NOUN', 'PROPN') or token.dep_ == 'compound' or _measure(token):
             continue
         tool = token.dep_ == 'pobj' and token.head.lower_ in _INSTRUMENT or _asked_for(token)
         if has_verb:

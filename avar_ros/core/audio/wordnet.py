@@ -32,6 +32,9 @@ synonyms) this module builds one small table per class list:
   verb most of whose tagged uses (SemCor counts, `CONFIDENT_SHARE`) are its first sense takes
   none: "roast", "bake", "toast" are what WordNet says, not cutting or rolling. Nor does a food
   (a noun with a sense in `FOOD_LEXNAMES`): a lemon, a prawn is cut, peeled, squeezed or thawed.
+  Nor does a noun whose first sense is no physical thing (`PHYSICAL_LEXNAMES`: music, a tap of
+  a finger, a toaster who proposes a toast), nor what people wear, sit at or keep things in, or
+  a machine that does its own job (`NOT_WORKED_ON`: gloves, chairs, fridges).
 - listed nouns: the `tools` and `objects` of an activity (config/activities.yaml) score
   `LISTED_TOOL` / `LISTED_OBJECT` with it, and so do the nouns whose first `NOUN_SENSES` senses
   are kinds of a listed noun's first sense, up to `LISTED_DEPTH` hypernym steps (decayed by
@@ -59,7 +62,8 @@ synonyms) this module builds one small table per class list:
   `OTHER_WORK`: fry, toast, roast, sear, reheat) and whose senses relate them to no class: other
   kitchen work, so the classifier gives them no class, by their association or their nouns.
 - `coverings`: nouns whose first `NOUN_SENSES` senses hold a kind of covering (`COVERINGS`:
-  skin, husk, pod, jacket, casing, wrapper, outside; not a lid or cap, `NOT_COVERINGS`);
+  skin, husk, pod, jacket, casing, wrapper, outside; not a lid or cap, nor clothing or footwear,
+  `NOT_COVERINGS`);
   `foods`: nouns with a sense in `FOOD_LEXNAMES`. A covering taken off a food names the class
   most of whose listed objects are coverings (classifier.py).
 - `rotary_verbs`: verbs one of whose first `ACTING_SENSES` senses turns or moves in circles
@@ -114,9 +118,18 @@ LISTED_GLOSS_WINDOW = 3
 # heat: fry, toast, roast, sear, reheat) and whose senses relate it to no class.
 OTHER_WORK, OTHER_WORK_SENSES = ('cook.v.02', 'cook.v.03', 'heat.v.01'), 3
 # Coverings (skins, husks, jackets, casings, wrappers, and an outside: "get the fuzzy outside
-# off the kiwis"), not the tops that close a container.
-COVERINGS, NOT_COVERINGS = ('covering.n.01', 'covering.n.02', 'outside.n.02'), ('top.n.09',)
+# off the kiwis"), not the tops that close a container, nor what people wear ("take your gloves
+# off", "boots off at the door").
+COVERINGS = ('covering.n.01', 'covering.n.02', 'outside.n.02')
+NOT_COVERINGS = ('top.n.09', 'clothing.n.01', 'footwear.n.02')
 FOOD_LEXNAMES = ('noun.food', 'noun.plant', 'noun.animal')
+# A noun takes an association score only when its first sense is a physical thing, and none of
+# its first `NOUN_SENSES` senses is a thing that none of the activities works on or with: what
+# people wear, sit at or store things in, or a machine that does its own job ("turn the music
+# up", "turn on the tap": a sound; "pull up a chair", "grab the gloves", "empty the fridge").
+PHYSICAL_LEXNAMES = FOOD_LEXNAMES + ('noun.artifact', 'noun.substance', 'noun.object',
+                                     'noun.shape', 'noun.body')
+NOT_WORKED_ON = ('clothing.n.01', 'furniture.n.01', 'home_appliance.n.01')
 # Turning or moving in circles (swirl, twirl, whirl, spin, circle, gyrate); cookware (pan, pot,
 # wok): the class whose listed tools are most often cookware is the one that turns food round.
 ROTARY = ('revolve.v.01', 'rotate.v.04', 'circle.v.02', 'eddy.v.01', 'gyrate.v.01')
@@ -351,7 +364,7 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
     foods = sorted(n for n in wn.all_lemma_names('n')
                    if any(s.lexname() in FOOD_LEXNAMES for s in wn.synsets(n, 'n')[:NOUN_SENSES]))
     associated['n'] = {noun: found for noun, found in associated['n'].items()
-                       if noun not in set(foods)}
+                       if noun not in set(foods) and _worked_thing(wn, noun)}
     for table, extra in ((verbs, associated['v']), (nouns, associated['n'])):
         for word, found in extra.items():
             table.setdefault(word, found)
@@ -389,6 +402,13 @@ def _rotary(wn, verb: str) -> bool:
     return any(set(ROTARY) & {s.name() for path in sense.hypernym_paths() for s in path}
                for sense in wn.synsets(verb, 'v')[:ACTING_SENSES]
                if sense.lexname() == 'verb.motion')
+
+
+def _worked_thing(wn, noun: str) -> bool:
+    """Whether `noun` may take an association score (`PHYSICAL_LEXNAMES`, `NOT_WORKED_ON`)."""
+    senses = wn.synsets(noun, 'n')
+    return (bool(senses) and senses[0].lexname() in PHYSICAL_LEXNAMES
+            and not _is_a(wn, noun, NOT_WORKED_ON, ()))
 
 
 def _is_a(wn, noun: str, kinds, not_kinds=NOT_COVERINGS) -> bool:

@@ -123,6 +123,8 @@ OBJECTS = [
     ('my keys, where are they', None, ()),  # asks: no tool or object
     ('Dustpan, under the table, quick.', None, (('dustpan',),)),  # an adjective root
     ('Big bowl, wooden spoon: the batter.', None, (('bowl',), ('spoon',), ('batter',))),
+    ('turn the radio down a bit', 'turn', (('radio',),)),  # how much, not what
+    ('simmer the stock two minutes', 'simmer', (('stock',),)),
 ]
 
 

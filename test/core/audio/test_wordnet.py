@@ -68,6 +68,14 @@ def test_foods_take_no_dictionary_association(cues):
     assert best(cues.noun(['minestrone'])) == 'stir'  # a kind of a listed object still counts
 
 
+def test_things_no_activity_works_on_take_no_dictionary_association(cues):
+    # no physical thing first (music, a tap: a gentle blow), or worn, sat at, a machine
+    for noun in ('music', 'jazz', 'tap', 'glove', 'chair', 'fridge'):
+        assert cues.noun([noun]) is None, noun
+    for noun, label in (('tablecloth', 'wipe'), ('layer', 'peel')):  # things that still do
+        assert best(cues.noun([noun])) == label
+
+
 def test_association_with_a_class_stays_low_for_everyday_verbs(cues):
     for verb in ('read', 'think', 'buy', 'ring', 'wait'):
         scores = cues.verb(verb)
@@ -281,7 +289,8 @@ def test_a_thing_that_is_no_food_coming_off_a_food_is_a_covering_off(classifier,
 
 @pytest.mark.parametrize('text', ['take the lid off the jar', 'take the coat off the child',
                                   'take the beans off the heat', 'get the sardines off the tray',
-                                  'get the rice off the chicken'])
+                                  'get the rice off the chicken', 'take your gloves off',
+                                  'boots off at the door'])
 def test_lids_and_coverings_off_things_not_food_are_no_peeling(classifier, text):
     assert classifier.covering_similarities(classifier.extractor.extract(text)) is None
 
