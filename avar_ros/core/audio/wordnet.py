@@ -363,8 +363,9 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
                        if not _confident_first_sense(wn, verb)}
     foods = sorted(n for n in wn.all_lemma_names('n')
                    if any(s.lexname() in FOOD_LEXNAMES for s in wn.synsets(n, 'n')[:NOUN_SENSES]))
+    food_set = set(foods)
     associated['n'] = {noun: found for noun, found in associated['n'].items()
-                       if noun not in set(foods) and _worked_thing(wn, noun)}
+                       if noun not in food_set and _worked_thing(wn, noun)}
     for table, extra in ((verbs, associated['v']), (nouns, associated['n'])):
         for word, found in extra.items():
             table.setdefault(word, found)
