@@ -241,7 +241,7 @@ def _evaluate_unlisted(args, activities, splits, model):
           'lines above; neutral rejection of the hand-written banks: their neutral lines. '
           '[95 % Wilson interval]\n')
     hand_written = [name for name in banks if name not in ('tune', 'report')]
-    activity = [name for name in banks if name not in ('dev3', 'dev8', 'hold19')]
+    activity = [name for name, lines in banks.items() if any(label for _, label in lines)]
     print('| WordNet cues | min_similarity | '
           + ' | '.join(name.upper() + ('' if name in held_back else ' (tuned on)')
                        for name in activity)

@@ -32,11 +32,10 @@ BANKS = {'FRESH': (FRESH, FRESH_NEUTRAL), 'DEV': (DEV, DEV_NEUTRAL),
          'HOLD17': (HOLD17, HOLD17_NEUTRAL), 'HOLD18': (HOLD18, HOLD18_NEUTRAL),
          'DEV3': ((), DEV3_NEUTRAL), 'DEV8': ((), DEV8_NEUTRAL),
          'HOLD19': ((), HOLD19_NEUTRAL)}
-NEUTRAL_ONLY = ('DEV3', 'DEV8', 'HOLD19')
 
 
 def test_every_class_has_its_lines_in_every_bank():
-    for lines, _ in [BANKS[name] for name in BANKS if name not in NEUTRAL_ONLY]:
+    for lines, _ in [bank for bank in BANKS.values() if bank[0]]:  # not neutral-only banks
         assert {label for _, label in lines} == set(LABELS)
         assert min(sum(label == k for _, label in lines) for k in LABELS) >= 7
 
