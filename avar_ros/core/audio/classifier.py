@@ -39,7 +39,9 @@ coverings among its objects (`covering_class`); foods worked into each other or 
 ("work the butter into the flour", "throw the slaw together") name the class WordNet relates
 "combine" to (`COMBINING`); a food turned round ("swirl the hot milk", "move the lentils
 about", "keep the polenta moving") names the class most of whose listed tools are cookware
-(`rotating_class`: stir with pan, pot, saucepan). Besides the generic verbs, a verb with a particle
+(`rotating_class`: stir with pan, pot, saucepan); a food brought to a flat shape ("get the
+pastry thin", "make the chapatis thinner", "level the puff pastry") names the class of
+"flatten" (`FLATTENING`). Besides the generic verbs, a verb with a particle
 that deals with a thing (`GENERIC_PHRASES`: "see to", "sort out") and a moving verb kept going
 ("keep the sauce moving") let their nouns decide, and so does a mess looked at ("look at the
 state of this floor, where's the dustpan"). When the content verb names nothing, the nouns
@@ -79,6 +81,7 @@ GENERIC_PHRASES = frozenset({('see', 'to'), ('tend', 'to'), ('attend', 'to'), ('
 MESS = 'state'  # "look at the state of the floor": its nouns say what needs doing
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
 COMBINING = 'combine'  # foods put together are combined: the class WordNet relates this verb to
+FLATTENING = 'flatten'  # a food made thin, flat or even is flattened: the class of this verb
 MIN_COVERINGS = 2  # listed coverings that make a class the one of taking coverings off
 MIN_COOKWARE = 2  # listed cookware tools that make a class the one of turning food round
 
@@ -227,9 +230,18 @@ class AudioClassifier:
         self.cues = cues
         self._covering_class = None if cues is None else covering_class(activities, cues)
         self._rotating_class = None if cues is None else rotating_class(activities, cues)
-        combining = None if cues is None else cues.verb(COMBINING)
-        self._combining_class = (int(np.argmax(combining)) if combining is not None
-                                 and combining.max() >= min_similarity else None)
+        self._combining_class = self._verb_class(COMBINING, min_similarity)
+        self._flattening_class = self._verb_class(FLATTENING, min_similarity)
+
+    def _verb_class(self, verb: str, min_similarity: float) -> Optional[int]:
+        """Return the class that lists `verb` or that WordNet relates it to, if any."""
+        if self.cues is None:
+            return None
+        if verb in self._word_class:
+            return self._word_class[verb]
+        scores = self.cues.verb(verb)
+        return (int(np.argmax(scores)) if scores is not None and scores.max() >= min_similarity
+                else None)
 
     def similarities(self, verb: str) -> np.ndarray:
         """Return the similarity of `verb` with each class.
@@ -398,6 +410,29 @@ class AudioClassifier:
             return self._listed_object_of(self._rotating_class)
         return None
 
+    def flattening_similarities(self, extraction, verb: Optional[str]) -> Optional[np.ndarray]:
+        """Return `LISTED_OBJECT` for the class of `FLATTENING` when a food is made flat.
+
+        The verb or an adjective that modifies no noun is a flat shape (WordNet: thin, flat,
+        level, even): "make the crackers thinner", "the pastry needs to be thinner",
+        "thin out the naan"; its things (the objects, and the nouns of the sentences with such
+        an adjective) hold a food or a listed object of that class and no listed object of
+        another ("the gravy is too thick" says nothing of flattening).
+        """
+        if self._flattening_class is None or not (
+                verb in self.cues.flat_shapes
+                or any(shape in self.cues.flat_shapes for shape in extraction.shapes)):
+            return None
+        things = extraction.objects + extraction.shaped
+        listed = [next((self._listed_nouns[t] for t in terms if t in self._listed_nouns), None)
+                  for terms in things]
+        classes = {int(np.argmax(scores)) for scores in listed if scores is not None}
+        if classes - {self._flattening_class}:
+            return None
+        if self._flattening_class in classes:
+            return self._listed_object_of(self._flattening_class)
+        return None
+
     def _works_or_moves(self, verb: Optional[str]) -> bool:
         """Whether `verb` acts on or moves things, is generic, or is missing (nouns alone)."""
         return (verb is None or verb in GENERIC_VERBS or self.cues.acts_on_things(verb)
@@ -463,7 +498,8 @@ class AudioClassifier:
                 extraction.instruments, extraction.path)
             for extra in (self.covering_similarities(extraction),
                           self.combining_similarities(extraction, None if generic else verb),
-                          self.rotating_similarities(extraction, verb)):
+                          self.rotating_similarities(extraction, verb),
+                          self.flattening_similarities(extraction, verb)):
                 if extra is not None:
                     found = extra if found is None else np.maximum(found, extra)
             if found is not None:  # a generic verb says nothing: its nouns alone decide

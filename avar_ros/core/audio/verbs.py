@@ -127,6 +127,8 @@ class VerbExtraction:
     # things put together: X and Y of "work X into / through Y", or X of "throw X together"
     joined: Tuple[Tuple[Tuple[str, ...], ...], ...] = ()
     loose: Tuple[Tuple[str, ...], ...] = ()  # nouns of the sentences without a verb: "Cloth."
+    shapes: Tuple[str, ...] = ()  # adjectives that say what a thing is or becomes: "get it thin"
+    shaped: Tuple[Tuple[str, ...], ...] = ()  # the nouns of their sentences: "make the naan thin"
 
 
 class VerbExtractor:
@@ -181,10 +183,11 @@ class VerbExtractor:
                         and t.lemma_.lower() not in self._known_words
                         and self.verb_lemma(t.lower_) not in self._known_words)  # "iced"
         loose = tuple(o for sentence in verbless for o in _objects(sentence, False)[0])
+        shapes, shaped = _shapes(doc)
         if not candidates:
             objects = loose
             return VerbExtraction(None, reason='no_verb', objects=objects, mentions=mentions,
-                                  unknown=unknown)
+                                  unknown=unknown, shapes=shapes, shaped=shaped)
         given = next((t for t in first if _worked_on(t) is not None), None)
         if given is not None:  # "give the pot a whirl with the spoon": X is no recipient
             objects, instruments = _given_objects(given)
@@ -200,7 +203,8 @@ class VerbExtractor:
                               kept_going=_kept_going(first, candidates[0]),
                               goes_round=_goes_round(first, candidates[0]),
                               particles=_particles(first, candidates[0]),
-                              joined=_joined(first, candidates[0]), loose=loose)
+                              joined=_joined(first, candidates[0]), loose=loose,
+                              shapes=shapes, shaped=shaped)
 
     def _may_be_verb(self, token) -> bool:
         """Whether `token` may be a verb wherever it stands (module docstring)."""
@@ -514,6 +518,17 @@ def _removals(sentence):
                 out_of += [c for of in child.children if of.lower_ == 'of'
                            for c in of.children if c.dep_ == 'pobj']
     return _nouns(taken), _nouns(sources), _nouns(out_of)
+
+
+def _shapes(doc):
+    """Return the lemmas of the adjectives that modify no noun, and the nouns of their sentences.
+
+    "make the pastry thinner" -> ("thin",), (("pastry",),).
+    """
+    found = [t for t in doc if t.pos_ == 'ADJ' and t.dep_ not in ('amod', 'compound')]
+    sentences = {t.sent.start: t.sent for t in found}.values()
+    return (tuple(t.lemma_.lower() for t in found),
+            tuple(terms for sentence in sentences for terms in _nouns(sentence)))
 
 
 def _particles(sentence, verb: str) -> Tuple[str, ...]:

@@ -70,6 +70,9 @@ synonyms) this module builds one small table per class list:
   (below `ROTARY`: swirl, twirl, whirl, spin, circle, gyrate); `cookware`: nouns whose first
   `NOUN_SENSES` senses hold a kind of cooking utensil (`COOKWARE`: pan, pot, wok, saucepan). A
   food turned round names the class most of whose listed tools are cookware (classifier.py).
+- `flat_shapes`: the words of the senses in `FLAT_SHAPES` (thin, flat, level, plane, even): a food
+  brought to such a shape ("get the pastry thin", "thin out the naan") names the class WordNet
+  relates "flatten" to (classifier.py).
 
 nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
@@ -134,6 +137,9 @@ NOT_WORKED_ON = ('clothing.n.01', 'furniture.n.01', 'home_appliance.n.01')
 # wok): the class whose listed tools are most often cookware is the one that turns food round.
 ROTARY = ('revolve.v.01', 'rotate.v.04', 'circle.v.02', 'eddy.v.01', 'gyrate.v.01')
 COOKWARE = ('cooking_utensil.n.01',)
+# The shapes flattening brings a food to: of small extent between its surfaces, without slope,
+# without variation. Not thick: it is also a consistency ("the cream needs to be thick").
+FLAT_SHAPES = ('thin.a.01', 'flat.s.01', 'even.a.03')
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
 LEXNAMES = (
     'adj.all adj.pert adv.all noun.Tops noun.act noun.animal noun.artifact noun.attribute '
@@ -389,7 +395,9 @@ def build_tables(class_words: Dict[str, Sequence[str]], cache: Path,
             'coverings': sorted(n for n in wn.all_lemma_names('n') if _is_a(wn, n, COVERINGS)),
             'foods': foods,
             'rotary_verbs': sorted(v for v in wn.all_lemma_names('v') if _rotary(wn, v)),
-            'cookware': sorted(n for n in wn.all_lemma_names('n') if _is_a(wn, n, COOKWARE))}
+            'cookware': sorted(n for n in wn.all_lemma_names('n') if _is_a(wn, n, COOKWARE)),
+            'flat_shapes': sorted({lemma.name() for name in FLAT_SHAPES
+                                   for lemma in wn.synset(name).lemmas()})}
 
 
 def _other_work(wn, verb: str) -> bool:
@@ -542,6 +550,7 @@ class WordNetCues:
         self.foods = frozenset(str(v) for v in tables['foods'])
         self.rotary = frozenset(str(v) for v in tables['rotary_verbs'])
         self.cookware = frozenset(str(v) for v in tables['cookware'])
+        self.flat_shapes = frozenset(str(v) for v in tables['flat_shapes'])
 
     @staticmethod
     def _path(activities, cache: Optional[Path]):
@@ -631,7 +640,7 @@ def compact(tables: dict) -> dict:
            'wordnet_verbs': np.array(tables['wordnet_verbs']),
            'handling_verbs': np.array(tables['handling_verbs'])}
     for kind in ('other_work_verbs', 'coverings', 'foods', 'acting_sense_verbs', 'rotary_verbs',
-                 'cookware'):
+                 'cookware', 'flat_shapes'):
         out[kind] = np.array(tables[kind])
     for kind, table in (('verb', tables['verbs']), ('noun', tables['nouns'])):
         scores = np.zeros((len(table), len(labels)), np.float32)

@@ -225,6 +225,14 @@ def test_the_nouns_of_sentences_without_a_verb_are_kept_apart(resolving):
     assert resolving.extract('You left the hob greasy.').loose == ()
 
 
+def test_adjectives_that_modify_no_noun_are_shapes_with_the_nouns_of_their_sentence(resolving):
+    found = resolving.extract('make the pastry thinner')
+    assert found.shapes == ('thin',) and ('pastry',) in found.shaped
+    assert resolving.extract('the pastry needs to be a lot thinner').shapes == ('thin',)
+    found = resolving.extract('cut thin slices of the ham')
+    assert (found.shapes, found.shaped) == ((), ())
+
+
 def test_a_food_with_round_after_it_goes_round_where_spacy_makes_one_noun(resolving):
     found = resolving.extract('swirl the tea round')  # spaCy: the noun "tea round"
     assert found.objects == (('tea',),) and found.goes_round

@@ -363,6 +363,28 @@ def test_a_food_turned_round_names_the_class_of_cookware_tools(classifier, text)
     assert classifier.classify(text).prediction.label == 'stir', text
 
 
+@pytest.mark.parametrize('text', ['get the pizza dough nice and thin',
+                                  'the shortcrust needs to be thinner', 'level the marzipan',
+                                  'thin the pastry out a little'])
+def test_a_listed_dough_made_thin_flat_or_even_names_the_class_of_flatten(classifier, text):
+    assert {'thin', 'flat', 'level', 'even'} <= classifier.cues.flat_shapes
+    assert 'thick' not in classifier.cues.flat_shapes  # also a consistency: "thick cream"
+    extraction = classifier.extractor.extract(text)
+    assert classifier.flattening_similarities(extraction, extraction.verb) is not None, text
+    assert classifier.classify(text).prediction.label == 'roll', text
+
+
+@pytest.mark.parametrize('text', ['the gravy is too thin', 'a thin crust pizza for me',
+                                  'the ice on the pond is thin', 'make the onions thin'])
+def test_thin_things_that_are_no_listed_dough_name_no_flattening(classifier, text):
+    extraction = classifier.extractor.extract(text)
+    assert classifier.flattening_similarities(extraction, extraction.verb) is None, text
+
+
+def test_a_listed_verb_with_a_flat_shape_stays_the_listed_verb(classifier):
+    assert classifier.classify('slice the bread thin').prediction.label == 'cut'
+
+
 @pytest.mark.parametrize('text', ['move the chairs about', 'swirl the curtains',
                                   'I kept the car moving', 'I moved the pan around on the hob'])
 def test_things_that_are_no_food_turned_round_are_no_stirring(classifier, text):
