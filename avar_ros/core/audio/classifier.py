@@ -39,9 +39,9 @@ coverings among its objects (`covering_class`); foods worked into each other or 
 ("work the butter into the flour", "throw the slaw together") name the class WordNet relates
 "combine" to (`COMBINING`); a food turned round ("swirl the hot milk", "move the lentils
 about", "keep the polenta moving") names the class most of whose listed tools are cookware
-(`rotating_class`: stir with pan, pot, saucepan); a food brought to a flat shape ("get the
-pastry thin", "make the chapatis thinner", "level the puff pastry") names the class of
-"flatten" (`FLATTENING`). Besides the generic verbs, a verb with a particle
+(`rotating_class`: stir with pan, pot, saucepan); a listed object brought to a flat shape
+("get the pastry thin", "make the chapatis thinner", "level the puff pastry") names the class
+of "flatten" (`FLATTENING`). Besides the generic verbs, a verb with a particle
 that deals with a thing (`GENERIC_PHRASES`: "see to", "sort out") and a moving verb kept going
 ("keep the sauce moving") let their nouns decide, and so does a mess looked at ("look at the
 state of this floor, where's the dustpan"). When the content verb names nothing, the nouns
@@ -81,7 +81,7 @@ GENERIC_PHRASES = frozenset({('see', 'to'), ('tend', 'to'), ('attend', 'to'), ('
 MESS = 'state'  # "look at the state of the floor": its nouns say what needs doing
 NOUN_DECAY = 0.9  # weight of each further tool / object noun relative to the one before
 COMBINING = 'combine'  # foods put together are combined: the class WordNet relates this verb to
-FLATTENING = 'flatten'  # a food made thin, flat or even is flattened: the class of this verb
+FLATTENING = 'flatten'  # a dough made thin, flat or even is flattened: the class of this verb
 MIN_COVERINGS = 2  # listed coverings that make a class the one of taking coverings off
 MIN_COOKWARE = 2  # listed cookware tools that make a class the one of turning food round
 
@@ -411,13 +411,13 @@ class AudioClassifier:
         return None
 
     def flattening_similarities(self, extraction, verb: Optional[str]) -> Optional[np.ndarray]:
-        """Return `LISTED_OBJECT` for the class of `FLATTENING` when a food is made flat.
+        """Return `LISTED_OBJECT` for the class of `FLATTENING` when its object is made flat.
 
         The verb or an adjective that modifies no noun is a flat shape (WordNet: thin, flat,
-        level, even): "make the crackers thinner", "the pastry needs to be thinner",
-        "thin out the naan"; its things (the objects, and the nouns of the sentences with such
-        an adjective) hold a food or a listed object of that class and no listed object of
-        another ("the gravy is too thick" says nothing of flattening).
+        level, even): "make the chapatis thinner", "the pastry needs to be thinner", "level the
+        puff pastry"; its things (the objects, and the nouns of the sentences with such an
+        adjective) hold a listed object of that class and none of another ("the gravy is too
+        thin" says nothing of flattening; nor does a food alone: "get the onions nice and thin").
         """
         if self._flattening_class is None or not (
                 verb in self.cues.flat_shapes
@@ -427,11 +427,9 @@ class AudioClassifier:
         listed = [next((self._listed_nouns[t] for t in terms if t in self._listed_nouns), None)
                   for terms in things]
         classes = {int(np.argmax(scores)) for scores in listed if scores is not None}
-        if classes - {self._flattening_class}:
+        if classes != {self._flattening_class}:
             return None
-        if self._flattening_class in classes:
-            return self._listed_object_of(self._flattening_class)
-        return None
+        return self._listed_object_of(self._flattening_class)
 
     def _works_or_moves(self, verb: Optional[str]) -> bool:
         """Whether `verb` acts on or moves things, is generic, or is missing (nouns alone)."""

@@ -70,9 +70,9 @@ synonyms) this module builds one small table per class list:
   (below `ROTARY`: swirl, twirl, whirl, spin, circle, gyrate); `cookware`: nouns whose first
   `NOUN_SENSES` senses hold a kind of cooking utensil (`COOKWARE`: pan, pot, wok, saucepan). A
   food turned round names the class most of whose listed tools are cookware (classifier.py).
-- `flat_shapes`: the words of the senses in `FLAT_SHAPES` (thin, flat, level, plane, even): a food
-  brought to such a shape ("get the pastry thin", "thin out the naan") names the class WordNet
-  relates "flatten" to (classifier.py).
+- `flat_shapes`: the words of the senses in `FLAT_SHAPES` (thin, flat, level, plane, even): a
+  listed object brought to such a shape ("get the pastry thin", "level the puff pastry") names
+  the class that lists or relates "flatten" (classifier.py).
 
 nltk's WordNet reader reads the Debian files offline once two gaps are filled: a `lexnames` file
 and `map_wn()` returning None (nltk otherwise maps from a downloaded corpus); nltk also refuses
@@ -137,7 +137,7 @@ NOT_WORKED_ON = ('clothing.n.01', 'furniture.n.01', 'home_appliance.n.01')
 # wok): the class whose listed tools are most often cookware is the one that turns food round.
 ROTARY = ('revolve.v.01', 'rotate.v.04', 'circle.v.02', 'eddy.v.01', 'gyrate.v.01')
 COOKWARE = ('cooking_utensil.n.01',)
-# The shapes flattening brings a food to: of small extent between its surfaces, without slope,
+# The shapes flattening brings a dough to: of small extent between its surfaces, without slope,
 # without variation. Not thick: it is also a consistency ("the cream needs to be thick").
 FLAT_SHAPES = ('thin.a.01', 'flat.s.01', 'even.a.03')
 # The 45 lexicographer files of WordNet 3.0 (lexnames(5WN)), in file-number order.
